@@ -1,0 +1,12 @@
+# fba_codec: streams. .fap/.bap text, the binary FBA bitstream, FDP files.
+add_library(fba_codec
+  text_reader.cpp
+  param_text.cpp
+  fap_text.cpp
+  bap_text.cpp
+  atomic_file.cpp
+  fap_profiles.cpp
+)
+add_library(fba::codec ALIAS fba_codec)
+set_target_properties(fba_codec PROPERTIES EXPORT_NAME codec)
+target_link_libraries(fba_codec PUBLIC fba_core PRIVATE fba_warnings)

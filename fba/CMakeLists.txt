@@ -1,0 +1,18 @@
+# fba_core: the face. Tables, FAPU, face model, muscles, jaw, rig, FAP -> rig.
+# No file formats, no printing. One concept per .h/.cpp pair; add yours here.
+add_library(fba_core
+  status.cpp
+  feature_points.cpp
+  fap_table.cpp
+  fapu.cpp
+  face.cpp
+  mesh_topology.cpp
+  fap_state.cpp
+  high_level_faps.cpp
+)
+add_library(fba::core ALIAS fba_core)
+set_target_properties(fba_core PROPERTIES EXPORT_NAME core)
+target_include_directories(fba_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fba>)
+target_link_libraries(fba_core PUBLIC glm::glm PRIVATE fba_warnings)

@@ -1,0 +1,51 @@
+// Waters' sphincter muscle (paper §4.1 eq. 2): an ellipsoidal zone squeezed
+// towards its epicentre; the displacement field of one unit of contraction.
+//
+// Based on: Waters 1987 / Bouzid et al. eq. 2, p' = p + r·k·(o − p), with two
+// corrections (README "Muscles"):
+//  - coordinates are relative to the epicentre, in the ellipse's own axes
+//    (u along EP→SJ, v along EP→SN made orthogonal to u, w = u × v);
+//  - the falloff uses the normalised elliptic radius including depth,
+//    ρ = √((u/a)² + (v/b)² + (w/c)²), r = cos(ρ·π/2) for ρ < 1 (the printed
+//    cos((1 − ρ)·π/2) peaks at the rim and jumps to zero there).
+// Semi-axes: a = |SJ − EP|, b = |SN − EP|, depth c = max(√(a² − b²), b) (the
+// paper's ellipsoid test uses √(a² − b²), which vanishes for a round eye).
+// Zone (paper): ρ < 1.
+// Split: the orbicularis oculi is split at the epicentre into an upper and a
+// lower half (v < 0 / v ≥ 0 with v towards SN, i.e. towards the lower lid) so
+// that FAPs 19-22 move each lid alone.
+#pragma once
+
+#include <glm/vec3.hpp>
+
+namespace fba {
+
+struct SphincterMuscle {
+  glm::dvec3 epicenter{0.0};  // EP (model units)
+  glm::dvec3 u{1, 0, 0};      // unit, towards SJ
+  glm::dvec3 v{0, -1, 0};     // unit, towards SN, orthogonal to u
+  glm::dvec3 w{0, 0, 1};      // u × v
+  double a = 0.0, b = 0.0, c = 0.0;  // semi-axes along u, v, w (model units), > 0 when valid
+};
+
+enum class SphincterHalf : unsigned char {
+  kWhole,
+  kUpper,  // v-coordinate < 0 (away from SN)
+  kLower,  // v-coordinate >= 0 (the SN side)
+};
+
+// Degenerate input (SJ == EP, SN on the u line) gives a = 0 or b = 0: influences nothing.
+SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const glm::dvec3& semi_minor_point,
+                                      const glm::dvec3& epicenter);
+
+// Normalised elliptic radius ρ of p (0 at EP, 1 on the ellipsoid).
+double elliptic_radius(const SphincterMuscle& m, const glm::dvec3& p);
+
+// ρ < 1 and p in the requested half.
+bool in_zone(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half = SphincterHalf::kWhole);
+
+// Displacement of neutral p per unit contraction: cos(ρ·π/2)·(EP − p), zero
+// outside the zone or the half.
+glm::dvec3 displacement(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half = SphincterHalf::kWhole);
+
+}  // namespace fba

@@ -1,0 +1,54 @@
+// fbaplayer: play, convert and check MPEG-4 FAP streams. See README.md.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "player/cli.h"
+
+namespace fba::player {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> kCommands = {
+      {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges)", cli_info},
+      {"convert", "rewrite a .fap/.bap file canonically (version 2.1 / 3.2)", cli_convert},
+  };
+  return kCommands;
+}
+
+int report_error(const Status& s) {
+  std::fprintf(stderr, "error: %s\n", s.message.c_str());
+  return s.code == Errc::kIoError ? 1 : 2;
+}
+
+void report_warning(const std::string& message) {
+  std::fprintf(stderr, "warning: %s\n", message.c_str());
+}
+
+}  // namespace fba::player
+
+namespace {
+
+void print_usage(FILE* out) {
+  std::fprintf(out, "usage: fbaplayer COMMAND [options]   (fbaplayer COMMAND --help for details)\n\ncommands:\n");
+  for (const auto& c : fba::player::commands()) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_usage(stdout);
+    return 0;
+  }
+  for (const auto& c : fba::player::commands()) {
+    if (name == c.name) return c.run(fba::player::Args(argv + 2, argv + argc));
+  }
+  std::fprintf(stderr, "error: unknown command '%s'\n", name.c_str());
+  print_usage(stderr);
+  return 2;
+}

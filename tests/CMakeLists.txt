@@ -1,0 +1,32 @@
+# Tests: GoogleTest through CTest. Tests that need ../shared skip cleanly when
+# it is absent (see tests/shared_data.h). Each concept has its own test file;
+# add yours with fba_add_test(NAME file.cpp ...).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(FBA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared reference data folder")
+
+function(fba_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fba_player fba_codec fba_core fba_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    FBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FBA_SHARED_DIR="${FBA_SHARED_DIR}"
+    FBA_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FBAPLAYER_PATH="$<TARGET_FILE:fbaplayer>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+fba_add_test(test_tables test_tables.cpp)
+fba_add_test(test_fap_state test_fap_state.cpp)
+fba_add_test(test_high_level_faps test_high_level_faps.cpp)
+fba_add_test(test_png test_png.cpp)
+fba_add_test(test_mesh_topology test_mesh_topology.cpp)
+
+if(FBA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(FBA_FUZZ)
+  add_subdirectory(fuzz)
+endif()

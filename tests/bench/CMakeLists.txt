@@ -1,0 +1,9 @@
+# Benchmarks (Google Benchmark). Built by default, never run by ctest: run them
+# by hand, e.g. build/tests/bench/bench_fap_text. Figures go into the issue notes.
+find_package(benchmark REQUIRED)
+function(fba_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fba_player fba_codec fba_core fba_warnings benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE FBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FBA_SHARED_DIR="${FBA_SHARED_DIR}")
+endfunction()
