@@ -1,0 +1,45 @@
+// FAP -> rig: which muscle, joint or deformer each low-level FAP 3..68 drives,
+// the per-face calibration of every (FAP, sign), and fap_to_pose().
+//
+// The table of choices is kFapRules in fap_mapping.cpp (one readable row per FAP).
+// Calibration (closed form, once per face): a displacement field is linear in its
+// weight, so for FAP n with FP f, axis e and sign s, target t = s·FAPU·e per FAPU
+// count. With the chosen muscle's delta d at f, the muscle gain is
+// g = (t·e)/(d·e) (when the muscle moves f along e at all); what remains off-axis,
+// t − g·d, is cancelled exactly by the FP's own axis deformers (delta e_x, e_y,
+// e_z at f). Without a usable muscle the FP's deformer along e carries the FAP
+// alone. Hence every FAP moves its FP by v·FAPU along its axis (exactly, for one
+// FAP acting alone). Jaw, head and eyes are joints; the tongue uses deformers on
+// the tongue mesh.
+#pragma once
+
+#include <string>
+
+#include "fba/face.h"
+#include "fba/fap_values.h"
+#include "fba/rig.h"
+
+namespace fba {
+
+// What the table says for one FAP (names of rig elements, readable).
+struct FapRule {
+  int fap;               // 3..68
+  const char* positive;  // muscle name, "jaw", "head", "eye", "deformer", "tongue"
+  const char* negative;  // for v < 0 ("" when unidirectional or same as positive)
+};
+
+// The rule of FAP n (3..68).
+const FapRule& fap_rule(int n);
+
+// Adds the region deformers the FAPs need to `rig` and fills rig->drives. Called
+// by build_rig(); rig must already hold the muscles and joints. Errors: none
+// beyond kInvalidArgument for a rig without skin; FAPs the face cannot show get
+// FapAction::kNone and a note.
+Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* rig);
+
+// Turns current FAP values into a pose (weights and joint transforms). `pose` must
+// come from make_pose(rig); no allocation. FAPs 1, 2 are ignored (already
+// expanded into low-level values); non-finite values count as 0.
+void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose);
+
+}  // namespace fba

@@ -1,0 +1,86 @@
+// Influence zones: which skin vertices a muscle moves. The paper's geometric
+// conditions (fba/linear_muscle.h, fba/sphincter_muscle.h) cut by the face's
+// regions, so that a zone never crosses the mouth or an eye opening.
+//
+// Based on: Bouzid et al. §4.2 (distance ≤ Rf, cos β ≥ cos α; ellipsoid for
+// sphincters), plus the cut the paper lacks (its stated failure on low-poly
+// meshes, DESIGN.md prototype findings):
+//  1. Regions (compute_face_regions): every skin vertex near the mouth is
+//     labelled upper or lower lip by the mouth line, the piecewise-linear curve
+//     through the inner-lip FPs (2.5, ½(2.7+2.9), ½(2.2+2.3), ½(2.6+2.8), 2.4),
+//     between the lip corners; vertices near an eye are labelled upper or lower
+//     lid by the eye line (outer corner, ½(3.1+3.3), inner corner) within a band
+//     that stops below the eyebrow (40% of the way from the lid FP to the brow
+//     FP) and above the cheek. When the mesh has a boundary loop at the mouth or
+//     an eye (mesh_topology), that loop is recorded and its vertices are labelled
+//     by the same lines; closed mouths/eyes (MediaPipe, cgal-head) are cut by the
+//     lines alone, so they need no opening.
+//  2. Zone (compute_zone): vertices passing the muscle's conditions and its
+//     ZoneCut, then only those connected to the muscle's seed vertex (nearest to
+//     IP, or for a sphincter to its ring) by mesh edges whose two ends both pass.
+//     Mesh connectivity thus removes islands (inner mouth, the other side of an
+//     opening) that distance alone keeps.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "fba/face.h"
+#include "fba/fapu.h"
+#include "fba/linear_muscle.h"
+#include "fba/mesh_topology.h"
+#include "fba/muscle_table.h"
+#include "fba/sphincter_muscle.h"
+
+namespace fba {
+
+enum class Region : std::uint8_t {
+  kNone = 0,
+  kUpperLip,
+  kLowerLip,
+  kUpperLidL,
+  kLowerLidL,
+  kUpperLidR,
+  kLowerLidR,
+};
+
+const char* to_string(Region r);
+
+struct FaceRegions {
+  std::vector<Region> label;  // per vertex of the skin mesh
+  // Boundary loops (indices into MeshTopology::boundary_loops) found at the
+  // openings, -1 when the opening is closed in the mesh (then the FP lines cut).
+  int mouth_loop = -1;
+  int eye_loop_l = -1;
+  int eye_loop_r = -1;
+  bool has_mouth = false;  // the inner-lip FPs needed for the mouth line exist
+  bool has_eye_l = false;  // 3.7, 3.11 (+ 3.1/3.3 when present)
+  bool has_eye_r = false;  // 3.12, 3.8 (+ 3.2/3.4)
+};
+
+// Labels the vertices of face.meshes[skin]. Needs FAPU (for band sizes). Never
+// fails for a face with a skin mesh: regions whose FPs are missing are left
+// unlabelled (has_mouth/has_eye_* false). Errors: kInvalidArgument for a bad
+// mesh index.
+Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo, const Fapu& fapu,
+                            FaceRegions* out);
+
+// True when a vertex with region `r` may belong to a muscle with this cut and side.
+bool region_allowed(ZoneCut cut, Side side, Region r);
+
+// Zone of a linear muscle on the skin mesh: ascending vertex indices.
+std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
+                                        const LinearMuscle& m, ZoneCut cut, Side side);
+
+// Zone of a sphincter (or one half) on the skin mesh: ascending vertex indices.
+std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
+                                        const SphincterMuscle& m, SphincterHalf half, ZoneCut cut, Side side);
+
+// The paper's conditions only (no region cut, no connectivity): for comparison
+// and for the evaluation harness.
+std::vector<std::uint32_t> paper_zone(const Mesh& skin, const LinearMuscle& m);
+std::vector<std::uint32_t> paper_zone(const Mesh& skin, const SphincterMuscle& m);
+
+}  // namespace fba

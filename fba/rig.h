@@ -1,0 +1,167 @@
+// The Rig: one representation of an animatable face for the CPU player and the
+// glTF exporter. Built once per face (build_rig), evaluated per frame without
+// allocation.
+//
+// Evaluation (per mesh m, per vertex):
+//     p = Σ_j w_j · M_j · (p0 + Σ_i k_i · D_i)
+// morph first (sparse displacement fields D_i scaled by pose weights k_i), then
+// linear-blend skinning with up to 4 joint weights w_j (Σ w_j = 1). This is
+// exactly glTF 2.0 morph targets + skin:
+//  - each DisplacementField is one morph target per mesh it touches (deltas in
+//    model units; vertices it does not list have delta 0);
+//  - joints form a node hierarchy, parent index < own index: `head` (root,
+//    pivot FP 7.1), `jaw` (child of head, pivot on the line through 10.8
+//    parallel to X), `eye_l`, `eye_r` (children of head, pivots at the eyeball
+//    centres). The tongue and lower teeth are skinned to `jaw`.
+//  - joint j's world matrix is M_j = M_parent · T(pivot_j + t_j) · R(q_j) · T(−pivot_j)
+//    where (q_j, t_j) is the pose's local rotation and translation (neutral:
+//    identity, 0). In glTF: node translation = pivot_j − pivot_parent + t_j
+//    (root: pivot + t), rotation = q_j, inverse bind matrix = T(−pivot_j).
+//
+// Units: model units (the face's), radians. Frame: MPEG-4 neutral face (+X the
+// face's left, +Y up, +Z front).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "fba/face.h"
+#include "fba/fap_table.h"
+#include "fba/fapu.h"
+#include "fba/muscle_table.h"
+#include "fba/status.h"
+
+namespace fba {
+
+// The sparse part of one displacement field on one mesh.
+struct FieldPart {
+  int mesh = 0;                          // index into Face::meshes / Rig::neutral
+  std::vector<std::uint32_t> vertices;   // ascending, unique
+  std::vector<glm::vec3> deltas;         // per listed vertex, model units per unit weight
+};
+
+enum class FieldKind : std::uint8_t {
+  kMuscle,    // a Waters muscle (or half of an orbicularis oculi), delta = field at contraction k = 1
+  kDeformer,  // a region deformer: raised-cosine falloff around an FP along one axis
+};
+
+struct DisplacementField {
+  std::string name;  // "zygomaticus_major_l", "orbicularis_oculi_upper_l", "deform_2.2_z", ...
+  FieldKind kind = FieldKind::kMuscle;
+  int muscle = -1;   // index into muscle_table() for kMuscle, else -1
+  std::vector<FieldPart> parts;  // one per mesh touched (skin first)
+};
+
+enum JointIndex : int { kJointHead = 0, kJointJaw = 1, kJointEyeL = 2, kJointEyeR = 3, kNumJoints = 4 };
+
+struct Joint {
+  const char* name;   // "head", "jaw", "eye_l", "eye_r"
+  int parent = -1;    // joint index, -1 for the root (head)
+  glm::vec3 pivot{0.0f};  // neutral (bind) pivot, model units
+};
+
+// Up to 4 joint influences of one vertex; weights sum to 1, unused slots have weight 0.
+struct SkinInfluence {
+  std::array<std::uint8_t, 4> joint{};  // JointIndex
+  glm::vec4 weight{1.0f, 0.0f, 0.0f, 0.0f};
+};
+
+struct MeshSkin {
+  // When `single_joint` >= 0 every vertex is bound with weight 1 to that joint
+  // (eyes, teeth, hair) and `influences` is empty.
+  int single_joint = kJointHead;
+  std::vector<SkinInfluence> influences;  // per vertex when single_joint < 0
+};
+
+// One term of a calibrated FAP drive: field weight += gain · |v| (v in FAPU counts,
+// the side of the drive's sign).
+struct FapTerm {
+  std::uint16_t field = 0;
+  float gain = 0.0f;  // weight per FAPU count
+};
+
+enum class FapAction : std::uint8_t {
+  kNone,          // the face cannot show this FAP (see FapDrive::note)
+  kFields,        // weights of displacement fields (muscles, deformers)
+  kJawOpen,       // FAP 3: jaw rotation about X, closed form so 2.1 drops v·MNS
+  kJawTranslate,  // FAPs 14, 15: jaw translation along the FAP's axis
+  kJointRotate,   // FAPs 23-26, 48-50: joint rotation, v·AU about the FAP's axis
+  kJointTranslate,  // FAPs 27, 28: eyeball translation along Z
+};
+
+// How one FAP moves the rig on this face (filled by calibrate_fap_mapping).
+struct FapDrive {
+  FapAction action = FapAction::kNone;
+  std::vector<FapTerm> positive;  // kFields: terms for v > 0
+  std::vector<FapTerm> negative;  // kFields: terms for v < 0 (empty for unidirectional FAPs)
+  int joint = -1;                 // joint actions
+  glm::vec3 axis{0.0f};           // joint actions: unit axis (rotation axis or translation direction)
+  float unit = 0.0f;              // joint actions: radians or model units per FAPU count
+  std::string note;               // what drives it ("zygomaticus_major_l + deform_2.4_x"), or why not
+};
+
+struct Rig {
+  std::vector<std::vector<glm::vec3>> neutral;  // per mesh, copy of Face::meshes[m].positions
+  int skin_mesh = -1;                           // index of the skin mesh
+  std::vector<DisplacementField> fields;
+  std::array<Joint, kNumJoints> joints{};
+  std::vector<MeshSkin> skins;                  // per mesh
+  std::array<FapDrive, kNumFaps> drives{};      // drives[n-1] for FAP n (1, 2 unused: kNone)
+  Fapu fapu;
+  MuscleVariant variant = MuscleVariant::kCorrected;
+  // Jaw opening: 2.1 relative to the jaw pivot in the YZ plane (model units).
+  glm::vec2 jaw_chin_yz{0.0f};
+  std::vector<std::string> notes;  // what the build decided (closed mouth, estimated 7.1, ...)
+
+  // Index of a field by name, or -1.
+  int find_field(const std::string& name) const;
+  std::size_t num_vertices(int mesh) const { return neutral[mesh].size(); }
+};
+
+// The per-frame state of a rig: a weight per field and a local transform per joint.
+struct JointPose {
+  glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // local rotation about the pivot (w, x, y, z)
+  glm::vec3 translation{0.0f};                 // local translation, model units
+};
+
+struct Pose {
+  std::vector<float> weights;              // per Rig::fields; 0 = neutral
+  std::array<JointPose, kNumJoints> joints{};
+};
+
+// A neutral pose sized for the rig.
+Pose make_pose(const Rig& rig);
+// Sets every weight to 0 and every joint to identity (no allocation).
+void reset_pose(Pose* pose);
+
+// Positions of every mesh, sized like Rig::neutral (make_positions allocates once).
+using MeshPositions = std::vector<std::vector<glm::vec3>>;
+MeshPositions make_positions(const Rig& rig);
+
+struct RigOptions {
+  MuscleVariant variant = MuscleVariant::kCorrected;
+  bool deformers = true;  // region deformers where no muscle serves (off: muscles/joints only)
+};
+
+// Builds the rig of a face: muscles (31, oculi split in halves), jaw, head and eye
+// joints, region deformers, and the calibrated FAP drives. Errors:
+// kInvalidArgument (no skin mesh), kInvalidMesh (bad triangles),
+// kMissingFeaturePoint (FAPU points missing). Missing FPs of a single muscle or
+// FAP are not errors: that muscle/FAP is left out and a note says why.
+Status build_rig(const Face& face, const RigOptions& options, Rig* out);
+
+// World skinning matrices M_j of a pose (see the header comment).
+std::array<glm::mat4, kNumJoints> joint_matrices(const Rig& rig, const Pose& pose);
+
+// Evaluates the rig: out must come from make_positions(rig) (sizes are checked
+// by assert only). No allocation. Cost: O(total vertices + influenced vertices).
+void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out);
+
+}  // namespace fba
