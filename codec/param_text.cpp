@@ -100,7 +100,7 @@ std::string format_rate(double rate) {
   char buf[64];
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, rate);
-    if (std::strtod(buf, nullptr) == rate) break;
+    if (std::strtod(buf, nullptr) == rate && !std::strchr(buf, 'e')) break;
   }
   return buf;
 }

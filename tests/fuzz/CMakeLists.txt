@@ -6,3 +6,5 @@ function(fba_add_fuzzer name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
+
+fba_add_fuzzer(fuzz_fap_text fuzz_fap_text.cpp)
