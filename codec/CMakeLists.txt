@@ -6,6 +6,12 @@ add_library(fba_codec
   bap_text.cpp
   atomic_file.cpp
   fap_profiles.cpp
+  bit_reader.cpp
+  bit_writer.cpp
+  arith_model.cpp
+  arith_decoder.cpp
+  arith_encoder.cpp
+  fba_decoder.cpp
 )
 add_library(fba::codec ALIAS fba_codec)
 set_target_properties(fba_codec PROPERTIES EXPORT_NAME codec)

@@ -4,6 +4,7 @@ add_library(fba_core
   status.cpp
   feature_points.cpp
   fap_table.cpp
+  bap_table.cpp
   fapu.cpp
   face.cpp
   mesh_topology.cpp

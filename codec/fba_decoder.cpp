@@ -1,0 +1,579 @@
+// Based on: shared/spec/mpeg4-fba.md §5.1-5.7 and Appendix A: the syntax of
+// the visage|SDK FBA decoder (FBADecoder.cpp: fba_object_plane_header(),
+// fba_object_plane_data(), decode_new_minmax(), decode_ifap(), decode_pfap(),
+// decode_viseme(), decode_expression(), the BAP counterparts), which decodes
+// all 79 public sample streams. Parse functions carry the spec's names.
+#include "codec/fba_decoder.h"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace fba::codec {
+namespace {
+
+// First 0-based FAP index of each of the 10 groups, and the end (mask_index[]).
+constexpr int kMaskIndex[kNumFapGroups + 1] = {0, 2, 18, 30, 38, 42, 47, 50, 60, 64, 68};
+// A reconstructed value beyond this is a runaway prediction (corrupt stream).
+constexpr std::int64_t kValueLimit = std::int64_t{1} << 28;
+
+int quant_scale(int q) { return q ? q : 1; }
+
+// Default range (quantized units) from a table value in FAPU: rounded up to
+// the 60-unit grid, then divided by the quantiser (spec §5.5).
+std::int32_t default_range(int table_max, int fap_quant) {
+  const int rounded = (table_max + kRangeDelta - 1) / kRangeDelta * kRangeDelta;
+  return rounded / quant_scale(fap_quant);
+}
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08X", v);
+  return buf;
+}
+
+}  // namespace
+
+FbaDecoder::FbaDecoder() = default;
+
+Status FbaDecoder::open_file(const std::string& path) {
+  Status s = in_.open_file(path);
+  if (!s) return status_ = s;
+  return start(path);
+}
+
+Status FbaDecoder::open_memory(const std::uint8_t* data, size_t size, const std::string& name) {
+  in_.open_memory(data, size);
+  return start(name);
+}
+
+Status FbaDecoder::start(const std::string& name) {
+  name_ = name;
+  status_ = Status::success();
+  done_ = false;
+  have_fap_intra_ = have_bap_intra_ = fap_defaults_set_ = false;
+  bap_range_set_.fill(false);
+  fap_ = FapFrame{};
+  bap_ = BapFrame{};
+  frame_number_ = -1;
+  frames_ = 0;
+  frame_rate_ = kDefaultFrameRate;
+  rate_signalled_ = false;
+  time_base_ms_ = 0;
+  if (in_.at_end()) {
+    fail(in_.io_error() ? Errc::kIoError : Errc::kSyntax, 0, "empty file (no fba_object start code)");
+    return status_;
+  }
+  // fba_object(): fba_object_start_code (or the legacy face_object start code 0x101).
+  object_start_code_ = in_.read(32);
+  if (in_.overrun() || (object_start_code_ != kFbaObjectStartCode &&
+                        object_start_code_ != kFbaObjectStartCodeOld)) {
+    fail(Errc::kSyntax, 0, "not an FBA stream: expected fba_object_start_code 0x000001BA, found " +
+                               (in_.overrun() ? std::string("end of file") : hex32(object_start_code_)));
+    return status_;
+  }
+  return status_;
+}
+
+// The single error exit: records "NAME: bit N: what" and stops decoding.
+bool FbaDecoder::fail(Errc code, std::uint64_t bit, const std::string& what) {
+  if (status_.ok()) {
+    if (in_.io_error()) code = Errc::kIoError;
+    status_ = Status::error(code, name_ + ": bit " + std::to_string(bit) + ": " + what);
+  }
+  done_ = true;
+  return false;
+}
+
+bool FbaDecoder::check_read(const char* element, std::uint64_t start_bit) {
+  if (!in_.overrun()) return true;
+  (void)start_bit;
+  return fail(Errc::kTruncated, in_.overrun_bit(),
+              std::string("stream ends inside ") + element + " (frame " +
+                  std::to_string(frames_) + ")");
+}
+
+bool FbaDecoder::marker_bit(const char* where) {
+  const std::uint64_t at = in_.position();
+  if (in_.read_bit() == 1) return true;
+  if (in_.overrun()) return check_read(where, at);
+  return fail(Errc::kCorrupt, at, std::string("marker_bit is 0 ") + where);
+}
+
+// nextbits_bytealigned(): the 32 bits after the stuffing that next_start_code()
+// would skip (a whole byte when already aligned). Zeros past the end.
+std::uint32_t FbaDecoder::nextbits_bytealigned() {
+  const std::uint64_t here = in_.position();
+  const std::uint64_t at = (here & 7) == 0 ? here + 8 : (here + 7) & ~std::uint64_t{7};
+  in_.seek(at);
+  const std::uint32_t v = in_.peek(32);
+  in_.seek(here);
+  return v;
+}
+
+void FbaDecoder::next_start_code() {
+  const std::uint64_t here = in_.position();
+  in_.seek((here & 7) == 0 ? here + 8 : (here + 7) & ~std::uint64_t{7});
+}
+
+bool FbaDecoder::next_frame(FbaFrame* out) {
+  if (done_) return false;
+  const std::uint64_t here = in_.position();
+  // End of the object: stuffing then the end code.
+  if (nextbits_bytealigned() == kFbaObjectEndCode) {
+    const std::uint64_t stuff_at = in_.position();
+    // next_start_code() stuffing must be 0 then 1s (0111 1111 when aligned).
+    const int n = (stuff_at & 7) == 0 ? 8 : static_cast<int>(8 - (stuff_at & 7));
+    const std::uint32_t stuffing = in_.read(n);
+    if (stuffing != (1u << (n - 1)) - 1u)
+      return fail(Errc::kCorrupt, stuff_at, "bad stuffing before the end code");
+    in_.read(32);
+    done_ = true;
+    if (!in_.at_end())
+      return fail(Errc::kSyntax, in_.position(), "trailing data after the end code 0x000001B1");
+    return false;
+  }
+  // Missing end code: nothing but (at most) stuffing left.
+  std::uint64_t left = 0;
+  const int to_boundary = (here & 7) == 0 ? 8 : static_cast<int>(8 - (here & 7));
+  if (in_.bits_left_at_most(static_cast<std::uint64_t>(to_boundary), &left))
+    return fail(Errc::kTruncated, here + left,
+                "stream ends without the end code 0x000001B1 (after " + std::to_string(frames_) +
+                    " frames)");
+  return fba_object_plane(out);
+}
+
+bool FbaDecoder::fba_object_plane(FbaFrame* out) {
+  if (!fba_object_plane_header()) return false;
+  const FbaObjectPlaneHeader& h = plane_.header;
+
+  // Frame numbering and time.
+  const std::int64_t previous = frame_number_;
+  frame_number_ = (frame_number_ < 0 ? 0 : frame_number_ + 1) + h.number_of_frames_to_skip;
+  double time_ms;
+  if (h.is_time_code) {
+    time_ms = (3600.0 * h.time_code_hours + 60.0 * h.time_code_minutes + h.time_code_seconds) * 1000.0;
+  } else {
+    // Running time: a rate change affects only the frames after it.
+    time_ms = previous < 0 ? frame_number_ * 1000.0 / frame_rate_
+                           : time_base_ms_ + (frame_number_ - previous) * 1000.0 / frame_rate_;
+  }
+  time_base_ms_ = time_ms;
+
+  const bool face = (h.fba_object_mask & kFapParamSetMask) != 0;
+  const bool body = (h.fba_object_mask & kBapParamSetMask) != 0;
+  if (face) {
+    if (h.is_intra) {
+      if (!fap_intra_params()) return false;
+    } else if (!have_fap_intra_) {
+      return fail(Errc::kCorrupt, in_.position(),
+                  "predictive face plane before any intra face plane");
+    }
+    const bool intra = h.is_intra;
+    if (fap_intra_.fap_mask[0] && !decode_viseme(intra)) return false;
+    if (fap_intra_.fap_mask[1] && !decode_expression(intra)) return false;
+    if (!decode_fap_values(intra)) return false;
+  }
+  if (body) {
+    if (h.is_intra) {
+      if (!bap_intra_params()) return false;
+    } else if (!have_bap_intra_) {
+      return fail(Errc::kCorrupt, in_.position(),
+                  "predictive body plane before any intra body plane");
+    }
+    if (!decode_bap_values(h.is_intra)) return false;
+  }
+
+  out->frame_number = frame_number_;
+  out->time_ms = time_ms;
+  out->is_intra = h.is_intra;
+  out->has_fap = face;
+  out->has_bap = body;
+  if (face) {
+    fap_.frame_number = frame_number_;
+    out->fap = fap_;
+  }
+  if (body) {
+    bap_.frame_number = frame_number_;
+    out->bap = bap_;
+  }
+  ++frames_;
+  return true;
+}
+
+bool FbaDecoder::fba_object_plane_header() {
+  FbaObjectPlaneHeader& h = plane_.header;
+  const std::uint64_t start = in_.position();
+  h = FbaObjectPlaneHeader{};
+  const std::uint32_t code = nextbits_bytealigned();
+  if (code == kFbaObjectPlaneStartCode || code == kFbaObjectPlaneStartCodeOld) {
+    next_start_code();
+    h.plane_start_code = in_.read(32);
+  } else if ((code >> 8) == 1 && code != kFbaObjectEndCode) {
+    // Another start code where a plane should be: report it rather than parse garbage.
+    // (Only when stuffing precedes it, i.e. the bits to the boundary are 0 then 1s.)
+    const std::uint64_t here = in_.position();
+    const int n = (here & 7) == 0 ? 8 : static_cast<int>(8 - (here & 7));
+    if (in_.peek(n) == (1u << (n - 1)) - 1u)
+      return fail(Errc::kSyntax, (here + n) & ~std::uint64_t{7},
+                  "unexpected start code " + hex32(code) + " where a plane should start");
+  }
+  h.is_intra = in_.read_bit() != 0;
+  h.fba_object_mask = static_cast<int>(in_.read(2));
+  if (!check_read("fba_object_plane_header", start)) return false;
+  if (h.fba_object_mask == 0)
+    return fail(Errc::kCorrupt, in_.position() - 2, "fba_object_mask is 0 (neither face nor body)");
+  const bool face = (h.fba_object_mask & kFapParamSetMask) != 0;
+  // Frame rate and time code: intra planes, once (with the face part when present).
+  if (h.is_intra && !decode_frame_rate_and_time()) return false;
+  (void)face;
+  if (!decode_skip_frames()) return false;
+  return check_read("fba_object_plane_header", start);
+}
+
+bool FbaDecoder::decode_frame_rate_and_time() {
+  FbaObjectPlaneHeader& h = plane_.header;
+  const std::uint64_t start = in_.position();
+  h.is_frame_rate = in_.read_bit() != 0;
+  if (h.is_frame_rate) {
+    h.frame_rate = static_cast<int>(in_.read(8));
+    h.seconds = static_cast<int>(in_.read(4));
+    h.frequency_offset = in_.read_bit() != 0;
+    if (!check_read("frame_rate", start)) return false;
+    if (h.rate() <= 0) return fail(Errc::kCorrupt, start + 1, "frame rate 0");
+    frame_rate_ = h.rate();
+    rate_signalled_ = true;
+  }
+  h.is_time_code = in_.read_bit() != 0;
+  if (h.is_time_code) {
+    h.time_code_hours = static_cast<int>(in_.read(5));
+    h.time_code_minutes = static_cast<int>(in_.read(6));
+    if (!marker_bit("in time_code")) return false;
+    h.time_code_seconds = static_cast<int>(in_.read(6));
+  }
+  return check_read("time_code", start);
+}
+
+bool FbaDecoder::decode_skip_frames() {
+  FbaObjectPlaneHeader& h = plane_.header;
+  const std::uint64_t start = in_.position();
+  h.skip_frames = in_.read_bit() != 0;
+  h.number_of_frames_to_skip = 0;
+  if (h.skip_frames) {
+    std::uint32_t piece;
+    do {
+      piece = in_.read(4);
+      h.number_of_frames_to_skip += piece;
+      if (!check_read("number_of_frames_to_skip", start)) return false;
+      if (h.number_of_frames_to_skip > (std::int64_t{1} << 40))
+        return fail(Errc::kCorrupt, start, "number_of_frames_to_skip runs away");
+    } while (piece == 15);
+  }
+  return check_read("skip_frames", start);
+}
+
+bool FbaDecoder::fap_intra_params() {
+  FapIntraSyntax& f = plane_.fap;
+  const std::uint64_t start = in_.position();
+  f = FapIntraSyntax{};
+  f.fap_quant = static_cast<int>(in_.read(5));
+  for (int g = 0; g < kNumFapGroups; ++g) {
+    if (!marker_bit("before fap_mask_type")) return false;
+    f.fap_mask_type[g] = static_cast<std::uint8_t>(in_.read(2));
+    const int b = kMaskIndex[g], e = kMaskIndex[g + 1];
+    if (f.fap_mask_type[g] == kMaskExplicit || f.fap_mask_type[g] == kMaskInterpolate) {
+      for (int i = b; i < e; ++i) f.fap_mask[i] = in_.read_bit() != 0;
+    } else if (f.fap_mask_type[g] == kMaskAll) {
+      for (int i = b; i < e; ++i) f.fap_mask[i] = true;
+    }
+  }
+  f.fba_suggested_gender = in_.read_bit() != 0;
+  const std::uint64_t ct_at = in_.position();
+  f.coding_type = static_cast<int>(in_.read_bit());
+  if (!check_read("face intra parameters", start)) return false;
+  if (f.coding_type == 1)
+    return fail(Errc::kUnsupported, ct_at,
+                "coding_type 1 (DCT segment coding) is not supported: it has no public description");
+  f.minmax.is_i_new_max = in_.read_bit() != 0;
+  f.minmax.is_i_new_min = in_.read_bit() != 0;
+  f.minmax.is_p_new_max = in_.read_bit() != 0;
+  f.minmax.is_p_new_min = in_.read_bit() != 0;
+  if (!check_read("face intra parameters", start)) return false;
+
+  // Ranges: defaults once per decoder (visage), then the transmitted ones.
+  if (!fap_defaults_set_) {
+    for (int n = 3; n <= kNumFaps; ++n) {
+      const FapInfo& info = fap_info(n);
+      Ranges& r = fap_range_[n - 1];
+      r.i_max = default_range(info.i_max, f.fap_quant);
+      r.i_min = -r.i_max;
+      r.p_max = default_range(info.p_max, f.fap_quant);
+      r.p_min = -r.p_max;
+    }
+    fap_defaults_set_ = true;
+  }
+  if (!fap_new_minmax()) return false;
+
+  // Viseme / expression ranges follow the quantiser of every intra plane.
+  const int fq = quant_scale(f.fap_quant);
+  const std::int32_t b = (63 + f.fap_quant / 2) / fq;
+  const std::int32_t ve_max[7] = {14, 14, b, 6, b, 6, b};
+  for (int k = 0; k < 7; ++k) ve_range_[k] = Ranges{ve_max[k], 0, ve_max[k], -ve_max[k]};
+
+  // Fresh models every intra frame (init_arith()).
+  for (int i = 0; i < kNumFaps; ++i) {
+    if (!f.fap_mask[i] || i < 2) continue;
+    const Ranges& r = fap_range_[i];
+    fap_p_model_[i].init(r.p_max - r.p_min + 1);
+  }
+  for (int k = 0; k < 7; ++k) ve_p_model_[k].init(ve_range_[k].p_max - ve_range_[k].p_min + 1);
+  fap_intra_ = f;
+  have_fap_intra_ = true;
+  // Unmasked FAPs carry nothing in this plane.
+  fap_.mask = f.fap_mask;
+  return true;
+}
+
+bool FbaDecoder::fap_new_minmax() {
+  FapIntraSyntax& f = plane_.fap;
+  const std::uint64_t start = in_.position();
+  const bool* flags[4] = {&f.minmax.is_i_new_max, &f.minmax.is_i_new_min, &f.minmax.is_p_new_max,
+                          &f.minmax.is_p_new_min};
+  std::array<std::uint8_t, kNumFaps>* codes[4] = {&f.minmax.i_new_max, &f.minmax.i_new_min,
+                                                  &f.minmax.p_new_max, &f.minmax.p_new_min};
+  const int scale = quant_scale(f.fap_quant);
+  for (int k = 0; k < 4; ++k) {
+    if (!*flags[k]) continue;
+    for (int g = 1; g < kNumFapGroups; ++g) {
+      for (int i = kMaskIndex[g], j = 0; i < kMaskIndex[g + 1]; ++i, ++j) {
+        if ((j & 3) == 0 && !marker_bit("in new min/max ranges")) return false;
+        if (!f.fap_mask[i]) continue;
+        const std::uint8_t v = static_cast<std::uint8_t>(in_.read(5));
+        (*codes[k])[i] = v;
+        const std::int32_t range = v * kRangeDelta / scale;
+        Ranges& r = fap_range_[i];
+        switch (k) {
+          case 0: r.i_max = range; break;
+          case 1: r.i_min = -range; break;
+          case 2: r.p_max = range; break;
+          default: r.p_min = -range; break;
+        }
+      }
+    }
+  }
+  return check_read("new min/max ranges", start);
+}
+
+int FbaDecoder::decode_symbol(ArithModel* model, bool adapt) {
+  const int s = ar_.decode(*model);
+  if (adapt) model->update(s);
+  return s;
+}
+
+bool FbaDecoder::end_segment(const char* what) {
+  Status s = ar_.finish();
+  if (!s) return fail(Errc::kCorrupt, in_.position(), s.message.substr(s.message.find(": ") + 2));
+  return check_read(what, in_.position());
+}
+
+bool FbaDecoder::decode_viseme(bool intra) {
+  const int fq = fap_intra_.fap_quant;
+  ar_.reset(&in_);
+  int q[3];
+  for (int k = 0; k < 3; ++k) {
+    const Ranges& r = ve_range_[k];
+    if (intra) {
+      intra_model_.init(r.i_max - r.i_min + 1);
+      q[k] = decode_symbol(&intra_model_, false) + r.i_min;
+    } else {
+      q[k] = decode_symbol(&ve_p_model_[k], true) + r.p_min;
+    }
+  }
+  if (!end_segment("viseme")) return false;
+  Viseme& v = fap_.viseme;
+  const int blend = fq ? q[2] * fq : q[2];
+  if (intra) {
+    v.viseme_select1 = q[0];
+    v.viseme_select2 = q[1];
+    v.viseme_blend = blend;
+  } else {
+    v.viseme_select1 += q[0];
+    v.viseme_select2 += q[1];
+    v.viseme_blend += blend;
+    if (std::abs(v.viseme_select1) > kValueLimit || std::abs(v.viseme_blend) > kValueLimit)
+      return fail(Errc::kCorrupt, in_.position(), "viseme value runs away");
+  }
+  v.viseme_def = static_cast<int>(in_.read_bit());
+  return check_read("viseme_def", in_.position());
+}
+
+bool FbaDecoder::decode_expression(bool intra) {
+  const int fq = fap_intra_.fap_quant;
+  ar_.reset(&in_);
+  int q[4];
+  for (int k = 0; k < 4; ++k) {
+    const Ranges& r = ve_range_[3 + k];
+    if (intra) {
+      intra_model_.init(r.i_max - r.i_min + 1);
+      q[k] = decode_symbol(&intra_model_, false) + r.i_min;
+    } else {
+      q[k] = decode_symbol(&ve_p_model_[3 + k], true) + r.p_min;
+    }
+  }
+  if (!end_segment("expression")) return false;
+  Expression& e = fap_.expression;
+  const int i1 = fq ? q[1] * fq : q[1];
+  const int i2 = fq ? q[3] * fq : q[3];
+  if (intra) {
+    e.expression_select1 = q[0];
+    e.expression_intensity1 = i1;
+    e.expression_select2 = q[2];
+    e.expression_intensity2 = i2;
+  } else {
+    e.expression_select1 += q[0];
+    e.expression_intensity1 += i1;
+    e.expression_select2 += q[2];
+    e.expression_intensity2 += i2;
+    if (std::abs(e.expression_intensity1) > kValueLimit || std::abs(e.expression_intensity2) > kValueLimit)
+      return fail(Errc::kCorrupt, in_.position(), "expression value runs away");
+  }
+  e.init_face = static_cast<int>(in_.read_bit());
+  e.expression_def = static_cast<int>(in_.read_bit());
+  return check_read("expression_def", in_.position());
+}
+
+bool FbaDecoder::decode_fap_values(bool intra) {
+  const int fq = fap_intra_.fap_quant;
+  ar_.reset(&in_);
+  for (int i = 2; i < kNumFaps; ++i) {
+    if (!fap_intra_.fap_mask[i]) continue;
+    const Ranges& r = fap_range_[i];
+    const int qp = fap_info(i + 1).qp;
+    const std::int64_t step = fq ? std::int64_t{qp} * fq : 1;
+    if (intra) {
+      intra_model_.init(r.i_max - r.i_min + 1);
+      const int q = decode_symbol(&intra_model_, false) + r.i_min;
+      fap_.value[i] = static_cast<std::int32_t>(q * step);
+    } else {
+      const int q = decode_symbol(&fap_p_model_[i], true) + r.p_min;
+      const std::int64_t v = fap_.value[i] + q * step;
+      if (v > kValueLimit || v < -kValueLimit)
+        return fail(Errc::kCorrupt, in_.position(),
+                    "FAP " + std::to_string(i + 1) + " value runs away (" + std::to_string(v) + ")");
+      fap_.value[i] = static_cast<std::int32_t>(v);
+    }
+  }
+  return end_segment("face values");
+}
+
+bool FbaDecoder::bap_intra_params() {
+  BapIntraSyntax& b = plane_.bap;
+  const std::uint64_t start = in_.position();
+  b = BapIntraSyntax{};
+  b.bap_quant = static_cast<int>(in_.read(5));
+  for (int g = 1; g <= kNumBapGroups; ++g) {
+    if (!marker_bit("before bap_mask_type")) return false;
+    const std::uint64_t at = in_.position();
+    b.bap_mask_type[g - 1] = static_cast<std::uint8_t>(in_.read(2));
+    const BapGroup grp = bap_group(g);
+    if (b.bap_mask_type[g - 1] == kMaskExplicit) {
+      for (int j = 0; j < grp.size; ++j) b.bap_mask[grp.baps[j] - 1] = in_.read_bit() != 0;
+    } else if (b.bap_mask_type[g - 1] == kMaskAll) {
+      for (int j = 0; j < grp.size; ++j) b.bap_mask[grp.baps[j] - 1] = true;
+    } else if (b.bap_mask_type[g - 1] == kMaskInterpolate && !in_.overrun()) {
+      return fail(Errc::kSyntax, at, "bap_mask_type 2 in BAP group " + std::to_string(g) +
+                                         " (only 0, 1, 3 are legal)");
+    }
+  }
+  b.fba_suggested_gender = in_.read_bit() != 0;
+  const std::uint64_t ct_at = in_.position();
+  b.coding_type = static_cast<int>(in_.read_bit());
+  if (!check_read("body intra parameters", start)) return false;
+  if (b.coding_type == 1)
+    return fail(Errc::kUnsupported, ct_at,
+                "coding_type 1 (DCT segment coding) is not supported: it has no public description");
+  b.minmax.is_i_new_max = in_.read_bit() != 0;
+  b.minmax.is_i_new_min = in_.read_bit() != 0;
+  b.minmax.is_p_new_max = in_.read_bit() != 0;
+  b.minmax.is_p_new_min = in_.read_bit() != 0;
+  if (!check_read("body intra parameters", start)) return false;
+  if (!bap_new_minmax()) return false;
+  for (int i = 0; i < kNumBaps; ++i) {
+    if (!b.bap_mask[i]) continue;
+    if (!bap_range_set_[i])
+      return fail(Errc::kOutOfRange, in_.position(),
+                  "BAP " + std::to_string(i + 1) +
+                      " is masked but no range was ever sent for it (no default BAP ranges)");
+    const Ranges& r = bap_range_[i];
+    bap_p_model_[i].init(r.p_max - r.p_min + 1);
+  }
+  bap_intra_ = b;
+  have_bap_intra_ = true;
+  bap_.mask = b.bap_mask;
+  return true;
+}
+
+bool FbaDecoder::bap_new_minmax() {
+  BapIntraSyntax& b = plane_.bap;
+  const std::uint64_t start = in_.position();
+  const bool* flags[4] = {&b.minmax.is_i_new_max, &b.minmax.is_i_new_min, &b.minmax.is_p_new_max,
+                          &b.minmax.is_p_new_min};
+  std::array<std::uint8_t, kNumBaps>* codes[4] = {&b.minmax.i_new_max, &b.minmax.i_new_min,
+                                                  &b.minmax.p_new_max, &b.minmax.p_new_min};
+  const int scale = quant_scale(bap_pred_scale(b.bap_quant));
+  std::array<std::uint8_t, kNumBaps> seen{};  // bit k: range k sent for this BAP
+  for (int k = 0; k < 4; ++k) {
+    if (!*flags[k]) continue;
+    for (int g = 1; g <= kNumBapGroups; ++g) {
+      const BapGroup grp = bap_group(g);
+      for (int j = 0; j < grp.size; ++j) {
+        if ((j & 3) == 0 && !marker_bit("in BAP new min/max ranges")) return false;
+        const int i = grp.baps[j] - 1;
+        if (!b.bap_mask[i]) continue;
+        const std::uint8_t v = static_cast<std::uint8_t>(in_.read(5));
+        (*codes[k])[i] = v;
+        const std::int32_t range = v * kRangeDelta / scale;
+        Ranges& r = bap_range_[i];
+        switch (k) {
+          case 0: r.i_max = range; break;
+          case 1: r.i_min = -range; break;
+          case 2: r.p_max = range; break;
+          default: r.p_min = -range; break;
+        }
+        seen[i] |= static_cast<std::uint8_t>(1u << k);
+      }
+    }
+  }
+  if (!check_read("BAP new min/max ranges", start)) return false;
+  for (int i = 0; i < kNumBaps; ++i)
+    if (seen[i] == 15) bap_range_set_[i] = true;
+  return true;
+}
+
+bool FbaDecoder::decode_bap_values(bool intra) {
+  const int ps = bap_pred_scale(bap_intra_.bap_quant);
+  ar_.reset(&in_);
+  for (int g = 1; g <= kNumBapGroups; ++g) {
+    const BapGroup grp = bap_group(g);
+    for (int j = 0; j < grp.size; ++j) {
+      const int i = grp.baps[j] - 1;
+      if (!bap_intra_.bap_mask[i]) continue;
+      const Ranges& r = bap_range_[i];
+      const std::int64_t step = ps ? std::int64_t{bap_bqp(i + 1)} * ps : 1;
+      if (intra) {
+        intra_model_.init(r.i_max - r.i_min + 1);
+        const int q = decode_symbol(&intra_model_, false) + r.i_min;
+        bap_.value[i] = static_cast<std::int32_t>(q * step);
+      } else {
+        const int q = decode_symbol(&bap_p_model_[i], true) + r.p_min;
+        const std::int64_t v = bap_.value[i] + q * step;
+        if (v > kValueLimit || v < -kValueLimit)
+          return fail(Errc::kCorrupt, in_.position(),
+                      "BAP " + std::to_string(i + 1) + " value runs away (" + std::to_string(v) + ")");
+        bap_.value[i] = static_cast<std::int32_t>(v);
+      }
+    }
+  }
+  return end_segment("body values");
+}
+
+}  // namespace fba::codec
