@@ -19,10 +19,14 @@ function(fba_add_test name)
 endfunction()
 
 fba_add_test(test_tables test_tables.cpp)
+fba_add_test(test_fap_text test_fap_text.cpp)
+fba_add_test(test_cli_text test_cli_text.cpp)
 fba_add_test(test_fap_state test_fap_state.cpp)
 fba_add_test(test_high_level_faps test_high_level_faps.cpp)
 fba_add_test(test_png test_png.cpp)
+fba_add_test(test_rasterizer test_rasterizer.cpp)
 fba_add_test(test_mesh_topology test_mesh_topology.cpp)
+fba_add_test(test_fba_conformance test_fba_conformance.cpp)
 
 if(FBA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
@@ -30,3 +34,7 @@ endif()
 if(FBA_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# find_package(fba) from an installed tree, by a separate tiny project.
+add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "open_jaw=512")
