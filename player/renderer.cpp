@@ -1,0 +1,428 @@
+// Based on: visibility-buffer rendering (Burns & Hunt, "The Visibility Buffer",
+// JCGT 2013): rasterize triangle ids, shade afterwards, which gives
+// multisample anti-aliasing with one shade per triangle per pixel; Lambert
+// diffuse + Blinn-Phong highlight (Blinn 1977) with a key and a fill light;
+// area-weighted vertex normals; sRGB transfer function (IEC 61966-2-1).
+#include "player/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace fba::player {
+namespace {
+
+enum MaterialKind : int {
+  kKindPlain = 0,    // colour (× texture)
+  kKindPaintedEye,   // sclera / iris / pupil around the gaze axis
+  kKindMouthPart,    // teeth, tongue: darkened with depth behind the lips
+};
+
+float srgb_to_linear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+float linear_to_srgb(float c) {
+  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+glm::vec3 srgb(int r, int g, int b) {
+  return {srgb_to_linear(r / 255.0f), srgb_to_linear(g / 255.0f), srgb_to_linear(b / 255.0f)};
+}
+
+// Transfer-function tables, built once (function-local statics: immutable after
+// first use, thread-safe initialisation).
+struct SrgbTables {
+  std::array<float, 256> to_linear{};
+  static constexpr int kOutSize = 4096;
+  std::array<std::uint8_t, kOutSize> to_srgb{};
+  SrgbTables() {
+    for (int i = 0; i < 256; ++i) to_linear[i] = srgb_to_linear(i / 255.0f);
+    for (int i = 0; i < kOutSize; ++i)
+      to_srgb[i] = static_cast<std::uint8_t>(
+          std::lround(std::clamp(linear_to_srgb(i / float(kOutSize - 1)), 0.0f, 1.0f) * 255.0f));
+  }
+};
+const SrgbTables& tables() {
+  static const SrgbTables t;
+  return t;
+}
+
+std::uint8_t encode(float linear) {
+  const float c = std::clamp(linear, 0.0f, 1.0f);
+  return tables().to_srgb[static_cast<int>(c * (SrgbTables::kOutSize - 1) + 0.5f)];
+}
+
+// Colours of the built-in materials (sRGB picks, converted to linear).
+struct Palette {
+  glm::vec3 skin = srgb(222, 170, 146);
+  glm::vec3 teeth = srgb(236, 230, 214);
+  glm::vec3 tongue = srgb(196, 96, 102);
+  glm::vec3 inner_mouth = srgb(58, 16, 20);
+  glm::vec3 sclera = srgb(236, 232, 226);
+  glm::vec3 iris = srgb(92, 64, 40);
+  glm::vec3 iris_rim = srgb(46, 32, 22);
+  glm::vec3 pupil = srgb(12, 10, 10);
+};
+
+// Painted eye: half-angles (cosines) from the gaze axis. An adult eyeball is
+// ~24 mm across with an ~11.7 mm iris (half-angle ~29°); the pupil is drawn at 11°.
+constexpr float kIrisCos = 0.8746f;   // cos 29°
+constexpr float kPupilCos = 0.9816f;  // cos 11°
+constexpr float kEdgeSoftness = 0.006f;  // cosine band blended across each boundary
+
+// Lights, in camera space (x right, y up, z towards the viewer), towards the light.
+const glm::vec3 kKeyCamera = glm::normalize(glm::vec3(-0.45f, 0.55f, 0.75f));
+const glm::vec3 kFillCamera = glm::normalize(glm::vec3(0.65f, 0.0f, 0.75f));
+constexpr float kAmbient = 0.16f, kKey = 0.85f, kFill = 0.32f;
+
+float smooth_step(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+glm::vec3 sample_texture(const fba::Image& tex, glm::vec2 uv) {
+  // Bilinear in linear space, wrapping (glTF's default sampler: REPEAT).
+  const float fx = uv.x * tex.width - 0.5f, fy = uv.y * tex.height - 0.5f;
+  const float flx = std::floor(fx), fly = std::floor(fy);
+  const float tx = fx - flx, ty = fy - fly;
+  auto wrap = [](long v, int n) { return static_cast<int>(((v % n) + n) % n); };
+  if (!std::isfinite(flx) || !std::isfinite(fly)) return glm::vec3(0.0f);
+  const long ix = static_cast<long>(std::clamp(flx, -1e9f, 1e9f));
+  const long iy = static_cast<long>(std::clamp(fly, -1e9f, 1e9f));
+  const int x0 = wrap(ix, tex.width), x1 = wrap(ix + 1, tex.width);
+  const int y0 = wrap(iy, tex.height), y1 = wrap(iy + 1, tex.height);
+  const auto& lin = tables().to_linear;
+  auto texel = [&](int x, int y) {
+    const std::uint8_t* p = &tex.rgba[(static_cast<std::size_t>(y) * tex.width + x) * 4];
+    return glm::vec3(lin[p[0]], lin[p[1]], lin[p[2]]);
+  };
+  return glm::mix(glm::mix(texel(x0, y0), texel(x1, y0), tx),
+                  glm::mix(texel(x0, y1), texel(x1, y1), tx), ty);
+}
+
+// Welding key: the position quantized to a grid of `cell` model units (seam
+// duplicates are equal or differ by rounding only).
+struct PosKey {
+  std::int64_t x, y, z;
+  bool operator==(const PosKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct PosKeyHash {
+  std::size_t operator()(const PosKey& k) const {
+    return (static_cast<std::size_t>(k.x) * 73856093u) ^ (static_cast<std::size_t>(k.y) * 19349663u) ^
+           (static_cast<std::size_t>(k.z) * 83492791u);
+  }
+};
+PosKey key_of(const glm::vec3& p, float cell) {
+  auto q = [cell](float v) {
+    return std::isfinite(v) ? static_cast<std::int64_t>(std::llround(static_cast<double>(v) / cell)) : 0;
+  };
+  return {q(p.x), q(p.y), q(p.z)};
+}
+
+// True when every edge of the mesh (after welding) is shared by two triangles.
+bool is_closed(const fba::Mesh& mesh, const std::vector<std::uint32_t>& weld) {
+  std::unordered_map<std::uint64_t, int> edges;
+  edges.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) {
+    const std::uint32_t v[3] = {weld[t.x], weld[t.y], weld[t.z]};
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = std::min(v[e], v[(e + 1) % 3]), b = std::max(v[e], v[(e + 1) % 3]);
+      ++edges[(static_cast<std::uint64_t>(a) << 32) | b];
+    }
+  }
+  for (const auto& e : edges)
+    if (e.second != 2) return false;
+  return !edges.empty();
+}
+
+}  // namespace
+
+Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
+  ready_ = false;
+  if (options.width < 1 || options.height < 1 || options.width > 16384 || options.height > 16384)
+    return Status::error(Errc::kInvalidArgument, "render: image size must be 1..16384 per side");
+  if (options.supersample < 1 || options.supersample > 4)
+    return Status::error(Errc::kInvalidArgument, "render: supersample must be 1..4");
+  Status s = frame_face(face, options.camera, options.width, options.height, &camera_);
+  if (!s) return s;
+  face_ = &face;
+  options_ = options;
+
+  const Palette palette;
+  meshes_.assign(face.meshes.size(), MeshData{});
+  materials_.assign(face.meshes.size(), MaterialData{});
+  triangle_mesh_.clear();
+  std::size_t max_vertices = 0;
+  const float lip_z = face.has_fp({8, 1}) ? face.fp_position({8, 1}).z
+                      : face.has_fp({2, 2}) ? face.fp_position({2, 2}).z
+                                            : 0.0f;
+  float mouth_width = 0.0f;
+  if (face.has_fp({8, 3}) && face.has_fp({8, 4}))
+    mouth_width = glm::length(face.fp_position({8, 3}) - face.fp_position({8, 4}));
+
+  for (std::size_t m = 0; m < face.meshes.size(); ++m) {
+    const fba::Mesh& mesh = face.meshes[m];
+    const std::size_t nv = mesh.positions.size();
+    for (const auto& t : mesh.triangles)
+      if (t.x >= nv || t.y >= nv || t.z >= nv)
+        return Status::error(Errc::kInvalidMesh, "render: mesh '" + mesh.name +
+                                                     "': a triangle indexes past its " +
+                                                     std::to_string(nv) + " vertices");
+    if (triangle_mesh_.size() + mesh.triangles.size() >= (1u << 31))
+      return Status::error(Errc::kInvalidMesh, "render: too many triangles");
+    MeshData& md = meshes_[m];
+    md.first_triangle = static_cast<std::uint32_t>(triangle_mesh_.size());
+    triangle_mesh_.insert(triangle_mesh_.end(), mesh.triangles.size(), static_cast<std::uint32_t>(m));
+    md.weld.resize(nv);
+    std::unordered_map<PosKey, std::uint32_t, PosKeyHash> first;
+    first.reserve(nv);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const float cell = std::max(1e-6f * glm::length(hi - lo), 1e-30f);
+    for (std::size_t v = 0; v < nv; ++v)
+      md.weld[v] =
+          first.emplace(key_of(mesh.positions[v], cell), static_cast<std::uint32_t>(v)).first->second;
+    md.closed = is_closed(mesh, md.weld);
+    md.normals.resize(nv);
+    md.screen.resize(nv);
+    max_vertices = std::max(max_vertices, nv);
+
+    MaterialData& mat = materials_[m];
+    const bool textured = mesh.texture >= 0 &&
+                          static_cast<std::size_t>(mesh.texture) < face.textures.size() &&
+                          face.textures[mesh.texture].width > 0 &&
+                          face.textures[mesh.texture].rgba.size() ==
+                              static_cast<std::size_t>(face.textures[mesh.texture].width) *
+                                  face.textures[mesh.texture].height * 4 &&
+                          mesh.uvs.size() == nv;
+    if (textured) mat.texture = &face.textures[mesh.texture];
+    const glm::vec3 base(mesh.base_color);
+    switch (mesh.role) {
+      case MeshRole::kSkin:
+        mat.color = textured ? base : palette.skin;
+        mat.specular = 0.06f;
+        mat.shininess = 12.0f;
+        break;
+      case MeshRole::kEyeLeft:
+      case MeshRole::kEyeRight: {
+        mat.color = textured ? base : glm::vec3(1.0f);
+        mat.kind = textured ? kKindPlain : kKindPaintedEye;
+        mat.specular = 0.45f;
+        mat.shininess = 80.0f;
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        mat.eye_centre = nv ? 0.5f * (lo + hi) : glm::vec3(0.0f);
+        const FpId pupil = mesh.role == MeshRole::kEyeLeft ? FpId{3, 5} : FpId{3, 6};
+        mat.eye_axis = glm::vec3(0, 0, 1);
+        if (face.has_fp(pupil)) {
+          const glm::vec3 d = face.fp_position(pupil) - mat.eye_centre;
+          if (glm::length(d) > 1e-6f && d.z > 0.0f) mat.eye_axis = glm::normalize(d);
+        }
+        break;
+      }
+      case MeshRole::kTeethUpper:
+      case MeshRole::kTeethLower:
+      case MeshRole::kTongue:
+        mat.color = textured ? base
+                    : mesh.role == MeshRole::kTongue ? palette.tongue
+                                                     : palette.teeth;
+        mat.kind = kKindMouthPart;
+        mat.specular = mesh.role == MeshRole::kTongue ? 0.15f : 0.25f;
+        mat.shininess = 30.0f;
+        mat.lip_z = lip_z;
+        mat.depth_scale = mouth_width > 0.0f ? 1.0f / (0.5f * mouth_width) : 0.0f;
+        break;
+      case MeshRole::kOther:
+        mat.color = base;
+        mat.specular = 0.05f;
+        mat.shininess = 10.0f;
+        break;
+    }
+  }
+  accum_.resize(max_vertices);
+
+  // Lights are fixed to the camera: rotate camera-space directions to model space.
+  const glm::mat3 to_model = glm::transpose(glm::mat3(camera_.view));
+  key_dir_ = glm::normalize(to_model * kKeyCamera);
+  fill_dir_ = glm::normalize(to_model * kFillCamera);
+  background_linear_ = srgb(options.background[0], options.background[1], options.background[2]);
+  raster_.resize(options.width * options.supersample, options.height * options.supersample);
+  ready_ = true;
+  return Status::success();
+}
+
+glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh& positions) const {
+  static const Palette palette;
+  const std::uint32_t global = id >> 1;
+  const std::uint32_t m = triangle_mesh_[global];
+  const MeshData& md = meshes_[m];
+  const fba::Mesh& mesh = face_->meshes[m];
+  const glm::uvec3 t = mesh.triangles[global - md.first_triangle];
+  const MaterialData& mat = materials_[m];
+
+  // The inside of a surface: the mouth cavity, the back of the head.
+  if (id & 1u) return palette.inner_mouth;
+
+  const glm::vec3 w =
+      perspective_barycentrics(md.screen[t.x], md.screen[t.y], md.screen[t.z], p);
+  const std::vector<glm::vec3>& pos = positions[m].empty() ? mesh.positions : positions[m];
+  const glm::vec3 point = w.x * pos[t.x] + w.y * pos[t.y] + w.z * pos[t.z];
+  glm::vec3 n = w.x * md.normals[t.x] + w.y * md.normals[t.y] + w.z * md.normals[t.z];
+  const float len = glm::length(n);
+  n = len > 0.0f ? n / len : glm::vec3(0, 0, 1);
+  const glm::vec3 view = glm::normalize(camera_.eye - point);
+
+  glm::vec3 color = mat.color;
+  if (mat.texture) {
+    const glm::vec2 uv = w.x * mesh.uvs[t.x] + w.y * mesh.uvs[t.y] + w.z * mesh.uvs[t.z];
+    color *= sample_texture(*mat.texture, uv);
+  }
+  float occlusion = 1.0f;
+  if (mat.kind == kKindPaintedEye) {
+    // Painted on the neutral eyeball, so it turns with the eye.
+    const glm::vec3 neutral =
+        w.x * mesh.positions[t.x] + w.y * mesh.positions[t.y] + w.z * mesh.positions[t.z];
+    const glm::vec3 d = neutral - mat.eye_centre;
+    const float dl = glm::length(d);
+    const float c = dl > 0.0f ? glm::dot(d / dl, mat.eye_axis) : 0.0f;
+    const float in_iris = smooth_step(kIrisCos - kEdgeSoftness, kIrisCos + kEdgeSoftness, c);
+    const float in_pupil = smooth_step(kPupilCos - kEdgeSoftness * 0.5f, kPupilCos + kEdgeSoftness * 0.5f, c);
+    // Iris darkens towards its rim.
+    const float rim = smooth_step(kIrisCos, kIrisCos + 0.06f, c);
+    const glm::vec3 iris = glm::mix(palette.iris_rim, palette.iris, rim);
+    color = glm::mix(glm::mix(palette.sclera, iris, in_iris), palette.pupil, in_pupil);
+  } else if (mat.kind == kKindMouthPart && mat.depth_scale > 0.0f) {
+    // Deeper behind the lips (neutral z) is darker: up to 65% at half a mouth width.
+    const float neutral_z =
+        w.x * mesh.positions[t.x].z + w.y * mesh.positions[t.y].z + w.z * mesh.positions[t.z].z;
+    const float depth = std::clamp((mat.lip_z - neutral_z) * mat.depth_scale, 0.0f, 1.0f);
+    occlusion = 1.0f - 0.65f * depth;
+  }
+
+  const float key = std::max(0.0f, glm::dot(n, key_dir_));
+  const float fill = std::max(0.0f, glm::dot(n, fill_dir_));
+  float specular = 0.0f;
+  if (mat.specular > 0.0f && key > 0.0f) {
+    const glm::vec3 h = glm::normalize(key_dir_ + view);
+    specular = mat.specular * std::pow(std::max(0.0f, glm::dot(n, h)), mat.shininess);
+  }
+  return occlusion * (color * (kAmbient + kKey * key + kFill * fill) + glm::vec3(specular));
+}
+
+Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
+  if (!ready_) return Status::error(Errc::kInvalidArgument, "render: renderer not initialised");
+  const fba::Face& face = *face_;
+  if (positions.size() != face.meshes.size())
+    return Status::error(Errc::kInvalidArgument,
+                         "render: " + std::to_string(positions.size()) + " position sets for " +
+                             std::to_string(face.meshes.size()) + " meshes");
+  for (std::size_t m = 0; m < positions.size(); ++m)
+    if (!positions[m].empty() && positions[m].size() != face.meshes[m].positions.size())
+      return Status::error(Errc::kInvalidArgument,
+                           "render: mesh '" + face.meshes[m].name + "' has " +
+                               std::to_string(face.meshes[m].positions.size()) + " vertices, got " +
+                               std::to_string(positions[m].size()) + " positions");
+
+  const int ss = options_.supersample;
+  const int sw = raster_.width(), sh = raster_.height();
+  raster_.clear();
+  for (std::size_t m = 0; m < face.meshes.size(); ++m) {
+    const fba::Mesh& mesh = face.meshes[m];
+    MeshData& md = meshes_[m];
+    const std::vector<glm::vec3>& pos = positions[m].empty() ? mesh.positions : positions[m];
+    // Normals of the deformed surface, accumulated on welded vertices.
+    std::fill(accum_.begin(), accum_.begin() + pos.size(), glm::vec3(0.0f));
+    for (const auto& t : mesh.triangles) {
+      const glm::vec3 n = glm::cross(pos[t.y] - pos[t.x], pos[t.z] - pos[t.x]);  // |n| = 2·area
+      accum_[md.weld[t.x]] += n;
+      accum_[md.weld[t.y]] += n;
+      accum_[md.weld[t.z]] += n;
+    }
+    for (std::size_t v = 0; v < pos.size(); ++v) {
+      const glm::vec3 a = accum_[md.weld[v]];
+      const float len = glm::length(a);
+      md.normals[v] = len > 0.0f ? a / len : glm::vec3(0, 0, 1);
+      md.screen[v] = to_screen(camera_.view_projection * glm::vec4(pos[v], 1.0f), sw, sh);
+    }
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      const glm::uvec3 t = mesh.triangles[i];
+      const ScreenVertex &a = md.screen[t.x], &b = md.screen[t.y], &c = md.screen[t.z];
+      const bool back = screen_area2(a, b, c) < 0.0f;
+      if (back && md.closed) continue;
+      const std::uint32_t global = md.first_triangle + static_cast<std::uint32_t>(i);
+      raster_.draw(a, b, c, (global << 1) | (back ? 1u : 0u));
+    }
+  }
+
+  // Resolve: shade each distinct triangle of a pixel once, weight by its samples.
+  out->width = options_.width;
+  out->height = options_.height;
+  out->rgba.resize(static_cast<std::size_t>(out->width) * out->height * 4);
+  const std::uint32_t* ids = raster_.ids().data();
+  const int n = ss * ss;
+  const float inv_n = 1.0f / static_cast<float>(n);
+  std::array<std::uint32_t, 16> group_id{};
+  std::array<int, 16> group_count{};
+  std::array<glm::vec2, 16> group_sum{};
+  for (int py = 0; py < options_.height; ++py) {
+    std::uint8_t* row = &out->rgba[static_cast<std::size_t>(py) * out->width * 4];
+    for (int px = 0; px < options_.width; ++px) {
+      const std::uint32_t* s0 = ids + static_cast<std::size_t>(py * ss) * sw + px * ss;
+      // Fast path: one surface (or none) covers the whole pixel.
+      bool uniform = true;
+      for (int j = 0; j < ss && uniform; ++j)
+        for (int i = 0; i < ss; ++i)
+          if (s0[j * sw + i] != s0[0]) {
+            uniform = false;
+            break;
+          }
+      glm::vec3 c;
+      if (uniform) {
+        c = s0[0] == kNoTriangle ? background_linear_
+                                 : shade(s0[0], glm::vec2((px + 0.5f) * ss, (py + 0.5f) * ss), positions);
+      } else {
+        int groups = 0;
+        for (int j = 0; j < ss; ++j)
+          for (int i = 0; i < ss; ++i) {
+            const std::uint32_t id = s0[j * sw + i];
+            int g = 0;
+            while (g < groups && group_id[g] != id) ++g;
+            if (g == groups) {
+              group_id[g] = id;
+              group_count[g] = 0;
+              group_sum[g] = glm::vec2(0.0f);
+              ++groups;
+            }
+            ++group_count[g];
+            group_sum[g] += glm::vec2(px * ss + i + 0.5f, py * ss + j + 0.5f);
+          }
+        c = glm::vec3(0.0f);
+        for (int g = 0; g < groups; ++g) {
+          const glm::vec3 gc = group_id[g] == kNoTriangle
+                                   ? background_linear_
+                                   : shade(group_id[g], group_sum[g] / float(group_count[g]), positions);
+          c += gc * (static_cast<float>(group_count[g]) * inv_n);
+        }
+      }
+      row[px * 4 + 0] = encode(c.x);
+      row[px * 4 + 1] = encode(c.y);
+      row[px * 4 + 2] = encode(c.z);
+      row[px * 4 + 3] = 255;
+    }
+  }
+  (void)sh;
+  return Status::success();
+}
+
+Status render_face(const fba::Face& face, const PositionsPerMesh& positions,
+                   const RenderOptions& options, fba::Image* out) {
+  Renderer r;
+  Status s = r.init(face, options);
+  if (!s) return s;
+  return r.render(positions, out);
+}
+
+}  // namespace fba::player

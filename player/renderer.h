@@ -1,0 +1,114 @@
+// Renderer: draws a (deformed) face into an RGBA image.
+//
+// Per frame: smooth vertex normals of the deformed meshes (area-weighted,
+// welded across vertices that share a neutral position so UV seams do not
+// show), projection through a camera framed on the neutral face
+// (player/camera.h), rasterization of every triangle of every mesh into a
+// visibility buffer with `supersample`² samples per pixel
+// (player/rasterizer.h), then shading: for each pixel, every distinct triangle
+// among its samples is shaded once at the centroid of its samples
+// (perspective-correct attributes) and the results are averaged with the
+// background by sample count (anti-aliased edges; the same as 4× supersampling
+// wherever a pixel holds one surface, at a quarter of the shading cost).
+//
+// Shading (linear RGB, output sRGB): ambient + a key light (upper left of the
+// camera) + a fill light (right), both fixed to the camera, Lambert diffuse and
+// a Blinn highlight per material. Materials by mesh role:
+//   - a mesh with a base-colour texture: texture (sRGB, bilinear, v = 0 at the
+//     top, wrapping) × base_color;
+//   - untextured skin, teeth, tongue: a built-in colour for the role;
+//   - untextured eyes: sclera, iris and pupil painted around the gaze axis
+//     (eyeball centre -> FP 3.5 / 3.6, or +Z), attached to the neutral mesh so
+//     they turn with the eyeball (FAPs 23-26);
+//   - kOther meshes: their base_color (× texture).
+// Back faces (the inside of a mesh, seen through the mouth or eye openings) are
+// shaded as a dark inner-mouth colour, so the background never shows through a
+// head; an open mouth therefore shows dark, with teeth and tongue in front.
+// Teeth and tongue are darkened as they lie deeper behind the lips (a cheap
+// stand-in for the mouth's occlusion).
+//
+// Deterministic: the same face, positions and options give the same bytes
+// (one thread per frame; no dependence on other frames or threads).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "fba/face.h"
+#include "fba/status.h"
+#include "player/camera.h"
+#include "player/rasterizer.h"
+
+namespace fba::player {
+
+struct RenderOptions {
+  int width = 512;   // pixels, 1..16384
+  int height = 512;
+  int supersample = 2;  // samples per pixel side (1..4): 2 = 4 samples per pixel
+  CameraOptions camera;
+  std::uint8_t background[3] = {40, 44, 52};  // sRGB
+};
+
+// Per-mesh positions: positions[m] has face.meshes[m].positions.size() entries
+// (model units), or is empty to draw mesh m neutral. fba::MeshPositions
+// (fba/rig.h) has this shape.
+using PositionsPerMesh = std::vector<std::vector<glm::vec3>>;
+
+// Holds what is computed once per face (materials, camera, welding) and the
+// per-frame buffers, so render() does not allocate after the first frame. One
+// Renderer per thread; the face must outlive it and not change.
+class Renderer {
+ public:
+  // Errors: kInvalidArgument (sizes, supersample), kInvalidMesh (a triangle
+  // indexes past its mesh's vertices, too many triangles), those of frame_face.
+  Status init(const fba::Face& face, const RenderOptions& options);
+
+  // Renders one frame into *out (resized to width x height). Errors:
+  // kInvalidArgument when positions has the wrong number of meshes or vertices,
+  // or init() did not succeed.
+  Status render(const PositionsPerMesh& positions, fba::Image* out);
+
+  const Camera& camera() const { return camera_; }
+  const RenderOptions& options() const { return options_; }
+
+ private:
+  struct MeshData {
+    std::vector<std::uint32_t> weld;      // vertex -> first vertex with the same neutral position
+    std::vector<glm::vec3> normals;       // per vertex, this frame
+    std::vector<ScreenVertex> screen;     // per vertex, this frame
+    std::uint32_t first_triangle = 0;     // global triangle index of triangles[0]
+    bool closed = false;                  // no boundary edge: back faces never show, not drawn
+  };
+  struct MaterialData {
+    int kind = 0;           // see renderer.cpp
+    glm::vec3 color{0.8f};  // linear RGB
+    const fba::Image* texture = nullptr;
+    float specular = 0.0f, shininess = 16.0f;
+    glm::vec3 eye_centre{0.0f}, eye_axis{0.0f, 0.0f, 1.0f};  // neutral, for painted eyes
+    float lip_z = 0.0f, depth_scale = 1.0f;  // teeth/tongue darkening
+  };
+
+  glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const PositionsPerMesh& positions) const;
+
+  const fba::Face* face_ = nullptr;
+  RenderOptions options_;
+  Camera camera_;
+  std::vector<MeshData> meshes_;
+  std::vector<MaterialData> materials_;
+  std::vector<std::uint32_t> triangle_mesh_;  // global triangle -> mesh
+  std::vector<glm::vec3> accum_;             // normal accumulation scratch
+  glm::vec3 background_linear_{0.0f};
+  glm::vec3 key_dir_{0.0f}, fill_dir_{0.0f};  // unit, towards the lights, model space
+  Rasterizer raster_;
+  bool ready_ = false;
+};
+
+// One-shot convenience: init + render (allocates; use a Renderer for sequences).
+Status render_face(const fba::Face& face, const PositionsPerMesh& positions,
+                   const RenderOptions& options, fba::Image* out);
+
+}  // namespace fba::player
