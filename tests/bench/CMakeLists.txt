@@ -7,3 +7,5 @@ function(fba_add_benchmark name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE FBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FBA_SHARED_DIR="${FBA_SHARED_DIR}")
 endfunction()
+
+fba_add_benchmark(bench_fap_text bench_fap_text.cpp)
