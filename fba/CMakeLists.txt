@@ -10,6 +10,7 @@ add_library(fba_core
   mesh_topology.cpp
   fap_state.cpp
   high_level_faps.cpp
+  face_variants.cpp
 )
 add_library(fba::core ALIAS fba_core)
 set_target_properties(fba_core PROPERTIES EXPORT_NAME core)
