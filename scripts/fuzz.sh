@@ -7,7 +7,7 @@ seconds=${1:-60}
 bash scripts/setup.sh
 CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFBA_FUZZ=ON \
   -DFBA_BUILD_TESTS=ON -DFBA_BUILD_BENCHMARKS=OFF >/dev/null
-fuzzers=$(find tests/fuzz -name 'fuzz_*.cpp' -exec basename {} .cpp \; | sort)
+fuzzers=$(sed -n 's/^fba_add_fuzzer(\([a-z_0-9]*\).*/\1/p' tests/fuzz/CMakeLists.txt | sort)
 cmake --build build-fuzz -j"$(nproc)" --target $fuzzers
 for f in $fuzzers; do
   corpus=build-fuzz/corpus/$f
@@ -19,6 +19,12 @@ for f in $fuzzers; do
     done < "tests/fuzz/$f.seeds"
   fi
   echo "fuzz: $f for ${seconds}s"
-  "./build-fuzz/tests/fuzz/$f" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 "$corpus" 2>&1 | tail -n 3
+  log=build-fuzz/$f.log
+  if ! "./build-fuzz/tests/fuzz/$f" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -print_final_stats=1 -artifact_prefix=build-fuzz/ "$corpus" >"$log" 2>&1; then
+    tail -n 60 "$log"
+    echo "fuzz: $f FAILED (log: $log, reproducer: build-fuzz/crash-* / timeout-* / oom-*)"
+    exit 1
+  fi
+  grep -E '^stat::number_of_executed_units|^stat::peak_rss_mb' "$log" || true
 done
