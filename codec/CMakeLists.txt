@@ -11,7 +11,9 @@ add_library(fba_codec
   arith_model.cpp
   arith_decoder.cpp
   arith_encoder.cpp
+  fba_ranges.cpp
   fba_decoder.cpp
+  fap_source.cpp
 )
 add_library(fba::codec ALIAS fba_codec)
 set_target_properties(fba_codec PROPERTIES EXPORT_NAME codec)

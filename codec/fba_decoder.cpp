@@ -16,15 +16,6 @@ constexpr int kMaskIndex[kNumFapGroups + 1] = {0, 2, 18, 30, 38, 42, 47, 50, 60,
 // A reconstructed value beyond this is a runaway prediction (corrupt stream).
 constexpr std::int64_t kValueLimit = std::int64_t{1} << 28;
 
-int quant_scale(int q) { return q ? q : 1; }
-
-// Default range (quantized units) from a table value in FAPU: rounded up to
-// the 60-unit grid, then divided by the quantiser (spec §5.5).
-std::int32_t default_range(int table_max, int fap_quant) {
-  const int rounded = (table_max + kRangeDelta - 1) / kRangeDelta * kRangeDelta;
-  return rounded / quant_scale(fap_quant);
-}
-
 std::string hex32(std::uint32_t v) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "0x%08X", v);
@@ -50,8 +41,8 @@ Status FbaDecoder::start(const std::string& name) {
   name_ = name;
   status_ = Status::success();
   done_ = false;
-  have_fap_intra_ = have_bap_intra_ = fap_defaults_set_ = false;
-  bap_range_set_.fill(false);
+  have_fap_intra_ = have_bap_intra_ = false;
+  ranges_.reset();
   fap_ = FapFrame{};
   bap_ = BapFrame{};
   frame_number_ = -1;
@@ -299,33 +290,16 @@ bool FbaDecoder::fap_intra_params() {
   f.minmax.is_p_new_min = in_.read_bit() != 0;
   if (!check_read("face intra parameters", start)) return false;
 
-  // Ranges: defaults once per decoder (visage), then the transmitted ones.
-  if (!fap_defaults_set_) {
-    for (int n = 3; n <= kNumFaps; ++n) {
-      const FapInfo& info = fap_info(n);
-      Ranges& r = fap_range_[n - 1];
-      r.i_max = default_range(info.i_max, f.fap_quant);
-      r.i_min = -r.i_max;
-      r.p_max = default_range(info.p_max, f.fap_quant);
-      r.p_min = -r.p_max;
-    }
-    fap_defaults_set_ = true;
-  }
   if (!fap_new_minmax()) return false;
-
-  // Viseme / expression ranges follow the quantiser of every intra plane.
-  const int fq = quant_scale(f.fap_quant);
-  const std::int32_t b = (63 + f.fap_quant / 2) / fq;
-  const std::int32_t ve_max[7] = {14, 14, b, 6, b, 6, b};
-  for (int k = 0; k < 7; ++k) ve_range_[k] = Ranges{ve_max[k], 0, ve_max[k], -ve_max[k]};
+  ranges_.apply_fap_intra(f);
 
   // Fresh models every intra frame (init_arith()).
   for (int i = 0; i < kNumFaps; ++i) {
     if (!f.fap_mask[i] || i < 2) continue;
-    const Ranges& r = fap_range_[i];
+    const ParamRange& r = ranges_.fap(i);
     fap_p_model_[i].init(r.p_max - r.p_min + 1);
   }
-  for (int k = 0; k < 7; ++k) ve_p_model_[k].init(ve_range_[k].p_max - ve_range_[k].p_min + 1);
+  for (int k = 0; k < kNumVe; ++k) ve_p_model_[k].init(ranges_.ve(k).p_max - ranges_.ve(k).p_min + 1);
   fap_intra_ = f;
   have_fap_intra_ = true;
   // Unmasked FAPs carry nothing in this plane.
@@ -336,27 +310,17 @@ bool FbaDecoder::fap_intra_params() {
 bool FbaDecoder::fap_new_minmax() {
   FapIntraSyntax& f = plane_.fap;
   const std::uint64_t start = in_.position();
-  const bool* flags[4] = {&f.minmax.is_i_new_max, &f.minmax.is_i_new_min, &f.minmax.is_p_new_max,
-                          &f.minmax.is_p_new_min};
+  const bool flags[4] = {f.minmax.is_i_new_max, f.minmax.is_i_new_min, f.minmax.is_p_new_max,
+                         f.minmax.is_p_new_min};
   std::array<std::uint8_t, kNumFaps>* codes[4] = {&f.minmax.i_new_max, &f.minmax.i_new_min,
                                                   &f.minmax.p_new_max, &f.minmax.p_new_min};
-  const int scale = quant_scale(f.fap_quant);
   for (int k = 0; k < 4; ++k) {
-    if (!*flags[k]) continue;
+    if (!flags[k]) continue;
+    // FAPs 3..68; a marker bit before every 4th FAP of a group, masked or not.
     for (int g = 1; g < kNumFapGroups; ++g) {
       for (int i = kMaskIndex[g], j = 0; i < kMaskIndex[g + 1]; ++i, ++j) {
         if ((j & 3) == 0 && !marker_bit("in new min/max ranges")) return false;
-        if (!f.fap_mask[i]) continue;
-        const std::uint8_t v = static_cast<std::uint8_t>(in_.read(5));
-        (*codes[k])[i] = v;
-        const std::int32_t range = v * kRangeDelta / scale;
-        Ranges& r = fap_range_[i];
-        switch (k) {
-          case 0: r.i_max = range; break;
-          case 1: r.i_min = -range; break;
-          case 2: r.p_max = range; break;
-          default: r.p_min = -range; break;
-        }
+        if (f.fap_mask[i]) (*codes[k])[i] = static_cast<std::uint8_t>(in_.read(5));
       }
     }
   }
@@ -380,7 +344,7 @@ bool FbaDecoder::decode_viseme(bool intra) {
   ar_.reset(&in_);
   int q[3];
   for (int k = 0; k < 3; ++k) {
-    const Ranges& r = ve_range_[k];
+    const ParamRange& r = ranges_.ve(k);
     if (intra) {
       intra_model_.init(r.i_max - r.i_min + 1);
       q[k] = decode_symbol(&intra_model_, false) + r.i_min;
@@ -390,7 +354,7 @@ bool FbaDecoder::decode_viseme(bool intra) {
   }
   if (!end_segment("viseme")) return false;
   Viseme& v = fap_.viseme;
-  const int blend = fq ? q[2] * fq : q[2];
+  const int blend = q[2] * quant_scale(fq);
   if (intra) {
     v.viseme_select1 = q[0];
     v.viseme_select2 = q[1];
@@ -411,7 +375,7 @@ bool FbaDecoder::decode_expression(bool intra) {
   ar_.reset(&in_);
   int q[4];
   for (int k = 0; k < 4; ++k) {
-    const Ranges& r = ve_range_[3 + k];
+    const ParamRange& r = ranges_.ve(3 + k);
     if (intra) {
       intra_model_.init(r.i_max - r.i_min + 1);
       q[k] = decode_symbol(&intra_model_, false) + r.i_min;
@@ -421,8 +385,8 @@ bool FbaDecoder::decode_expression(bool intra) {
   }
   if (!end_segment("expression")) return false;
   Expression& e = fap_.expression;
-  const int i1 = fq ? q[1] * fq : q[1];
-  const int i2 = fq ? q[3] * fq : q[3];
+  const int i1 = q[1] * quant_scale(fq);
+  const int i2 = q[3] * quant_scale(fq);
   if (intra) {
     e.expression_select1 = q[0];
     e.expression_intensity1 = i1;
@@ -446,9 +410,8 @@ bool FbaDecoder::decode_fap_values(bool intra) {
   ar_.reset(&in_);
   for (int i = 2; i < kNumFaps; ++i) {
     if (!fap_intra_.fap_mask[i]) continue;
-    const Ranges& r = fap_range_[i];
-    const int qp = fap_info(i + 1).qp;
-    const std::int64_t step = fq ? std::int64_t{qp} * fq : 1;
+    const ParamRange& r = ranges_.fap(i);
+    const std::int64_t step = fap_step(i + 1, fq);
     if (intra) {
       intra_model_.init(r.i_max - r.i_min + 1);
       const int q = decode_symbol(&intra_model_, false) + r.i_min;
@@ -497,13 +460,11 @@ bool FbaDecoder::bap_intra_params() {
   b.minmax.is_p_new_min = in_.read_bit() != 0;
   if (!check_read("body intra parameters", start)) return false;
   if (!bap_new_minmax()) return false;
+  Status rs = ranges_.apply_bap_intra(b);
+  if (!rs) return fail(rs.code, in_.position(), rs.message);
   for (int i = 0; i < kNumBaps; ++i) {
     if (!b.bap_mask[i]) continue;
-    if (!bap_range_set_[i])
-      return fail(Errc::kOutOfRange, in_.position(),
-                  "BAP " + std::to_string(i + 1) +
-                      " is masked but no range was ever sent for it (no default BAP ranges)");
-    const Ranges& r = bap_range_[i];
+    const ParamRange& r = ranges_.bap(i);
     bap_p_model_[i].init(r.p_max - r.p_min + 1);
   }
   bap_intra_ = b;
@@ -515,50 +476,34 @@ bool FbaDecoder::bap_intra_params() {
 bool FbaDecoder::bap_new_minmax() {
   BapIntraSyntax& b = plane_.bap;
   const std::uint64_t start = in_.position();
-  const bool* flags[4] = {&b.minmax.is_i_new_max, &b.minmax.is_i_new_min, &b.minmax.is_p_new_max,
-                          &b.minmax.is_p_new_min};
+  const bool flags[4] = {b.minmax.is_i_new_max, b.minmax.is_i_new_min, b.minmax.is_p_new_max,
+                         b.minmax.is_p_new_min};
   std::array<std::uint8_t, kNumBaps>* codes[4] = {&b.minmax.i_new_max, &b.minmax.i_new_min,
                                                   &b.minmax.p_new_max, &b.minmax.p_new_min};
-  const int scale = quant_scale(bap_pred_scale(b.bap_quant));
-  std::array<std::uint8_t, kNumBaps> seen{};  // bit k: range k sent for this BAP
   for (int k = 0; k < 4; ++k) {
-    if (!*flags[k]) continue;
+    if (!flags[k]) continue;
+    // Group by group in coding order; a marker bit before every 4th BAP of a group.
     for (int g = 1; g <= kNumBapGroups; ++g) {
       const BapGroup grp = bap_group(g);
       for (int j = 0; j < grp.size; ++j) {
         if ((j & 3) == 0 && !marker_bit("in BAP new min/max ranges")) return false;
         const int i = grp.baps[j] - 1;
-        if (!b.bap_mask[i]) continue;
-        const std::uint8_t v = static_cast<std::uint8_t>(in_.read(5));
-        (*codes[k])[i] = v;
-        const std::int32_t range = v * kRangeDelta / scale;
-        Ranges& r = bap_range_[i];
-        switch (k) {
-          case 0: r.i_max = range; break;
-          case 1: r.i_min = -range; break;
-          case 2: r.p_max = range; break;
-          default: r.p_min = -range; break;
-        }
-        seen[i] |= static_cast<std::uint8_t>(1u << k);
+        if (b.bap_mask[i]) (*codes[k])[i] = static_cast<std::uint8_t>(in_.read(5));
       }
     }
   }
-  if (!check_read("BAP new min/max ranges", start)) return false;
-  for (int i = 0; i < kNumBaps; ++i)
-    if (seen[i] == 15) bap_range_set_[i] = true;
-  return true;
+  return check_read("BAP new min/max ranges", start);
 }
 
 bool FbaDecoder::decode_bap_values(bool intra) {
-  const int ps = bap_pred_scale(bap_intra_.bap_quant);
   ar_.reset(&in_);
   for (int g = 1; g <= kNumBapGroups; ++g) {
     const BapGroup grp = bap_group(g);
     for (int j = 0; j < grp.size; ++j) {
       const int i = grp.baps[j] - 1;
       if (!bap_intra_.bap_mask[i]) continue;
-      const Ranges& r = bap_range_[i];
-      const std::int64_t step = ps ? std::int64_t{bap_bqp(i + 1)} * ps : 1;
+      const ParamRange& r = ranges_.bap(i);
+      const std::int64_t step = bap_step(i + 1, bap_intra_.bap_quant);
       if (intra) {
         intra_model_.init(r.i_max - r.i_min + 1);
         const int q = decode_symbol(&intra_model_, false) + r.i_min;

@@ -28,6 +28,7 @@
 #include "codec/arith_decoder.h"
 #include "codec/arith_model.h"
 #include "codec/bit_reader.h"
+#include "codec/fba_ranges.h"
 #include "codec/fba_syntax.h"
 #include "fba/status.h"
 
@@ -56,10 +57,6 @@ class FbaDecoder {
   std::uint64_t bit_position() const { return in_.position(); }
 
  private:
-  struct Ranges {  // quantized units, per parameter
-    std::int32_t i_max, i_min, p_max, p_min;
-  };
-
   Status start(const std::string& name);
   bool fail(Errc code, std::uint64_t bit, const std::string& what);
   bool check_read(const char* element, std::uint64_t start_bit);
@@ -94,12 +91,8 @@ class FbaDecoder {
   BapIntraSyntax bap_intra_;  // from the last intra body part
   bool have_fap_intra_ = false;
   bool have_bap_intra_ = false;
-  bool fap_defaults_set_ = false;
 
-  std::array<Ranges, kNumFaps> fap_range_{};
-  std::array<Ranges, 7> ve_range_{};  // viseme1, viseme2, blend, expr1, int1, expr2, int2
-  std::array<Ranges, kNumBaps> bap_range_{};
-  std::array<bool, kNumBaps> bap_range_set_{};  // i and p known (sent in some intra plane)
+  FbaRangeState ranges_;
   std::array<ArithModel, kNumFaps> fap_p_model_;
   std::array<ArithModel, 7> ve_p_model_;
   std::array<ArithModel, kNumBaps> bap_p_model_;
