@@ -13,7 +13,11 @@ add_library(fba_codec
   arith_encoder.cpp
   fba_ranges.cpp
   fba_decoder.cpp
+  fba_encoder.cpp
   fap_source.cpp
+  stream_compare.cpp
+  fdp_json.cpp
+  xface_fdp.cpp
 )
 add_library(fba::codec ALIAS fba_codec)
 set_target_properties(fba_codec PROPERTIES EXPORT_NAME codec)

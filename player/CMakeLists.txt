@@ -1,8 +1,21 @@
 # fba_player: pixels and glTF. Rasterizer, PNG, glTF import/export, the command line.
 add_library(fba_player
   cli_args.cpp
-  stream_kind.cpp
+  playback.cpp
   png.cpp
+  camera.cpp
+  rasterizer.cpp
+  renderer.cpp
+  text_overlay.cpp
+  contact_sheet.cpp
+  video.cpp
+  image_file.cpp
+  mesh_builder.cpp
+  obj_face.cpp
+  off_face.cpp
+  vrml_face.cpp
+  gltf_face.cpp
+  face_io.cpp
 )
 add_library(fba::player ALIAS fba_player)
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
@@ -12,5 +25,9 @@ add_executable(fbaplayer
   main.cpp
   cli_info.cpp
   cli_convert.cpp
+  cli_eval.cpp
+  cli_sheet.cpp
+  cli_decode.cpp
+  cli_encode.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

@@ -2,10 +2,10 @@
 #include <cstdio>
 
 #include "codec/bap_text.h"
+#include "codec/fap_source.h"
 #include "codec/fap_text.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
-#include "player/stream_kind.h"
 
 namespace fba::player {
 namespace {
@@ -49,11 +49,11 @@ int cli_convert(const Args& args) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  StreamKind kind;
-  if (Status s = detect_stream_kind(a.positional[0], &kind); !s.ok()) return report_error(s);
-  if (kind == StreamKind::kFapText)
+  codec::StreamKind kind;
+  if (Status s = codec::sniff_stream_kind(a.positional[0], &kind); !s.ok()) return report_error(s);
+  if (kind == codec::StreamKind::kFapText)
     return convert<codec::FapTextReader, codec::FapTextWriter, FapFrame>(a.positional[0], a.positional[1]);
-  if (kind == StreamKind::kBapText)
+  if (kind == codec::StreamKind::kBapText)
     return convert<codec::BapTextReader, codec::BapTextWriter, BapFrame>(a.positional[0], a.positional[1]);
   return report_error(Status::error(Errc::kInvalidArgument,
                                     a.positional[0] + ": convert rewrites text files; use 'decode' for .fba"));

@@ -6,10 +6,10 @@
 #include <fstream>
 
 #include "codec/bap_text.h"
+#include "codec/fap_source.h"
 #include "codec/fap_text.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
-#include "player/stream_kind.h"
 
 namespace fba::player {
 namespace {
@@ -133,12 +133,12 @@ int cli_info(const Args& args) {
     return 2;
   }
   const std::string& path = a.positional[0];
-  StreamKind kind;
-  if (Status s = detect_stream_kind(path, &kind); !s.ok()) return report_error(s);
+  codec::StreamKind kind;
+  if (Status s = codec::sniff_stream_kind(path, &kind); !s.ok()) return report_error(s);
   switch (kind) {
-    case StreamKind::kFapText: return info_fap(path);
-    case StreamKind::kBapText: return info_bap(path);
-    case StreamKind::kFbaBinary:
+    case codec::StreamKind::kFapText: return info_fap(path);
+    case codec::StreamKind::kBapText: return info_bap(path);
+    case codec::StreamKind::kFba:
       return report_error(Status::error(Errc::kUnsupported, path + ": binary FBA info is not built yet"));
   }
   return 1;
