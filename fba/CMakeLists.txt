@@ -11,6 +11,14 @@ add_library(fba_core
   fap_state.cpp
   high_level_faps.cpp
   face_variants.cpp
+  muscle_table.cpp
+  linear_muscle.cpp
+  sphincter_muscle.cpp
+  influence_zone.cpp
+  jaw.cpp
+  rig.cpp
+  fap_mapping.cpp
+  animate.cpp
 )
 add_library(fba::core ALIAS fba_core)
 set_target_properties(fba_core PROPERTIES EXPORT_NAME core)

@@ -35,7 +35,12 @@
 #include "fba/face.h"
 #include "fba/fap_table.h"
 #include "fba/fapu.h"
+#include "fba/influence_zone.h"
+#include "fba/jaw.h"
+#include "fba/linear_muscle.h"
+#include "fba/mesh_topology.h"
 #include "fba/muscle_table.h"
+#include "fba/sphincter_muscle.h"
 #include "fba/status.h"
 
 namespace fba {
@@ -107,6 +112,17 @@ struct FapDrive {
   std::string note;               // what drives it ("zygomaticus_major_l + deform_2.4_x"), or why not
 };
 
+// A muscle as built on this face (for drawing and for the evaluation harness).
+struct MuscleInstance {
+  int def = -1;           // index into muscle_table(variant)
+  int field = -1;         // index into Rig::fields
+  MuscleKind kind = MuscleKind::kLinear;
+  SphincterHalf half = SphincterHalf::kWhole;  // orbicularis oculi: kUpper / kLower
+  LinearMuscle linear;        // kLinear: AP, IP, RP, Rs, Rf, alpha
+  SphincterMuscle sphincter;  // kSphincter: EP, axes, semi-axes
+  std::vector<std::uint32_t> paper_zone;  // skin vertices passing the paper's conditions only
+};
+
 struct Rig {
   std::vector<std::vector<glm::vec3>> neutral;  // per mesh, copy of Face::meshes[m].positions
   int skin_mesh = -1;                           // index of the skin mesh
@@ -116,8 +132,20 @@ struct Rig {
   std::array<FapDrive, kNumFaps> drives{};      // drives[n-1] for FAP n (1, 2 unused: kNone)
   Fapu fapu;
   MuscleVariant variant = MuscleVariant::kCorrected;
-  // Jaw opening: 2.1 relative to the jaw pivot in the YZ plane (model units).
+  // Jaw opening: 2.1 relative to the jaw pivot in the YZ plane (model units), and
+  // 2.1's jaw skin weight (the rigid drop is divided by it so 2.1 drops v·MNS).
   glm::vec2 jaw_chin_yz{0.0f};
+  float jaw_chin_weight = 1.0f;
+  // What the build found (read-only, for drawing and checks):
+  std::vector<MuscleInstance> muscles;  // one per muscle field (oculi: two halves each)
+  MeshTopology skin_topology;
+  FaceRegions regions;                  // labels of the skin vertices, opening loops
+  JawDetection jaw;
+  std::vector<int> fp_vertex;           // per fp_dense_index: vertex of the FP on its mesh, -1
+  std::vector<int> fp_mesh;             // per fp_dense_index: mesh of that vertex, -1
+  // Per mesh that follows the skin (kOther + Attachment::kSkin): the nearest skin
+  // vertex of each of its vertices; empty for other meshes.
+  std::vector<std::vector<int>> skin_followers;
   std::vector<std::string> notes;  // what the build decided (closed mouth, estimated 7.1, ...)
 
   // Index of a field by name, or -1.
@@ -156,6 +184,10 @@ struct RigOptions {
 // kMissingFeaturePoint (FAPU points missing). Missing FPs of a single muscle or
 // FAP are not errors: that muscle/FAP is left out and a note says why.
 Status build_rig(const Face& face, const RigOptions& options, Rig* out);
+
+// Appends a field (its first part on the skin mesh) to the rig, copying the
+// skin deltas to the meshes that follow the skin. Returns its index.
+int add_field(Rig* rig, DisplacementField field);
 
 // World skinning matrices M_j of a pose (see the header comment).
 std::array<glm::mat4, kNumJoints> joint_matrices(const Rig& rig, const Pose& pose);

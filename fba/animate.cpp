@@ -1,0 +1,17 @@
+#include "fba/animate.h"
+
+namespace fba {
+
+RigFrame make_frame(const Rig& rig) {
+  RigFrame f;
+  f.pose = make_pose(rig);
+  f.positions = make_positions(rig);
+  return f;
+}
+
+void animate(const Rig& rig, const FapValues& values, RigFrame* frame) {
+  fap_to_pose(rig, values, &frame->pose);
+  evaluate(rig, frame->pose, &frame->positions);
+}
+
+}  // namespace fba

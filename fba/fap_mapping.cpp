@@ -1,0 +1,521 @@
+#include "fba/fap_mapping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+namespace fba {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// clang-format off
+// The table of choices: which rig element each FAP drives, for v > 0 and v < 0.
+// Muscle names join with '+' (acting together, equal contraction). "deformer" is
+// the FP's region deformer along the FAP's axis. "" for v < 0 means the FAP is
+// unidirectional or linear in v (joints, tongue). Every muscle drive is
+// calibrated and its off-axis pull cancelled (header); a muscle that cannot move
+// the FP along the axis on a face falls back to the deformer (the note says so).
+const std::array<FapRule, kNumFaps> kFapRules = {{
+  {1, "-", ""}, {2, "-", ""},
+  {3,  "jaw", ""},                                             // open_jaw: rotation about the 10.8 X axis
+  {4,  "deformer", "levator_labii_superioris_l+levator_labii_superioris_r"},  // lower_t_midlip; < 0 raises it
+  {5,  "deformer", "mentalis_l+mentalis_r"},                   // raise_b_midlip; the paper's mentalis pulls the lower lip down
+  {6,  "risorius_l", "orbicularis_oris"},                      // stretch_l_cornerlip; < 0: the sphincter draws the corner in
+  {7,  "risorius_r", "orbicularis_oris"},
+  {8,  "deformer", "levator_labii_superioris_l"},              // lower_t_lip_lm
+  {9,  "deformer", "levator_labii_superioris_r"},
+  {10, "deformer", "mentalis_l"},                              // raise_b_lip_lm
+  {11, "deformer", "mentalis_r"},
+  {12, "zygomaticus_major_l", "depressor_anguli_oris_l"},      // raise_l_cornerlip
+  {13, "zygomaticus_major_r", "depressor_anguli_oris_r"},
+  {14, "jaw", ""},                                             // thrust_jaw: translation
+  {15, "jaw", ""},                                             // shift_jaw: translation
+  {16, "deformer", "deformer"},                                // push_b_lip (no muscle pushes forward)
+  {17, "deformer", "deformer"},                                // push_t_lip
+  {18, "deformer", "deformer"},                                // depress_chin
+  {19, "orbicularis_oculi_upper_l", "deformer"},               // close_t_l_eyelid; < 0 opens wider
+  {20, "orbicularis_oculi_upper_r", "deformer"},
+  {21, "orbicularis_oculi_lower_l", "deformer"},               // close_b_l_eyelid
+  {22, "orbicularis_oculi_lower_r", "deformer"},
+  {23, "eye_l", ""}, {24, "eye_r", ""},                        // eyeball yaw
+  {25, "eye_l", ""}, {26, "eye_r", ""},                        // eyeball pitch
+  {27, "eye_l", ""}, {28, "eye_r", ""},                        // eyeball thrust (translation)
+  {29, "pupil_l", ""}, {30, "pupil_r", ""},                    // pupil dilation: scales the eye's front cap
+  {31, "frontalis_inner_l", "corrugator_supercilii_l"},        // raise_l_i_eyebrow; < 0 lowers (corrugator)
+  {32, "frontalis_inner_r", "corrugator_supercilii_r"},
+  {33, "frontalis_major_l", "deformer"},                       // raise_l_m_eyebrow
+  {34, "frontalis_major_r", "deformer"},
+  {35, "frontalis_outer_l", "deformer"},                       // raise_l_o_eyebrow
+  {36, "frontalis_outer_r", "deformer"},
+  {37, "corrugator_supercilii_l", "deformer"},                 // squeeze_l_eyebrow
+  {38, "corrugator_supercilii_r", "deformer"},
+  {39, "cheek_center_l+cheek_inf_l", "deformer"},              // puff_l_cheek: the paper's cheek muscles
+  {40, "cheek_center_r+cheek_inf_r", "deformer"},
+  {41, "cheek_sup_l", ""},                                     // lift_l_cheek (unidirectional)
+  {42, "cheek_sup_r", ""},
+  {43, "tongue", ""}, {44, "tongue", ""}, {45, "tongue", ""}, {46, "tongue", ""},  // tongue mesh deformers
+  {47, "tongue", ""},                                          // tongue_roll: a bending field
+  {48, "head", ""}, {49, "head", ""}, {50, "head", ""},        // head pitch, yaw, roll about 7.1
+  {51, "deformer", "levator_labii_superioris_l+levator_labii_superioris_r"},  // lower_t_midlip_o
+  {52, "deformer", "mentalis_l+mentalis_r"},                   // raise_b_midlip_o
+  {53, "risorius_l", "orbicularis_oris"},                      // stretch_l_cornerlip_o
+  {54, "risorius_r", "orbicularis_oris"},
+  {55, "deformer", "zygomaticus_minor_l"},                     // lower_t_lip_lm_o
+  {56, "deformer", "zygomaticus_minor_r"},
+  {57, "deformer", "depressor_anguli_oris_l"},                 // raise_b_lip_lm_o
+  {58, "deformer", "depressor_anguli_oris_r"},
+  {59, "zygomaticus_major_l", "depressor_anguli_oris_l"},      // raise_l_cornerlip_o
+  {60, "zygomaticus_major_r", "depressor_anguli_oris_r"},
+  {61, "deformer", "nasalis_l"},                               // stretch_l_nose; < 0: nasalis compresses
+  {62, "deformer", "nasalis_r"},
+  {63, "nasalis_l+nasalis_r", "deformer"},                     // raise_nose
+  {64, "deformer", "deformer"},                                // bend_nose
+  {65, "deformer", "deformer"}, {66, "deformer", "deformer"},  // raise ears
+  {67, "deformer", "deformer"}, {68, "deformer", "deformer"},  // pull ears
+}};
+// clang-format on
+
+glm::dvec3 axis_vector(Axis a) {
+  switch (a) {
+    case Axis::kX: return {1, 0, 0};
+    case Axis::kY: return {0, 1, 0};
+    case Axis::kZ: return {0, 0, 1};
+    case Axis::kNone: break;
+  }
+  return {0, 0, 0};
+}
+const char* axis_name(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
+
+std::vector<std::string> split_plus(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, '+'))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double smooth_falloff(double d, double radius) {  // raised cosine, 1 at 0, 0 at radius
+  if (d >= radius) return 0.0;
+  return 0.5 + 0.5 * std::cos(kPi * d / radius);
+}
+
+// Which region a deformer of this FP may move (the region its FP belongs to).
+ZoneCut deformer_cut(FpId fp, Region label) {
+  switch (label) {
+    case Region::kUpperLip: return ZoneCut::kAboveMouth;
+    case Region::kLowerLip: return ZoneCut::kBelowMouth;
+    case Region::kUpperLidL:
+    case Region::kLowerLidL:
+    case Region::kUpperLidR:
+    case Region::kLowerLidR: return ZoneCut::kEyelids;
+    case Region::kNone: break;
+  }
+  if (fp.group == 4) return ZoneCut::kAboveEyes;
+  if (fp.group == 5) return ZoneCut::kBelowEyes;
+  if (fp.group == 9) return ZoneCut::kAboveMouth;
+  if (fp == FpId{2, 10} || fp == FpId{2, 1}) return ZoneCut::kBelowMouth;
+  return ZoneCut::kNone;
+}
+
+// Radius of an FP's region deformer (model units): a share of the FAPU distance
+// of its part of the face, so the bump covers the FP's neighbourhood but not the
+// next FP of another FAP.
+double deformer_radius(FpId fp, const Face& face, const Fapu& fapu) {
+  switch (fp.group) {
+    case 2:
+      if (fp == FpId{2, 10} || fp == FpId{2, 1}) return 0.5 * fapu.mw0;
+      return 0.3 * fapu.mw0;
+    case 8: return 0.3 * fapu.mw0;
+    case 3: {
+      const bool left = fp.index % 2 == 1;
+      const FpId outer = left ? FpId{3, 7} : FpId{3, 12}, inner = left ? FpId{3, 11} : FpId{3, 8};
+      if (face.has_fp(outer) && face.has_fp(inner))
+        return 0.6 * glm::length(face.fp_position(outer) - face.fp_position(inner));
+      return 0.3 * fapu.es0;
+    }
+    case 4: return 0.35 * fapu.es0;
+    case 5: return 0.4 * fapu.es0;
+    case 9: return 0.3 * fapu.ens0;
+    case 10: return 0.4 * fapu.ens0;
+    case 6: return 0.4 * fapu.mw0;
+    default: return 0.3 * fapu.es0;
+  }
+}
+
+struct Builder {
+  const Face& face;
+  const RigOptions& options;
+  Rig& rig;
+
+  int fp_vertex(FpId id) const { return rig.fp_vertex[fp_dense_index(id)]; }
+  int fp_mesh(FpId id) const { return rig.fp_mesh[fp_dense_index(id)]; }
+
+  glm::dvec3 field_delta_at(int field, int mesh, int vertex) const {
+    for (const FieldPart& p : rig.fields[field].parts) {
+      if (p.mesh != mesh) continue;
+      auto it = std::lower_bound(p.vertices.begin(), p.vertices.end(), static_cast<std::uint32_t>(vertex));
+      if (it != p.vertices.end() && *it == static_cast<std::uint32_t>(vertex))
+        return glm::dvec3(p.deltas[it - p.vertices.begin()]);
+    }
+    return glm::dvec3(0.0);
+  }
+  double field_max(int field) const {
+    double m = 0.0;
+    for (const FieldPart& p : rig.fields[field].parts)
+      for (const glm::vec3& d : p.deltas) m = std::max(m, static_cast<double>(glm::length(d)));
+    return m;
+  }
+
+  // The FP's deformer along axis a (0..2), created on first use; -1 when the FP has no vertex.
+  int deformer(FpId fp, int a) {
+    const std::string name = "deform_" + to_string(fp) + "_" + axis_name(a);
+    const int existing = rig.find_field(name);
+    if (existing >= 0) return existing;
+    const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
+    if (mesh < 0 || vertex < 0) return -1;
+    const Mesh& m = face.meshes[mesh];
+    const glm::dvec3 centre = m.positions[vertex];
+    const double radius = deformer_radius(fp, face, rig.fapu);
+    glm::dvec3 e(0.0);
+    e[a] = 1.0;
+    DisplacementField f;
+    f.name = name;
+    f.kind = FieldKind::kDeformer;
+    FieldPart part;
+    part.mesh = mesh;
+    if (mesh == rig.skin_mesh) {
+      const Region label = rig.regions.label[vertex];
+      const ZoneCut cut = deformer_cut(fp, label);
+      const Side side = fp_info(fp).side;
+      // Candidates inside the radius and the FP's region, kept when connected to the FP.
+      std::vector<char> cand(m.positions.size(), 0);
+      for (size_t v = 0; v < m.positions.size(); ++v) {
+        if (glm::length(glm::dvec3(m.positions[v]) - centre) >= radius) continue;
+        Region r = rig.regions.label[v];
+        bool ok = region_allowed(cut, side, r);
+        if (cut == ZoneCut::kEyelids) ok = r == label;  // only the FP's own lid
+        cand[v] = ok ? 1 : 0;
+      }
+      cand[vertex] = 1;
+      const MeshTopology& topo = rig.skin_topology;
+      std::vector<char> reached(m.positions.size(), 0);
+      std::vector<std::uint32_t> stack = {topo.canon(static_cast<std::uint32_t>(vertex))};
+      std::vector<char> cand_c(m.positions.size(), 0);
+      for (size_t v = 0; v < m.positions.size(); ++v)
+        if (cand[v]) cand_c[topo.canon(static_cast<std::uint32_t>(v))] = 1;
+      reached[stack[0]] = 1;
+      while (!stack.empty()) {
+        const std::uint32_t c = stack.back();
+        stack.pop_back();
+        for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
+          if (cand_c[*it] && !reached[*it]) {
+            reached[*it] = 1;
+            stack.push_back(*it);
+          }
+      }
+      for (size_t v = 0; v < m.positions.size(); ++v) {
+        if (!cand[v] || !reached[topo.canon(static_cast<std::uint32_t>(v))]) continue;
+        const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
+        if (w <= 0.0) continue;
+        part.vertices.push_back(static_cast<std::uint32_t>(v));
+        part.deltas.push_back(glm::vec3(w * e));
+      }
+    } else {
+      for (size_t v = 0; v < m.positions.size(); ++v) {
+        const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
+        if (w <= 0.0) continue;
+        part.vertices.push_back(static_cast<std::uint32_t>(v));
+        part.deltas.push_back(glm::vec3(w * e));
+      }
+    }
+    f.parts.push_back(std::move(part));
+    return add_field(&rig, std::move(f));
+  }
+
+  // Calibrates one side of a translation FAP: terms that move the FP by `target`
+  // (model units per FAPU count). Returns false (with *why) when nothing can.
+  bool calibrate_side(FpId fp, int axis, const glm::dvec3& target, const std::string& rule,
+                      std::vector<FapTerm>* terms, std::string* why) {
+    const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
+    const double t_len = glm::length(target);
+    const glm::dvec3 e = target / t_len;
+    std::string reason;
+    if (rule != "deformer" && !rule.empty()) {
+      std::vector<int> fields;
+      bool all = true;
+      for (const std::string& name : split_plus(rule)) {
+        const int f = rig.find_field(name);
+        if (f < 0) {
+          all = false;
+          reason = name + " missing";
+        }
+        fields.push_back(f);
+      }
+      if (all) {
+        glm::dvec3 d(0.0);
+        double peak = 0.0;
+        for (int f : fields) {
+          d += field_delta_at(f, mesh, vertex);
+          peak = std::max(peak, field_max(f));
+        }
+        const double along = glm::dot(d, e);
+        const double len = glm::length(d);
+        const double cosine = len > 0.0 ? along / len : 0.0;
+        // Usable: the muscle pulls the FP within ~66° of the axis, and the FP
+        // gets at least 40% of the field's peak along the axis (so the
+        // calibrated muscle does not blow up elsewhere).
+        if (along > 0.0 && cosine >= 0.4 && along >= 0.4 * peak) {
+          const double gain = t_len / along;
+          for (int f : fields) terms->push_back({static_cast<std::uint16_t>(f), static_cast<float>(gain)});
+          char buf[96];
+          std::snprintf(buf, sizeof buf, " (cos %.2f)", cosine);
+          *why = rule + buf;
+          const glm::dvec3 residual = target - gain * d;
+          for (int a = 0; a < 3; ++a) {
+            if (a == axis || std::abs(residual[a]) <= 1e-6 * t_len) continue;
+            if (!options.deformers) continue;
+            const int df = deformer(fp, a);
+            if (df < 0) continue;
+            terms->push_back({static_cast<std::uint16_t>(df), static_cast<float>(residual[a])});
+            *why += std::string(" + ") + rig.fields[df].name;
+          }
+          return true;
+        }
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s unusable here (cos %.2f, %.0f%% of its peak)", rule.c_str(), cosine,
+                      peak > 0 ? 100.0 * along / peak : 0.0);
+        reason = buf;
+      }
+    }
+    if (!options.deformers) {
+      *why = reason.empty() ? "deformers off" : reason + ", deformers off";
+      return false;
+    }
+    const int df = deformer(fp, axis);
+    if (df < 0) {
+      *why = "FP " + to_string(fp) + " has no vertex";
+      return false;
+    }
+    terms->push_back({static_cast<std::uint16_t>(df), static_cast<float>(target[axis])});
+    *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
+    return true;
+  }
+};
+
+}  // namespace
+
+const FapRule& fap_rule(int n) { return kFapRules[n - 1]; }
+
+// Based on: DESIGN.md "Calibration" (closed form for linear fields) and the
+// table above; joints per DESIGN.md "Coordinates and units" (rotation axes and
+// senses from fba/fap_table.h).
+Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* rig) {
+  if (!rig || rig->skin_mesh < 0) return Status::error(Errc::kInvalidArgument, "calibrate_fap_mapping: rig has no skin");
+  Builder b{face, options, *rig};
+  const int tongue = face.find_mesh(MeshRole::kTongue);
+
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const FapInfo& info = fap_info(n);
+    const FapRule& rule = kFapRules[n - 1];
+    FapDrive& drive = rig->drives[n - 1];
+    drive = FapDrive{};
+    const std::string pos_rule = rule.positive;
+    const double unit = rig->fapu.unit(info.unit);
+    const glm::dvec3 axis = axis_vector(info.axis);
+
+    if (pos_rule == "jaw") {
+      if (rig->jaw.chin.empty() && rig->jaw.lower_lip.empty()) {
+        drive.note = "no jaw detected";
+        continue;
+      }
+      drive.joint = kJointJaw;
+      if (n == 3) {
+        drive.action = FapAction::kJawOpen;
+        drive.axis = glm::vec3(1, 0, 0);
+        drive.unit = static_cast<float>(unit);
+        drive.note = "jaw rotation about the 10.8 X axis + forward slide (2.1 drops straight down)";
+      } else {
+        drive.action = FapAction::kJawTranslate;
+        drive.axis = glm::vec3(static_cast<float>(info.sign) * glm::vec3(axis));
+        drive.unit = static_cast<float>(unit);
+        drive.note = "jaw translation";
+      }
+      continue;
+    }
+    if (pos_rule == "head" || pos_rule == "eye_l" || pos_rule == "eye_r") {
+      const int joint = pos_rule == "head" ? kJointHead : pos_rule == "eye_l" ? kJointEyeL : kJointEyeR;
+      drive.joint = joint;
+      drive.axis = glm::vec3(static_cast<float>(info.sign) * glm::vec3(axis));
+      drive.unit = static_cast<float>(unit);
+      drive.action = info.motion == Motion::kRotation ? FapAction::kJointRotate : FapAction::kJointTranslate;
+      const MeshRole eye_role = joint == kJointEyeL ? MeshRole::kEyeLeft : MeshRole::kEyeRight;
+      if (joint != kJointHead && face.find_mesh(eye_role) < 0)
+        drive.note = "no eyeball mesh: the joint turns nothing";
+      else
+        drive.note = std::string(rig->joints[joint].name) + (drive.action == FapAction::kJointRotate ? " rotation" : " translation");
+      continue;
+    }
+    if (pos_rule == "pupil_l" || pos_rule == "pupil_r") {
+      const MeshRole eye_role = pos_rule == "pupil_l" ? MeshRole::kEyeLeft : MeshRole::kEyeRight;
+      const int em = face.find_mesh(eye_role);
+      if (em < 0 || !face.has_fp(info.fp)) {
+        drive.note = "no eyeball mesh or pupil FP";
+        continue;
+      }
+      // Pupil dilation: the front cap of the eyeball (within IRISD0/2 of the
+      // pupil axis) spreads radially, so a painted pupil grows. Per FAPU count
+      // the pupil rim (IRISD0/4 from the axis) moves out by IRISD.
+      const std::string name = pos_rule == "pupil_l" ? "dilate_pupil_l" : "dilate_pupil_r";
+      const glm::dvec3 centre = rig->joints[pos_rule == "pupil_l" ? kJointEyeL : kJointEyeR].pivot;
+      const glm::dvec3 pupil = face.fp_position(info.fp);
+      glm::dvec3 dir = pupil - centre;
+      if (glm::length(dir) <= 0.0) dir = glm::dvec3(0, 0, 1);
+      dir = glm::normalize(dir);
+      const double iris = 0.5 * rig->fapu.irisd0;
+      DisplacementField f;
+      f.name = name;
+      f.kind = FieldKind::kDeformer;
+      FieldPart part;
+      part.mesh = em;
+      for (size_t v = 0; v < face.meshes[em].positions.size(); ++v) {
+        const glm::dvec3 p = face.meshes[em].positions[v];
+        const glm::dvec3 rel = p - centre;
+        if (glm::dot(rel, dir) <= 0.0) continue;
+        const glm::dvec3 radial = rel - glm::dot(rel, dir) * dir;
+        const double r = glm::length(radial);
+        if (r >= iris || r <= 0.0) continue;
+        // Scale factor per unit weight: 1 near the axis, fading to 0 at the iris rim.
+        const double s = smooth_falloff(r, iris) / (0.25 * rig->fapu.irisd0);
+        part.vertices.push_back(static_cast<std::uint32_t>(v));
+        part.deltas.push_back(glm::vec3(s * radial));
+      }
+      if (part.vertices.empty()) {
+        drive.note = "eyeball has no vertex near the pupil";
+        continue;
+      }
+      f.parts.push_back(std::move(part));
+      rig->fields.push_back(std::move(f));
+      drive.action = FapAction::kFields;
+      drive.positive.push_back({static_cast<std::uint16_t>(rig->fields.size() - 1), static_cast<float>(unit)});
+      drive.note = name + " (radial spread of the eyeball's front cap)";
+      continue;
+    }
+    if (pos_rule == "tongue") {
+      if (tongue < 0) {
+        drive.note = "no tongue mesh";
+        continue;
+      }
+      if (n == 47) {
+        // Tongue roll: the borders rise by angle × distance from the midline (small-angle bend).
+        const FpId tip{6, 1};
+        const double xc = face.has_fp(tip) ? face.fp_position(tip).x : 0.0;
+        DisplacementField f;
+        f.name = "tongue_roll";
+        f.kind = FieldKind::kDeformer;
+        FieldPart part;
+        part.mesh = tongue;
+        for (size_t v = 0; v < face.meshes[tongue].positions.size(); ++v) {
+          const double dx = std::abs(face.meshes[tongue].positions[v].x - xc);
+          if (dx <= 0.0) continue;
+          part.vertices.push_back(static_cast<std::uint32_t>(v));
+          part.deltas.push_back(glm::vec3(0.0f, static_cast<float>(dx), 0.0f));
+        }
+        f.parts.push_back(std::move(part));
+        rig->fields.push_back(std::move(f));
+        drive.action = FapAction::kFields;
+        drive.positive.push_back({static_cast<std::uint16_t>(rig->fields.size() - 1), static_cast<float>(unit)});
+        drive.note = "tongue_roll (borders rise by angle × half-width)";
+        continue;
+      }
+      if (!face.has_fp(info.fp) || b.fp_mesh(info.fp) != tongue) {
+        drive.note = "no tongue FP " + to_string(info.fp) + " on the tongue mesh";
+        continue;
+      }
+    }
+    // Translation FAPs moving an FP on a mesh.
+    if (info.motion != Motion::kTranslation || info.axis == Axis::kNone) {
+      drive.note = "not a translation";
+      continue;
+    }
+    if (!face.has_fp(info.fp)) {
+      drive.note = "face has no FP " + to_string(info.fp);
+      continue;
+    }
+    const int axis_index = info.axis == Axis::kX ? 0 : info.axis == Axis::kY ? 1 : 2;
+    const glm::dvec3 target = static_cast<double>(info.sign) * unit * axis;
+    std::string why_pos, why_neg;
+    const std::string neg_rule = rule.negative;
+    const bool pos_ok = b.calibrate_side(info.fp, axis_index, target, pos_rule == "tongue" ? "deformer" : pos_rule,
+                                         &drive.positive, &why_pos);
+    bool neg_ok = false;
+    if (!info.unidirectional && !neg_rule.empty())
+      neg_ok = b.calibrate_side(info.fp, axis_index, -target, neg_rule, &drive.negative, &why_neg);
+    else if (pos_ok) {
+      for (FapTerm t : drive.positive) drive.negative.push_back({t.field, -t.gain});  // linear in v
+      neg_ok = true;
+      why_neg = "linear";
+    }
+    if (pos_ok || neg_ok) drive.action = FapAction::kFields;
+    drive.note = "+: " + (pos_ok ? why_pos : "none, " + why_pos) + "; -: " + (neg_ok ? why_neg : "none, " + why_neg);
+  }
+  return Status::success();
+}
+
+// Based on: fba/fap_table.h (rotation FAPs: v·AU about +axis; translations: v·FAPU
+// along sign·axis) and the jaw closed form of fba/jaw.h.
+void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose) {
+  reset_pose(pose);
+  float* w = pose->weights.data();
+  const size_t nw = pose->weights.size();
+  std::array<glm::vec3, kNumJoints> angles{};  // per joint, radians about X, Y, Z
+  std::array<glm::vec3, kNumJoints> shift{};
+  for (int n = 3; n <= kNumFaps; ++n) {
+    double v = values.value[n - 1];
+    if (!std::isfinite(v) || v == 0.0) continue;
+    const FapDrive& d = rig.drives[n - 1];
+    switch (d.action) {
+      case FapAction::kNone: break;
+      case FapAction::kFields: {
+        const auto& terms = v > 0 ? d.positive : d.negative;
+        const float a = static_cast<float>(std::abs(v));
+        for (const FapTerm& t : terms)
+          if (t.field < nw) w[t.field] += t.gain * a;
+        break;
+      }
+      case FapAction::kJawOpen: {
+        if (v <= 0.0) break;
+        const double drop = v * d.unit / std::max(rig.jaw_chin_weight, 0.05f);
+        const double phi = jaw_open_angle(rig.jaw_chin_yz, drop);
+        angles[kJointJaw].x += static_cast<float>(phi);
+        // Slide forward so 2.1 drops straight down (the condyle translates on wide opening).
+        const double y = rig.jaw_chin_yz.x, z = rig.jaw_chin_yz.y;
+        const double z_rot = y * std::sin(phi) + z * std::cos(phi);
+        shift[kJointJaw].z += static_cast<float>(z - z_rot);
+        break;
+      }
+      case FapAction::kJawTranslate:
+      case FapAction::kJointTranslate:
+        shift[d.joint] += static_cast<float>(v * d.unit) * d.axis;
+        break;
+      case FapAction::kJointRotate: angles[d.joint] += static_cast<float>(v * d.unit) * d.axis; break;
+    }
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const glm::vec3 a = angles[j];
+    // Yaw (Y), then pitch (X), then roll (Z): q = q_y · q_x · q_z.
+    const glm::quat qy = glm::angleAxis(a.y, glm::vec3(0, 1, 0));
+    const glm::quat qx = glm::angleAxis(a.x, glm::vec3(1, 0, 0));
+    const glm::quat qz = glm::angleAxis(a.z, glm::vec3(0, 0, 1));
+    pose->joints[j].rotation = qy * qx * qz;
+    pose->joints[j].translation = shift[j];
+  }
+}
+
+}  // namespace fba
