@@ -29,8 +29,6 @@ class FapTextReader;
 class BapTextReader;
 class FbaDecoder;
 
-using StreamFrame = FbaFrame;  // frame_number, time_ms, has_fap/has_bap, fap, bap
-
 enum class StreamKind { kFapText, kBapText, kFba };
 
 // Sniffs a file's kind from its first bytes. Errors: kIoError, kSyntax (neither).

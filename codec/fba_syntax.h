@@ -116,4 +116,7 @@ struct FbaFrame {
   BapFrame bap;  // valid when has_bap
 };
 
+// What every stream reader yields (codec/fap_source.h): the same record.
+using StreamFrame = FbaFrame;
+
 }  // namespace fba::codec

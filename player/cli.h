@@ -23,6 +23,8 @@ const std::vector<Command>& commands();
 
 int cli_info(const Args& args);
 int cli_convert(const Args& args);
+int cli_decode(const Args& args);
+int cli_encode(const Args& args);
 
 // Prints "error: <message>" to stderr and returns the exit code for `s`
 // (1 for kIoError, 2 for everything else).

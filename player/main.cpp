@@ -11,6 +11,8 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges)", cli_info},
       {"convert", "rewrite a .fap/.bap file canonically (version 2.1 / 3.2)", cli_convert},
+      {"decode", "decode a binary .fba stream to .fap (and .bap) text", cli_decode},
+      {"encode", "encode .fap (and .bap) text as a binary .fba stream", cli_encode},
   };
   return kCommands;
 }
