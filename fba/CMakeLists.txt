@@ -8,9 +8,12 @@ add_library(fba_core
   fapu.cpp
   face.cpp
   mesh_topology.cpp
+  face_check.cpp
   fap_state.cpp
   high_level_faps.cpp
   face_variants.cpp
+  fap_fidelity.cpp
+  frame_check.cpp
   muscle_table.cpp
   linear_muscle.cpp
   sphincter_muscle.cpp

@@ -2,6 +2,8 @@
 add_library(fba_player
   cli_args.cpp
   playback.cpp
+  cli_common.cpp
+  conform.cpp
   png.cpp
   camera.cpp
   rasterizer.cpp
@@ -16,6 +18,7 @@ add_library(fba_player
   vrml_face.cpp
   gltf_face.cpp
   face_io.cpp
+  gltf_export.cpp
 )
 add_library(fba::player ALIAS fba_player)
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
@@ -23,11 +26,14 @@ target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings 
 
 add_executable(fbaplayer
   main.cpp
+  cli_render.cpp
   cli_info.cpp
   cli_convert.cpp
+  cli_conform.cpp
   cli_eval.cpp
   cli_sheet.cpp
   cli_decode.cpp
   cli_encode.cpp
+  cli_export.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

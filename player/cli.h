@@ -21,10 +21,15 @@ struct Command {
 // All sub-commands, in help order (player/main.cpp).
 const std::vector<Command>& commands();
 
+int cli_render(const Args& args);
 int cli_info(const Args& args);
 int cli_convert(const Args& args);
+int cli_conform(const Args& args);
+int cli_eval(const Args& args);
+int cli_sheet(const Args& args);
 int cli_decode(const Args& args);
 int cli_encode(const Args& args);
+int cli_export(const Args& args);
 
 // Prints "error: <message>" to stderr and returns the exit code for `s`
 // (1 for kIoError, 2 for everything else).

@@ -9,10 +9,15 @@ namespace fba::player {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
+      {"render", "play a FAP stream on a face: PNG frames, contact sheet, MP4 video", cli_render},
       {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges)", cli_info},
       {"convert", "rewrite a .fap/.bap file canonically (version 2.1 / 3.2)", cli_convert},
+      {"conform", "decode every stream of a folder, compare with reference decodes, animate on a face", cli_conform},
+      {"eval", "FAP fidelity table of a face: does every FAP move its FP as the standard says", cli_eval},
+      {"sheet", "contact sheet of the 6 expressions and 6 visemes on faces (PNG)", cli_sheet},
       {"decode", "decode a binary .fba stream to .fap (and .bap) text", cli_decode},
       {"encode", "encode .fap (and .bap) text as a binary .fba stream", cli_encode},
+      {"export", "a stream on a face as a glTF 2.0 animation (morph targets + skin), .glb/.gltf", cli_export},
   };
   return kCommands;
 }

@@ -1,0 +1,46 @@
+// FrameChecker: is an animated frame sane? No flipped skin triangle (the head's
+// rigid rotation removed first, so a turned head is not a flip), no vertex
+// beyond the explosion bound, every position finite.
+//
+// Based on: issue 6/9 ("no triangle flips and no vertex explodes"); the bound
+// is fba/fap_fidelity.h explosion_bound(): 2 x the sum of the FAPs' target
+// displacements plus a small epsilon. Flips: count_flipped_triangles()
+// (fba/face_variants.h), a normal turning by more than 90 degrees.
+// check() does not allocate (the head-local buffer is made once).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "fba/animate.h"
+#include "fba/face.h"
+#include "fba/fap_values.h"
+#include "fba/rig.h"
+
+namespace fba {
+
+struct FrameCheck {
+  int flipped = 0;       // skin triangles flipped relative to the neutral face
+  double max_move = 0;   // largest vertex displacement (all meshes, head motion included), model units
+  double bound = 0;      // explosion bound for this frame's values, model units
+  bool finite = true;
+  bool ok() const { return finite && flipped == 0 && max_move <= bound; }
+};
+
+class FrameChecker {
+ public:
+  // `face` and `rig` must outlive the checker (rig built from face).
+  FrameChecker(const Face& face, const Rig& rig);
+  // Checks a frame animated from `values` (animate(rig, values, &frame)).
+  FrameCheck check(const FapValues& values, const RigFrame& frame);
+
+ private:
+  const Face& face_;
+  const Rig& rig_;
+  double radius_ = 0;
+  std::vector<glm::vec3> local_;  // skin positions with the head rotation undone
+};
+
+}  // namespace fba
