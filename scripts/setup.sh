@@ -8,7 +8,7 @@ packages=(
   libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
-  ffmpeg pngcheck
+  ffmpeg pngcheck time
 )
 # Node.js + npm run the Khronos glTF validator in the tests; keep a Node.js
 # that is already installed (e.g. from NodeSource, which bundles npm).
