@@ -1,0 +1,174 @@
+// Renderer benchmarks at 512x512 on the bundled Song face (samples/faces/song.glb):
+//   BM_Render          render only (normals, projection, rasterization, shading), jaw open
+//   BM_AnimateRender   animate (rig) + render, a changing expression
+//   BM_EncodePng       PNG encoding of a rendered frame, per zlib level
+//   BM_EndToEnd        animate + render + PNG encode + write, per thread; run with
+//                      1 and 2 threads (items_per_second = total frames/s)
+// Run: build-X/tests/bench/bench_render [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "fba/animate.h"
+#include "fba/rig.h"
+#include "player/face_io.h"
+#include "player/png.h"
+#include "player/renderer.h"
+
+namespace {
+
+using namespace fba;
+
+struct Scene {
+  Face face;
+  Rig rig;
+  bool ok = false;
+  std::string error;
+};
+
+const Scene& scene() {
+  static const std::unique_ptr<Scene> s = [] {
+    auto sc = std::make_unique<Scene>();
+    const std::string path = std::string(FBA_SOURCE_DIR) + "/samples/faces/song.glb";
+    Status st = player::load_face(path, player::FaceLoadOptions{}, &sc->face);
+    if (st) st = build_rig(sc->face, RigOptions{}, &sc->rig);
+    sc->ok = st.ok();
+    sc->error = st.message;
+    return sc;
+  }();
+  return *s;
+}
+
+// A frame of a smooth animation: jaw, smile, eyes, head turn.
+void pose(int i, FapValues* v) {
+  v->clear();
+  const double t = i * 0.08;
+  v->set(3, 300 + 300 * std::sin(t));        // open_jaw
+  v->set(12, 150 * std::sin(t * 0.7));       // raise_l_cornerlip
+  v->set(13, 150 * std::sin(t * 0.7));       // raise_r_cornerlip
+  v->set(23, 20000 * std::sin(t * 0.5));     // yaw_l_eyeball
+  v->set(24, 20000 * std::sin(t * 0.5));
+  v->set(49, 15000 * std::sin(t * 0.3));     // head_yaw
+}
+
+bool setup(benchmark::State& state) {
+  if (!scene().ok) {
+    state.SkipWithError(("no Song face: " + scene().error).c_str());
+    return false;
+  }
+  return true;
+}
+
+player::RenderOptions options_512() {
+  player::RenderOptions o;
+  o.width = o.height = 512;
+  return o;
+}
+
+void BM_Render(benchmark::State& state) {
+  if (!setup(state)) return;
+  const Scene& sc = scene();
+  player::RenderOptions o = options_512();
+  o.supersample = static_cast<int>(state.range(0));
+  player::Renderer r;
+  if (!r.init(sc.face, o)) return state.SkipWithError("renderer init failed");
+  RigFrame frame = make_frame(sc.rig);
+  FapValues v;
+  pose(10, &v);
+  animate(sc.rig, v, &frame);
+  Image im;
+  for (auto _ : state) {
+    r.render(frame.positions, &im);
+    benchmark::DoNotOptimize(im.rgba.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Render)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_AnimateRender(benchmark::State& state) {
+  if (!setup(state)) return;
+  const Scene& sc = scene();
+  player::Renderer r;
+  if (!r.init(sc.face, options_512())) return state.SkipWithError("renderer init failed");
+  RigFrame frame = make_frame(sc.rig);
+  FapValues v;
+  Image im;
+  int i = 0;
+  for (auto _ : state) {
+    pose(i++, &v);
+    animate(sc.rig, v, &frame);
+    r.render(frame.positions, &im);
+    benchmark::DoNotOptimize(im.rgba.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AnimateRender)->Unit(benchmark::kMillisecond);
+
+void BM_Animate(benchmark::State& state) {
+  if (!setup(state)) return;
+  const Scene& sc = scene();
+  RigFrame frame = make_frame(sc.rig);
+  FapValues v;
+  int i = 0;
+  for (auto _ : state) {
+    pose(i++, &v);
+    animate(sc.rig, v, &frame);
+    benchmark::DoNotOptimize(frame.positions.data());
+  }
+}
+BENCHMARK(BM_Animate)->Unit(benchmark::kMicrosecond);
+
+void BM_EncodePng(benchmark::State& state) {
+  if (!setup(state)) return;
+  const Scene& sc = scene();
+  player::Renderer r;
+  if (!r.init(sc.face, options_512())) return state.SkipWithError("renderer init failed");
+  RigFrame frame = make_frame(sc.rig);
+  FapValues v;
+  pose(10, &v);
+  animate(sc.rig, v, &frame);
+  Image im;
+  r.render(frame.positions, &im);
+  player::PngOptions po;
+  po.compression_level = static_cast<int>(state.range(0));
+  std::vector<std::uint8_t> png;
+  for (auto _ : state) {
+    player::encode_png(im, po, &png);
+    benchmark::DoNotOptimize(png.data());
+  }
+  state.counters["bytes"] = static_cast<double>(png.size());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EncodePng)->Arg(1)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
+
+void BM_EndToEnd(benchmark::State& state) {
+  if (!setup(state)) return;
+  const Scene& sc = scene();
+  player::Renderer r;
+  if (!r.init(sc.face, options_512())) return state.SkipWithError("renderer init failed");
+  RigFrame frame = make_frame(sc.rig);
+  FapValues v;
+  Image im;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("fba_bench_render_" + std::to_string(state.thread_index()) + ".png"))
+                               .string();
+  int i = 0;
+  for (auto _ : state) {
+    pose(i++, &v);
+    animate(sc.rig, v, &frame);
+    r.render(frame.positions, &im);
+    player::write_png(path, im);
+  }
+  std::remove(path.c_str());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EndToEnd)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
