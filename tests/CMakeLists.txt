@@ -34,6 +34,8 @@ fba_add_test(test_rig test_rig.cpp)
 fba_add_test(test_fap_mapping test_fap_mapping.cpp)
 fba_add_test(test_fba_conformance test_fba_conformance.cpp)
 fba_add_test(test_fba_encoder test_fba_encoder.cpp)
+fba_add_test(test_bit_io test_bit_io.cpp)
+fba_add_test(test_arith test_arith.cpp)
 fba_add_test(test_fba_encoder test_fba_encoder.cpp)
 
 if(FBA_BUILD_BENCHMARKS)

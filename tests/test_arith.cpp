@@ -1,0 +1,192 @@
+// Arithmetic coder: random round trips (fixed and adaptive models, many
+// segments), exact segment realignment, start-code emulation prevention,
+// model rescaling, and the stuffing error.
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "codec/arith_decoder.h"
+#include "codec/arith_encoder.h"
+#include "codec/arith_model.h"
+#include "codec/bit_reader.h"
+#include "codec/bit_writer.h"
+
+namespace fba::codec {
+namespace {
+
+int longest_zero_run(const std::vector<std::uint8_t>& bytes) {
+  int run = 0, best = 0;
+  for (std::uint8_t b : bytes)
+    for (int i = 7; i >= 0; --i) {
+      run = (b >> i) & 1 ? 0 : run + 1;
+      best = std::max(best, run);
+    }
+  return best;
+}
+
+TEST(ArithModel, UniformAndUpdate) {
+  ArithModel m;
+  m.init(5);
+  EXPECT_EQ(m.total(), 5u);
+  EXPECT_EQ(m.cumul()[5], 0);
+  m.update(2);
+  EXPECT_EQ(m.total(), 6u);
+  EXPECT_EQ(m.cumul()[2], 4);  // freq 2,1,1 of symbols 2..4
+  EXPECT_EQ(m.cumul()[3], 2);
+}
+
+TEST(ArithModel, RescalesAtMaxFrequency) {
+  ArithModel m;
+  m.init(3);
+  for (int i = 0; i < 20000; ++i) {
+    m.update(i % 7 == 0 ? 1 : 0);
+    ASSERT_LE(m.total(), static_cast<std::uint32_t>(ArithModel::kMaxFrequency));
+    for (int j = 0; j < 3; ++j) ASSERT_GT(m.cumul()[j], m.cumul()[j + 1]);  // every freq >= 1
+  }
+}
+
+struct Segment {
+  std::vector<int> alphabet;  // model size per symbol slot
+  std::vector<int> symbols;
+  bool adaptive;
+  std::uint32_t tail;  // fixed-length field after the segment (5 bits)
+};
+
+TEST(Arith, RandomSegmentsRoundTripAndRealign) {
+  const std::uint32_t seed = std::random_device{}();
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  std::vector<Segment> segs(200);
+  for (auto& s : segs) {
+    s.adaptive = rng() % 2;
+    const int slots = static_cast<int>(rng() % 8);  // 0 symbols allowed: an empty segment
+    const int len = static_cast<int>(rng() % 60);
+    for (int k = 0; k < slots; ++k) s.alphabet.push_back(1 + static_cast<int>(rng() % 3721));
+    for (int i = 0; slots && i < len; ++i) {
+      const int n = s.alphabet[i % slots];
+      // Skewed: mostly near the middle (like prediction residuals), sometimes anywhere.
+      int v = rng() % 4 ? n / 2 + static_cast<int>(rng() % 5) - 2 : static_cast<int>(rng() % n);
+      s.symbols.push_back(std::max(0, std::min(n - 1, v)));
+    }
+    s.tail = rng() & 31;
+  }
+  BitWriter w;
+  ArithEncoder enc;
+  std::vector<std::uint64_t> ends;
+  for (const auto& s : segs) {
+    std::vector<ArithModel> models(s.alphabet.size());
+    for (size_t k = 0; k < models.size(); ++k) models[k].init(s.alphabet[k]);
+    enc.reset();
+    for (size_t i = 0; i < s.symbols.size(); ++i) {
+      ArithModel& m = models[i % models.size()];
+      enc.encode(s.symbols[i], m, &w);
+      if (s.adaptive) m.update(s.symbols[i]);
+    }
+    enc.flush(&w);
+    ends.push_back(w.position());
+    w.write(s.tail, 5);
+  }
+  w.stuff_to_byte();
+  w.write(0x000001B1, 32);
+
+  BitReader r;
+  r.open_memory(w.bytes().data(), w.bytes().size());
+  ArithDecoder dec;
+  for (size_t si = 0; si < segs.size(); ++si) {
+    const auto& s = segs[si];
+    std::vector<ArithModel> models(s.alphabet.size());
+    for (size_t k = 0; k < models.size(); ++k) models[k].init(s.alphabet[k]);
+    dec.reset(&r);
+    for (size_t i = 0; i < s.symbols.size(); ++i) {
+      ArithModel& m = models[i % models.size()];
+      const int got = dec.decode(m);
+      ASSERT_EQ(got, s.symbols[i]) << "seed " << seed << " segment " << si << " symbol " << i;
+      if (s.adaptive) m.update(got);
+    }
+    ASSERT_TRUE(dec.finish().ok());
+    ASSERT_EQ(r.position(), ends[si]) << "seed " << seed << " segment " << si;
+    ASSERT_EQ(r.read(5), s.tail);
+  }
+  EXPECT_FALSE(r.overrun());
+}
+
+// The lowest symbol of a big alphabet emits runs of zeros: the coder must
+// break them with a stuffing 1 after 22 zeros, and the decoder remove it.
+TEST(Arith, StartCodeEmulationPrevention) {
+  ArithModel m;
+  m.init(3000);
+  BitWriter w;
+  ArithEncoder enc;
+  enc.reset();
+  for (int i = 0; i < 400; ++i) enc.encode(2999, m, &w);
+  enc.flush(&w);
+  const std::uint64_t end = w.position();
+  w.write(0, 20);  // zeros right after the segment: they are not stuffed
+  w.write(1, 1);
+  w.zero_pad_to_byte();
+  std::vector<std::uint8_t> payload = w.bytes();
+  payload.resize(payload.size() - 3);  // look only at the segment's bytes
+  EXPECT_LE(longest_zero_run(payload), 22);
+
+  BitReader r;
+  r.open_memory(w.bytes().data(), w.bytes().size());
+  ArithDecoder dec;
+  dec.reset(&r);
+  for (int i = 0; i < 400; ++i) ASSERT_EQ(dec.decode(m), 2999) << i;
+  ASSERT_TRUE(dec.finish().ok());
+  EXPECT_EQ(r.position(), end);
+  EXPECT_EQ(r.read(20), 0u);
+  EXPECT_EQ(r.read(1), 1u);
+}
+
+TEST(Arith, ZeroStuffingBitIsAnError) {
+  ArithModel m;
+  m.init(3000);
+  BitWriter w;
+  ArithEncoder enc;
+  enc.reset();
+  for (int i = 0; i < 400; ++i) enc.encode(2999, m, &w);
+  enc.flush(&w);
+  w.write(0xFFFFFFFF, 32);
+  std::vector<std::uint8_t> bytes = w.bytes();
+  // Find the first stuffing bit: the bit after the first run of 22 zeros.
+  int run = 0;
+  size_t bit = 0;
+  for (; bit < bytes.size() * 8; ++bit) {
+    const int b = (bytes[bit / 8] >> (7 - bit % 8)) & 1;
+    if (run == 22) break;
+    run = b ? 0 : run + 1;
+  }
+  ASSERT_LT(bit, bytes.size() * 8);
+  ASSERT_EQ((bytes[bit / 8] >> (7 - bit % 8)) & 1, 1);
+  bytes[bit / 8] = static_cast<std::uint8_t>(bytes[bit / 8] & ~(1u << (7 - bit % 8)));
+  BitReader r;
+  r.open_memory(bytes.data(), bytes.size());
+  ArithDecoder dec;
+  dec.reset(&r);
+  for (int i = 0; i < 400; ++i) dec.decode(m);
+  const Status s = dec.finish();
+  EXPECT_EQ(s.code, Errc::kCorrupt);
+  EXPECT_NE(s.message.find("bit " + std::to_string(bit)), std::string::npos) << s.message;
+}
+
+TEST(Arith, EmptySegmentIsTwoBits) {
+  BitWriter w;
+  ArithEncoder enc;
+  enc.reset();
+  enc.flush(&w);
+  EXPECT_EQ(w.position(), 2u);
+  w.write(0x2A, 6);
+  BitReader r;
+  r.open_memory(w.bytes().data(), w.bytes().size());
+  ArithDecoder dec;
+  dec.reset(&r);
+  ASSERT_TRUE(dec.finish().ok());
+  EXPECT_EQ(r.position(), 2u);
+  EXPECT_EQ(r.read(6), 0x2Au);
+}
+
+}  // namespace
+}  // namespace fba::codec
