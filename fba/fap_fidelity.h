@@ -1,0 +1,81 @@
+// FAP fidelity: does each low-level FAP move its feature point as the standard
+// says on a given face and rig (issue 6 "Evaluation")? Also the range-extreme
+// safety check (no flipped triangle, no exploded vertex).
+//
+// Test value: v = a quarter of the FAP's default I range, where the range in
+// FAPU counts is I max (quantized) x QP at fap_quant 1 (the largest value a
+// default intra frame can carry: spec §5.5-5.6, value = Q·QP·fap_quant).
+// Unidirectional FAPs (3, 14, 41, 42, 47) are tested at +v only.
+//
+// Translation FAPs: the FP (on its mesh vertex) moves by d; with e the FAP's
+// positive direction (sign x axis): target = v·FAPU (model units), moved = d·e,
+// cosine = d·e / |d| (times the sign of v: the cosine with the target's direction). ok when |moved − target| <= 10% |target| and cosine >= 0.95.
+// Rotation FAPs (eyeballs 23-26, head 48-50): the rotation of the FP (for the
+// head FP 7.1 is the pivot, so the nose tip 9.3 — else the first FP of the
+// head that is off the pivot — is measured) about the FAP's axis through the
+// rig joint's pivot: target = v·AU (radians), moved = the measured signed angle,
+// cosine between the measured displacement and the displacement an exact
+// rotation gives. ok when the angle is within 5% and the cosine >= 0.95.
+// FAPs the face cannot show (no FP, no tongue, no ears, pupil dilation, tongue
+// roll without an axis) get shown = false and a reason; they are not ok.
+//
+// Based on: shared/DESIGN.md "FAP semantics that tests can check"; issue 6.
+// Units: model units and radians (as the JSON of `fbaplayer eval`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fba/face.h"
+#include "fba/fap_table.h"
+#include "fba/rig.h"
+#include "fba/status.h"
+
+namespace fba {
+
+// The default I range of FAP n in FAPU counts (I max x QP) and the test value (a quarter).
+int fap_default_range(int n);
+int fap_test_value(int n);
+
+struct FapFidelityRow {
+  int fap = 0;
+  double value = 0;   // FAPU counts (or AU)
+  FpId fp;            // the FP measured
+  bool shown = false; // false: the face cannot show this FAP (see reason)
+  double target = 0;  // model units or radians
+  double moved = 0;   // model units or radians
+  double cosine = 0;
+  bool ok = false;
+  std::string reason;  // why not shown / not ok; empty when ok
+};
+
+// Evaluates every FAP 3..68 on the rig at +v and (bidirectional) -v, each FAP
+// alone from the neutral face. Rows in FAP order, + before -. Errors: kInvalidArgument
+// when the rig does not belong to the face (mesh count or sizes differ).
+Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows);
+
+struct ExtremeCheck {
+  int fap = 0;
+  double value = 0;          // the range extreme, FAPU counts
+  int flipped = 0;           // skin triangles whose normal turned > 90 degrees
+  double max_move = 0;       // largest vertex displacement, model units
+  double bound = 0;          // 2 x the largest target displacement, model units
+  bool finite = true;        // every position finite
+  bool ok() const { return finite && flipped == 0 && max_move <= bound; }
+};
+
+// Every FAP 3..68 the rig can show, alone, at +range and (bidirectional) -range.
+// The largest target displacement is range·FAPU for translations and the chord
+// 2·sin(θ/2)·R of the farthest vertex of the rotating part for rotations.
+Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeCheck>* out);
+
+// Bound used to call a vertex "exploded" for arbitrary FAP values (real
+// streams): 2 x the sum over FAPs of their target displacement (model units),
+// as above, plus 1e-4 of the skin's size. `radius` = the largest distance of
+// any vertex from the head pivot.
+double explosion_bound(const Rig& rig, const std::array<double, kNumFaps>& values, double radius);
+
+// Largest distance of any neutral vertex of the rig from the head pivot.
+double rig_radius(const Rig& rig);
+
+}  // namespace fba

@@ -1,0 +1,30 @@
+#include "tests/eval/eval_faces.h"
+
+#include "player/face_io.h"
+
+namespace fba::eval {
+
+std::vector<std::string> sample_face_names() { return {"song", "mediapipe", "cgal-head"}; }
+
+std::filesystem::path sample_face_path(const std::filesystem::path& source_dir, const std::string& name) {
+  return source_dir / "samples" / "faces" / (name + ".glb");
+}
+
+Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out) {
+  player::FaceLoadOptions options;
+  Status s = player::load_face(sample_face_path(source_dir, name).string(), options, out);
+  if (s) out->name = name;
+  return s;
+}
+
+Status load_sample_faces(const std::filesystem::path& source_dir, std::vector<NamedFace>* out) {
+  for (const std::string& name : sample_face_names()) {
+    NamedFace f;
+    f.name = name;
+    if (Status s = load_sample_face(source_dir, name, &f.face); !s) return s;
+    out->push_back(std::move(f));
+  }
+  return Status::success();
+}
+
+}  // namespace fba::eval

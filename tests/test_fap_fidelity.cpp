@@ -1,0 +1,80 @@
+// FAP fidelity (issue 6) on the three sample faces: every FAP whose FP the face
+// has moves it by v x FAPU along its axis (10%, cosine 0.95) or rotates it by
+// v x AU (5%), at +v and -v; and no FAP at its range extremes flips a triangle
+// or moves a vertex more than twice its largest target displacement.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "fba/fap_fidelity.h"
+#include "fba/rig.h"
+#include "tests/eval/eval_faces.h"
+#include "tests/shared_data.h"
+
+namespace fba {
+namespace {
+
+class FapFidelity : public ::testing::TestWithParam<std::string> {};
+
+bool measurable(int n) {
+  const FapInfo& f = fap_info(n);
+  return f.motion == Motion::kTranslation || (f.motion == Motion::kRotation && f.axis != Axis::kNone);
+}
+
+// The FP the row measures is a vertex of the face (else the face cannot show it).
+bool face_has_vertex_fp(const Face& face, FpId id) {
+  return face.has_fp(id) && face.fps[fp_dense_index(id)]->mesh >= 0;
+}
+
+TEST_P(FapFidelity, EveryFapMovesItsFeaturePointAsTheStandardSays) {
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
+  Rig rig;
+  Status s = build_rig(face, RigOptions{}, &rig);
+  ASSERT_TRUE(s) << s.message;
+  std::vector<FapFidelityRow> rows;
+  ASSERT_TRUE(evaluate_fap_fidelity(face, rig, &rows));
+  int ok = 0, shown = 0;
+  std::string cannot;
+  for (const FapFidelityRow& r : rows) {
+    if (r.shown) ++shown;
+    if (r.ok) ++ok;
+    const bool must = measurable(r.fap) && face_has_vertex_fp(face, r.fp);
+    if (!r.shown) {
+      if (r.value >= 0) cannot += "  FAP " + std::to_string(r.fap) + " " + fap_info(r.fap).name + ": " + r.reason + "\n";
+      EXPECT_FALSE(must) << GetParam() << ": FAP " << r.fap << " " << fap_info(r.fap).name
+                         << " not shown although FP " << to_string(r.fp) << " exists: " << r.reason;
+      continue;
+    }
+    if (!measurable(r.fap)) continue;
+    EXPECT_TRUE(r.ok) << GetParam() << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value << ": target "
+                      << r.target << " moved " << r.moved << " cosine " << r.cosine << " (" << r.reason << ")";
+  }
+  std::printf("%s: %d of %zu rows ok, %d shown; cannot show:\n%s", GetParam().c_str(), ok, rows.size(), shown,
+              cannot.c_str());
+}
+
+TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  std::vector<ExtremeCheck> checks;
+  ASSERT_TRUE(check_fap_extremes(face, rig, &checks));
+  EXPECT_GT(checks.size(), 20u);
+  for (const ExtremeCheck& c : checks)
+    EXPECT_TRUE(c.ok()) << GetParam() << ": FAP " << c.fap << " " << fap_info(c.fap).name << " at " << c.value << ": "
+                        << c.flipped << " flipped, max move " << c.max_move << " > bound " << c.bound
+                        << (c.finite ? "" : ", non-finite");
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleFaces, FapFidelity, ::testing::Values("song", "mediapipe", "cgal-head"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string n = param_info.param;
+                           for (char& ch : n)
+                             if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace fba

@@ -1,0 +1,102 @@
+// Muscle recognition and jaw checks (issue 5) over variants of the three
+// sample faces, for the corrected muscle table (must pass everywhere) and the
+// paper's table as printed (reported only). A sample of the variants keeps this
+// to seconds; tests/bench/recognition_full runs >= 50 variants.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "fba/face_variants.h"
+#include "tests/eval/eval_faces.h"
+#include "tests/shared_data.h"
+#include "tests/eval/muscle_recognition.h"
+
+namespace fba {
+namespace {
+
+std::uint64_t test_seed() {
+  if (const char* s = std::getenv("FBA_SEED")) return std::strtoull(s, nullptr, 10);
+  return 1;
+}
+
+struct Tables {
+  eval::RecognitionTable corrected, paper;
+  bool ready = false;
+  std::string error;
+};
+
+// Computed once for all tests of this file.
+const Tables& tables() {
+  static Tables t = [] {
+    Tables r;
+    const std::uint64_t seed = test_seed();
+    std::printf("muscle recognition: variant seed %llu (set FBA_SEED to change)\n",
+                static_cast<unsigned long long>(seed));
+    std::vector<eval::NamedFace> faces;
+    if (Status s = eval::load_sample_faces(fba::test::source_dir(), &faces); !s) {
+      r.error = s.message;
+      return r;
+    }
+    for (const eval::NamedFace& f : faces) {
+      std::vector<FaceVariant> variants;
+      if (Status s = make_face_variants(f.face, 2, seed, ShapeChangeOptions{}, &variants); !s) {
+        r.error = s.message;
+        return r;
+      }
+      for (const FaceVariant& v : variants) {
+        for (MuscleVariant mv : {MuscleVariant::kCorrected, MuscleVariant::kPaper}) {
+          RigOptions options;
+          options.variant = mv;
+          eval::FaceRecognition rec;
+          if (Status s = eval::recognise(v.face, options, &rec); !s) {
+            r.error = v.name + ": " + s.message;
+            return r;
+          }
+          (mv == MuscleVariant::kCorrected ? r.corrected : r.paper).add(v.name, v.vertex_class, rec);
+        }
+      }
+    }
+    std::printf("%s", r.corrected.format("Recognition, corrected key points (default):").c_str());
+    std::printf("%s", r.paper.format("Recognition, the paper's Tables 1-2 as printed:").c_str());
+    r.ready = true;
+    return r;
+  }();
+  return t;
+}
+
+TEST(MuscleRecognition, CorrectedTableRecognisesEveryMuscleInEveryClass) {
+  const Tables& t = tables();
+  ASSERT_TRUE(t.ready) << t.error;
+  for (int i = 0; i < kNumMuscles; ++i)
+    for (int c = 0; c < kNumVertexClasses; ++c) {
+      EXPECT_GT(t.corrected.total[i][c], 0);
+      EXPECT_EQ(t.corrected.passed[i][c], t.corrected.total[i][c])
+          << muscle_table(MuscleVariant::kCorrected)[i].name << " in class " << to_string(static_cast<VertexClass>(c));
+    }
+  int shown = 0;
+  for (const std::string& f : t.corrected.failures)
+    if (f.find(": jaw:") == std::string::npos && shown++ < 60) ADD_FAILURE() << f;
+}
+
+TEST(MuscleRecognition, JawOpensTheLowerFaceOnly) {
+  const Tables& t = tables();
+  ASSERT_TRUE(t.ready) << t.error;
+  for (int c = 0; c < kNumVertexClasses; ++c)
+    EXPECT_EQ(t.corrected.jaw_passed[c], t.corrected.jaw_total[c]) << to_string(static_cast<VertexClass>(c));
+  for (const std::string& f : t.corrected.failures)
+    if (f.find(": jaw:") != std::string::npos) ADD_FAILURE() << f;
+}
+
+TEST(MuscleRecognition, PaperTableIsMeasured) {
+  const Tables& t = tables();
+  ASSERT_TRUE(t.ready) << t.error;
+  // The printed table is the paper's variant: reported, not required to pass.
+  int total = 0;
+  for (int i = 0; i < kNumMuscles; ++i)
+    for (int c = 0; c < kNumVertexClasses; ++c) total += t.paper.total[i][c];
+  EXPECT_EQ(total, kNumMuscles * 18);
+}
+
+}  // namespace
+}  // namespace fba

@@ -1,0 +1,144 @@
+// Real streams (issue 6): every .fap under shared/data/fap and the reference
+// decodes in shared/conformance/fba/expected animate every sample face without
+// a flipped skin triangle (head rotation removed) or an exploded vertex; the
+// decoded yes_0 stream nods (head pitch dominates head yaw).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+
+#include "codec/fap_text.h"
+#include "fba/animate.h"
+#include "fba/face_variants.h"
+#include "fba/fap_fidelity.h"
+#include "fba/fap_state.h"
+#include "fba/high_level_faps.h"
+#include "tests/eval/eval_faces.h"
+#include "tests/shared_data.h"
+
+namespace fba {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> real_streams() {
+  std::vector<fs::path> out;
+  for (const fs::path& dir : {fba::test::shared_dir() / "data" / "fap", fba::test::shared_dir() / "conformance" / "fba" / "expected"}) {
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_regular_file() && e.path().extension() == ".fap") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct StreamResult {
+  std::int64_t frames = 0;
+  int flipped_frames = 0, exploded_frames = 0;
+  int worst_flips = 0;
+  double worst_ratio = 0;  // max move / bound
+  std::int64_t first_bad_frame = -1;
+  // Facing direction (head joint applied to +Z) per frame: pitch and yaw, radians.
+  std::vector<double> pitch, yaw;
+};
+
+Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult* r) {
+  codec::FapTextReader reader;
+  if (Status s = reader.open(path.string()); !s) return s;
+  FapState state;
+  FapValues values;
+  RigFrame frame = make_frame(rig);
+  const int skin = rig.skin_mesh;
+  std::vector<glm::vec3> local(rig.neutral[skin].size());
+  const double radius = rig_radius(rig);
+  FapFrame f;
+  while (reader.next_frame(&f)) {
+    state.apply(f);
+    state.fill(&values);
+    add_high_level_faps(default_high_level_table(), &values);
+    animate(rig, values, &frame);
+    ++r->frames;
+    const auto joints = joint_matrices(rig, frame.pose);
+    const glm::mat4 inv_head = glm::inverse(joints[kJointHead]);
+    for (size_t v = 0; v < local.size(); ++v) local[v] = glm::vec3(inv_head * glm::vec4(frame.positions[skin][v], 1.0f));
+    const int flips = count_flipped_triangles(rig.neutral[skin], local, face.meshes[skin].triangles);
+    const double bound = explosion_bound(rig, values.value, radius);
+    double max_move = 0;
+    bool finite = true;
+    for (size_t m = 0; m < rig.neutral.size(); ++m)
+      for (size_t v = 0; v < rig.neutral[m].size(); ++v) {
+        const glm::vec3 p = frame.positions[m][v];
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) finite = false;
+        max_move = std::max(max_move, static_cast<double>(glm::length(p - rig.neutral[m][v])));
+      }
+    if (flips) ++r->flipped_frames;
+    r->worst_flips = std::max(r->worst_flips, flips);
+    const bool exploded = !finite || max_move > bound;
+    if (exploded) ++r->exploded_frames;
+    r->worst_ratio = std::max(r->worst_ratio, bound > 0 ? max_move / bound : 0.0);
+    if ((flips || exploded) && r->first_bad_frame < 0) r->first_bad_frame = f.frame_number;
+    const glm::vec3 fwd = glm::normalize(glm::vec3(joints[kJointHead] * glm::vec4(0, 0, 1, 0)));
+    r->pitch.push_back(std::asin(std::clamp(-static_cast<double>(fwd.y), -1.0, 1.0)));
+    r->yaw.push_back(std::atan2(static_cast<double>(fwd.x), static_cast<double>(fwd.z)));
+  }
+  return reader.status();
+}
+
+class RealStreams : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RealStreams, AnimateWithoutFlipsOrExplosions) {
+  FBA_REQUIRE_SHARED();
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  const auto streams = real_streams();
+  ASSERT_GE(streams.size(), 15u);
+  for (const fs::path& p : streams) {
+    StreamResult r;
+    Status s = play(face, rig, p, &r);
+    ASSERT_TRUE(s) << s.message;
+    std::printf("%s %-40s %5lld frames, %d with flips (worst %d), %d exploded, max move/bound %.2f\n", GetParam().c_str(),
+                p.filename().string().c_str(), static_cast<long long>(r.frames), r.flipped_frames, r.worst_flips,
+                r.exploded_frames, r.worst_ratio);
+    EXPECT_GT(r.frames, 0) << p;
+    EXPECT_EQ(r.flipped_frames, 0) << GetParam() << " " << p.filename() << ": first bad frame " << r.first_bad_frame;
+    EXPECT_EQ(r.exploded_frames, 0) << GetParam() << " " << p.filename() << ": first bad frame " << r.first_bad_frame;
+  }
+}
+
+TEST_P(RealStreams, YesNods) {
+  FBA_REQUIRE_SHARED();
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  StreamResult r;
+  ASSERT_TRUE(play(face, rig, fba::test::shared_dir() / "conformance/fba/expected/yes_0.fap", &r));
+  auto spread = [](const std::vector<double>& x) {
+    double mean = 0, var = 0;
+    for (double v : x) mean += v;
+    mean /= x.size();
+    for (double v : x) var += (v - mean) * (v - mean);
+    return std::sqrt(var / x.size());
+  };
+  const double sp = spread(r.pitch), sy = spread(r.yaw);
+  std::printf("%s yes_0: facing pitch spread %.4f rad, yaw spread %.4f rad\n", GetParam().c_str(), sp, sy);
+  EXPECT_GT(sp, 0.01);
+  EXPECT_GT(sp, 1.5 * sy);
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleFaces, RealStreams, ::testing::Values("song", "mediapipe", "cgal-head"),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string n = param_info.param;
+                           for (char& ch : n)
+                             if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace fba
