@@ -10,18 +10,17 @@
 // frame depends only on its own FAP values, so the output is byte-identical for
 // any number of threads.
 //
-// The default face (--face omitted) is the bundled samples/faces/song.glb,
-// looked up in $FBA_SAMPLES/faces/, then in samples/faces/ of the executable's
-// directory and up to four parent directories (a build tree inside the source
-// tree), then in <prefix>/share/fba/samples/faces/.
+// The default face (--face omitted) is the bundled Song face found by
+// default_face_path() (player/cli_common.h): <prefix>/share/fba/faces/song.glb
+// or samples/faces/song.glb in a directory above the executable.
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
 #include <deque>
+#include <limits>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -34,6 +33,7 @@
 #include "fba/rig.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 #include "player/contact_sheet.h"
 #include "player/face_io.h"
 #include "player/playback.h"
@@ -55,7 +55,7 @@ constexpr const char* kUsage =
     "  --fdp FILE           sidecar feature points for FACE (.json or Xface .fdp)\n"
     "  -o, --output DIR     frame directory (created if missing); may be omitted with --sheet/--video\n"
     "  --size WxH           image size in pixels (default 512x512; one number = square)\n"
-    "  --frames A:B         output frames A..B-1 only (either end may be omitted)\n"
+    "  --frames A:B         output frames A..B only (inclusive; either end may be omitted)\n"
     "  --threads N          worker threads (default: all cores)\n"
     "  --sheet SHEET.png    contact sheet of 16 evenly spaced frames with their numbers\n"
     "  --video OUT.mp4      H.264 MP4 at the stream's frame rate (needs ffmpeg)\n"
@@ -65,38 +65,6 @@ constexpr const char* kUsage =
     "  --quiet              no progress bar or summary\n";
 
 constexpr std::int64_t kMaxFrames = 1000000;  // ~11 h at 25 fps: beyond, insist on --frames
-
-std::string exe_dir() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : p.parent_path().string();
-}
-
-Status find_default_face(std::string* path) {
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("FBA_SAMPLES"); env && *env)
-    candidates.push_back(fs::path(env) / "faces" / "song.glb");
-  const std::string dir = exe_dir();
-  if (!dir.empty()) {
-    fs::path d = dir;
-    for (int up = 0; up <= 4; ++up) {
-      candidates.push_back(d / "samples" / "faces" / "song.glb");
-      if (!d.has_parent_path() || d.parent_path() == d) break;
-      d = d.parent_path();
-    }
-    candidates.push_back(fs::path(dir) / ".." / "share" / "fba" / "samples" / "faces" / "song.glb");
-  }
-  for (const auto& c : candidates) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) {
-      *path = c.lexically_normal().string();
-      return Status::success();
-    }
-  }
-  return Status::error(Errc::kIoError,
-                       "no --face given and the bundled face samples/faces/song.glb was not found "
-                       "(set FBA_SAMPLES to the samples directory or pass --face FACE)");
-}
 
 Status parse_size(const std::string& text, int* w, int* h) {
   const auto bad = [&] {
@@ -111,33 +79,6 @@ Status parse_size(const std::string& text, int* w, int* h) {
     return *out >= 16 && *out <= 8192;
   };
   if (!num(a, w) || !num(b, h)) return bad();
-  return Status::success();
-}
-
-// "A:B", "A:", ":B", or "A" (just frame A). B is exclusive.
-Status parse_frames(const std::string& text, std::int64_t* first, std::int64_t* last) {
-  const auto bad = [&] {
-    return Status::error(Errc::kInvalidArgument,
-                         "option --frames needs A:B (frames A..B-1, A < B, either may be omitted), got '" +
-                             text + "'");
-  };
-  auto num = [](const std::string& s, std::int64_t* out) {
-    if (s.empty() || s.size() > 12 || s.find_first_not_of("0123456789") != std::string::npos) return false;
-    *out = std::stoll(s);
-    return true;
-  };
-  const auto colon = text.find(':');
-  if (colon == std::string::npos) {
-    if (!num(text, first)) return bad();
-    *last = *first + 1;
-    return Status::success();
-  }
-  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-  *first = 0;
-  *last = -1;  // open end
-  if (!a.empty() && !num(a, first)) return bad();
-  if (!b.empty() && !num(b, last)) return bad();
-  if (*last >= 0 && *last <= *first) return bad();
   return Status::success();
 }
 
@@ -255,9 +196,13 @@ int cli_render(const Args& args) {
   if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_error(s);
   if (auto v = a.get("background"))
     if (Status s = parse_color(*v, ro.background); !s) return report_error(s);
-  std::int64_t first = 0, last = -1;
-  if (auto v = a.get("frames"))
-    if (Status s = parse_frames(*v, &first, &last); !s) return report_error(s);
+  std::int64_t first = 0, last = -1;  // output frames [first, last); -1: to the end
+  if (auto v = a.get("frames")) {
+    std::int64_t lo = 0, hi = 0;
+    if (Status s = parse_frame_range(*v, &lo, &hi); !s) return report_error(s);
+    first = lo;
+    last = hi == std::numeric_limits<std::int64_t>::max() ? -1 : hi + 1;
+  }
   long long threads = std::max(1u, std::thread::hardware_concurrency());
   if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_error(s);
 
@@ -294,8 +239,15 @@ int cli_render(const Args& args) {
 
   // The face and its rig.
   std::string face_path = a.get_or("face", "");
-  if (face_path.empty())
-    if (Status s = find_default_face(&face_path); !s) return report_error(s);
+  if (face_path.empty()) {
+    face_path = default_face_path();
+    std::error_code ec;
+    if (!fs::is_regular_file(face_path, ec))
+      return report_error(Status::error(
+          Errc::kIoError, "no --face given and the bundled face was not found (looked for "
+                          "share/fba/faces/song.glb and samples/faces/song.glb above the executable, "
+                          "then " + face_path + "): pass --face FACE"));
+  }
   FaceLoadOptions lo;
   lo.fdp_path = a.get_or("fdp", "");
   Face face;

@@ -130,16 +130,22 @@ void Rasterizer::draw(const ScreenVertex& va, const ScreenVertex& vb, const Scre
   const std::int64_t bx = -(a.y - c.y) * kOne, by = (a.x - c.x) * kOne;
   const std::int64_t cx = -(b.y - a.y) * kOne, cy = (b.x - a.x) * kOne;
 
+  // Depth plane z = z0 + dzdx * x + dzdy * y over sample indices (exact for
+  // NDC z, which is affine in screen space).
   const float inv_area = 1.0f / static_cast<float>(area);
   const float dzb = (zb - za) * inv_area, dzc = (zc - za) * inv_area;
+  const float dzdx = static_cast<float>(bx) * dzb + static_cast<float>(cx) * dzc;
+  const float dzdy = static_cast<float>(by) * dzb + static_cast<float>(cy) * dzc;
+  const float z00 = za + static_cast<float>(row_b + bias_b) * dzb + static_cast<float>(row_c + bias_c) * dzc;
 
   for (int y = y0; y <= y1; ++y) {
     std::int64_t ea = row_a, eb = row_b, ec = row_c;
+    const float z_row = z00 + static_cast<float>(y - y0) * dzdy;
     float* depth_row = depth_.data() + static_cast<std::size_t>(y) * width_;
     std::uint32_t* id_row = ids_.data() + static_cast<std::size_t>(y) * width_;
     for (int x = x0; x <= x1; ++x) {
       if ((ea | eb | ec) >= 0) {
-        const float z = za + static_cast<float>(eb + bias_b) * dzb + static_cast<float>(ec + bias_c) * dzc;
+        const float z = z_row + static_cast<float>(x - x0) * dzdx;
         if (z < depth_row[x] && z >= 0.0f) {
           depth_row[x] = z;
           id_row[x] = id;

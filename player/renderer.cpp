@@ -13,6 +13,8 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "fba/mesh_topology.h"
+
 namespace fba::player {
 namespace {
 
@@ -50,9 +52,10 @@ const SrgbTables& tables() {
   return t;
 }
 
-std::uint8_t encode(float linear) {
-  const float c = std::clamp(linear, 0.0f, 1.0f);
-  return tables().to_srgb[static_cast<int>(c * (SrgbTables::kOutSize - 1) + 0.5f)];
+// Index into SrgbTables::to_srgb for a linear value (clamped to 0..1; NaN -> 0).
+inline int srgb_index(float linear) {
+  const float c = linear > 0.0f ? (linear < 1.0f ? linear : 1.0f) : 0.0f;
+  return static_cast<int>(c * (SrgbTables::kOutSize - 1) + 0.5f);
 }
 
 // Colours of the built-in materials (sRGB picks, converted to linear).
@@ -212,9 +215,7 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
         mat.kind = textured ? kKindPlain : kKindPaintedEye;
         mat.specular = 0.45f;
         mat.shininess = 80.0f;
-        glm::vec3 lo(1e30f), hi(-1e30f);
-        for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-        mat.eye_centre = nv ? 0.5f * (lo + hi) : glm::vec3(0.0f);
+        mat.eye_centre = nv ? 0.5f * (lo + hi) : glm::vec3(0.0f);  // bounding-box centre
         const FpId pupil = mesh.role == MeshRole::kEyeLeft ? FpId{3, 5} : FpId{3, 6};
         mat.eye_axis = glm::vec3(0, 0, 1);
         if (face.has_fp(pupil)) {
@@ -243,6 +244,7 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
     }
   }
   accum_.resize(max_vertices);
+  find_mouth_cavity(face);
 
   // Lights are fixed to the camera: rotate camera-space directions to model space.
   const glm::mat3 to_model = glm::transpose(glm::mat3(camera_.view));
@@ -254,10 +256,66 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
   return Status::success();
 }
 
+void Renderer::find_mouth_cavity(const fba::Face& face) {
+  cavity_ = Cavity{};
+  const int skin = face.find_mesh(MeshRole::kSkin);
+  if (skin < 0 || !face.has_fp({8, 3}) || !face.has_fp({8, 4})) return;
+  glm::vec3 centre;
+  if (face.has_fp({2, 2}) && face.has_fp({2, 3}))
+    centre = 0.5f * (face.fp_position({2, 2}) + face.fp_position({2, 3}));
+  else if (face.has_fp({8, 1}) && face.has_fp({8, 2}))
+    centre = 0.5f * (face.fp_position({8, 1}) + face.fp_position({8, 2}));
+  else
+    return;
+  const float mw0 = glm::length(face.fp_position({8, 3}) - face.fp_position({8, 4}));
+  if (!(mw0 > 0.0f)) return;
+  const fba::Mesh& mesh = face.meshes[skin];
+  fba::MeshTopology topo;
+  if (!fba::build_topology(mesh, &topo)) return;
+  // The inner-lip loop: a closed boundary loop around the mouth centre, no wider
+  // than the mouth (which excludes a face mask's outer border).
+  int best = -1;
+  float best_dist = 0.0f;
+  for (std::size_t i = 0; i < topo.boundary_loops.size(); ++i) {
+    const auto& loop = topo.boundary_loops[i];
+    if (!loop.closed || loop.vertices.size() < 3) continue;
+    glm::vec3 c(0.0f);
+    for (auto v : loop.vertices) c += mesh.positions[v];
+    c /= static_cast<float>(loop.vertices.size());
+    float radius = 0.0f;
+    for (auto v : loop.vertices) radius = std::max(radius, glm::length(mesh.positions[v] - c));
+    const float dist = glm::length(c - centre);
+    if (radius > 0.8f * mw0 || dist > 0.4f * mw0) continue;
+    if (best < 0 || dist < best_dist) best = static_cast<int>(i), best_dist = dist;
+  }
+  if (best < 0) return;
+  cavity_.mesh = skin;
+  cavity_.loop = topo.boundary_loops[best].vertices;
+  cavity_.depth = 0.6f * mw0;
+  // Newell normal of the neutral loop; make it point to the front (+Z).
+  glm::vec3 n(0.0f);
+  for (std::size_t i = 0; i < cavity_.loop.size(); ++i)
+    n += glm::cross(mesh.positions[cavity_.loop[i]],
+                    mesh.positions[cavity_.loop[(i + 1) % cavity_.loop.size()]]);
+  cavity_.sign = n.z < 0.0f ? -1.0f : 1.0f;
+  cavity_.screen.resize(cavity_.loop.size() + 1);
+  cavity_.first_triangle = static_cast<std::uint32_t>(triangle_mesh_.size());
+  triangle_mesh_.insert(triangle_mesh_.end(), cavity_.loop.size(),
+                        static_cast<std::uint32_t>(face.meshes.size()));
+}
+
 glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh& positions) const {
   static const Palette palette;
   const std::uint32_t global = id >> 1;
   const std::uint32_t m = triangle_mesh_[global];
+  if (m == meshes_.size()) {
+    // Mouth cavity: darker towards its back point (vertex c of every fan triangle).
+    const std::size_t k = global - cavity_.first_triangle;
+    const std::size_t nl = cavity_.loop.size();
+    const glm::vec3 w = perspective_barycentrics(cavity_.screen[k], cavity_.screen[(k + 1) % nl],
+                                                 cavity_.screen[nl], p);
+    return palette.inner_mouth * (1.0f - 0.75f * w.z);
+  }
   const MeshData& md = meshes_[m];
   const fba::Mesh& mesh = face_->meshes[m];
   const glm::uvec3 t = mesh.triangles[global - md.first_triangle];
@@ -306,8 +364,10 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
   const float fill = std::max(0.0f, glm::dot(n, fill_dir_));
   float specular = 0.0f;
   if (mat.specular > 0.0f && key > 0.0f) {
+    // Schlick's rational approximation of cos^n (no pow() per pixel).
     const glm::vec3 h = glm::normalize(key_dir_ + view);
-    specular = mat.specular * std::pow(std::max(0.0f, glm::dot(n, h)), mat.shininess);
+    const float c = std::max(0.0f, glm::dot(n, h));
+    specular = mat.specular * c / (mat.shininess - mat.shininess * c + c);
   }
   return occlusion * (color * (kAmbient + kKey * key + kFill * fill) + glm::vec3(specular));
 }
@@ -357,11 +417,34 @@ Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
     }
   }
 
+  // The mouth cavity, from the deformed inner-lip loop. Both windings are drawn
+  // (it is seen from inside); the skin in front hides it when the mouth is closed.
+  if (cavity_.mesh >= 0) {
+    const std::vector<glm::vec3>& pos =
+        positions[cavity_.mesh].empty() ? face.meshes[cavity_.mesh].positions : positions[cavity_.mesh];
+    const std::size_t nl = cavity_.loop.size();
+    glm::vec3 c(0.0f), n(0.0f);
+    for (std::size_t i = 0; i < nl; ++i) {
+      c += pos[cavity_.loop[i]];
+      n += glm::cross(pos[cavity_.loop[i]], pos[cavity_.loop[(i + 1) % nl]]);
+    }
+    c /= static_cast<float>(nl);
+    const float len = glm::length(n);
+    n = len > 0.0f ? n * (cavity_.sign / len) : glm::vec3(0, 0, 1);
+    for (std::size_t i = 0; i < nl; ++i)
+      cavity_.screen[i] = to_screen(camera_.view_projection * glm::vec4(pos[cavity_.loop[i]], 1.0f), sw, sh);
+    cavity_.screen[nl] = to_screen(camera_.view_projection * glm::vec4(c - cavity_.depth * n, 1.0f), sw, sh);
+    for (std::size_t i = 0; i < nl; ++i)
+      raster_.draw(cavity_.screen[i], cavity_.screen[(i + 1) % nl], cavity_.screen[nl],
+                   (cavity_.first_triangle + static_cast<std::uint32_t>(i)) << 1);
+  }
+
   // Resolve: shade each distinct triangle of a pixel once, weight by its samples.
   out->width = options_.width;
   out->height = options_.height;
   out->rgba.resize(static_cast<std::size_t>(out->width) * out->height * 4);
   const std::uint32_t* ids = raster_.ids().data();
+  const std::uint8_t* to_srgb = tables().to_srgb.data();
   const int n = ss * ss;
   const float inv_n = 1.0f / static_cast<float>(n);
   std::array<std::uint32_t, 16> group_id{};
@@ -407,13 +490,12 @@ Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
           c += gc * (static_cast<float>(group_count[g]) * inv_n);
         }
       }
-      row[px * 4 + 0] = encode(c.x);
-      row[px * 4 + 1] = encode(c.y);
-      row[px * 4 + 2] = encode(c.z);
+      row[px * 4 + 0] = to_srgb[srgb_index(c.x)];
+      row[px * 4 + 1] = to_srgb[srgb_index(c.y)];
+      row[px * 4 + 2] = to_srgb[srgb_index(c.z)];
       row[px * 4 + 3] = 255;
     }
   }
-  (void)sh;
   return Status::success();
 }
 

@@ -23,7 +23,12 @@
 //   - kOther meshes: their base_color (× texture).
 // Back faces (the inside of a mesh, seen through the mouth or eye openings) are
 // shaded as a dark inner-mouth colour, so the background never shows through a
-// head; an open mouth therefore shows dark, with teeth and tongue in front.
+// head. When the skin has a mouth opening (a boundary loop of the skin mesh
+// around the lips' FPs 2.2/2.3, or 8.1/8.2), the renderer also closes it every
+// frame with a mouth cavity: a cone from the (deformed) inner-lip loop to a
+// point 0.6 MW0 behind it along the loop's normal, shaded dark red and darker
+// towards the back. So an open mouth shows dark even on a face mask (no back of
+// the head), with teeth and tongue in front.
 // Teeth and tongue are darkened as they lie deeper behind the lips (a cheap
 // stand-in for the mouth's occlusion).
 //
@@ -92,14 +97,26 @@ class Renderer {
     float lip_z = 0.0f, depth_scale = 1.0f;  // teeth/tongue darkening
   };
 
+  // The mouth cavity (see above): a fan from the inner-lip loop to a back point.
+  struct Cavity {
+    int mesh = -1;                     // skin mesh holding the loop; -1: no cavity
+    std::vector<std::uint32_t> loop;   // vertex ids, in loop order
+    float depth = 0.0f;                // model units behind the loop
+    float sign = 1.0f;                 // orients the loop normal to the front
+    std::vector<ScreenVertex> screen;  // loop vertices, then the back point (this frame)
+    std::uint32_t first_triangle = 0;  // global index of the first fan triangle
+  };
+
   glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const PositionsPerMesh& positions) const;
+  void find_mouth_cavity(const fba::Face& face);
 
   const fba::Face* face_ = nullptr;
   RenderOptions options_;
   Camera camera_;
   std::vector<MeshData> meshes_;
   std::vector<MaterialData> materials_;
-  std::vector<std::uint32_t> triangle_mesh_;  // global triangle -> mesh
+  std::vector<std::uint32_t> triangle_mesh_;  // global triangle -> mesh (meshes_.size() = cavity)
+  Cavity cavity_;
   std::vector<glm::vec3> accum_;             // normal accumulation scratch
   glm::vec3 background_linear_{0.0f};
   glm::vec3 key_dir_{0.0f}, fill_dir_{0.0f};  // unit, towards the lights, model space
