@@ -38,20 +38,28 @@ void ArithDecoder::reset(BitReader* in) {
 }
 
 int ArithDecoder::decode(const ArithModel& m) {
-  const std::int32_t* cumul = m.cumul();
-  const std::uint32_t total = static_cast<std::uint32_t>(cumul[0]);
+  const std::uint32_t total = m.total();
   const std::uint32_t length = high_ - low_ + 1;
   const std::uint32_t cum = ((code_ - low_ + 1) * total - 1) / length;
-  // Smallest k >= 1 with cumul[k] <= cum (cumul strictly descending, cumul[n] = 0).
-  int lo = 1, hi = m.size();
-  while (lo < hi) {
-    const int mid = (lo + hi) >> 1;
-    if (static_cast<std::uint32_t>(cumul[mid]) > cum) lo = mid + 1;
-    else hi = mid;
-  }
-  const int k = lo;
-  high_ = low_ - 1 + (length * static_cast<std::uint32_t>(cumul[k - 1])) / total;
-  low_ += (length * static_cast<std::uint32_t>(cumul[k])) / total;
+  std::uint32_t cumul_s = 0;
+  const int s = m.find(cum, &cumul_s);
+  narrow(cumul_s, cumul_s - m.freq(s), total, length);
+  return s;
+}
+
+int ArithDecoder::decode_uniform(int n) {
+  const std::uint32_t total = static_cast<std::uint32_t>(n);
+  const std::uint32_t length = high_ - low_ + 1;
+  const std::uint32_t cum = ((code_ - low_ + 1) * total - 1) / length;
+  const int s = n - 1 - static_cast<int>(cum);  // cumul[s] = n - s > cum >= n - s - 1
+  narrow(total - static_cast<std::uint32_t>(s), total - static_cast<std::uint32_t>(s) - 1, total, length);
+  return s;
+}
+
+void ArithDecoder::narrow(std::uint32_t cumul_hi, std::uint32_t cumul_lo, std::uint32_t total,
+                          std::uint32_t length) {
+  high_ = low_ - 1 + (length * cumul_hi) / total;
+  low_ += (length * cumul_lo) / total;
   for (;;) {
     if (high_ < kQ2) {
     } else if (low_ >= kQ2) {
@@ -69,7 +77,6 @@ int ArithDecoder::decode(const ArithModel& m) {
     high_ = (high_ << 1) | 1u;
     code_ = (code_ << 1) | next_bit();
   }
-  return k - 1;
 }
 
 Status ArithDecoder::finish() {

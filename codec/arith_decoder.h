@@ -34,12 +34,17 @@ class ArithDecoder {
   // Decodes one symbol with model m (index 0..m.size()-1). Never fails: any
   // bit pattern decodes to some symbol.
   int decode(const ArithModel& m);
+  // Decodes one symbol of a fresh (uniform) model of n symbols without
+  // building it: cumul[j] = n - j (intra symbols).
+  int decode_uniform(int n);
   // adjust_bits(): positions the reader at the end of the segment. Returns
   // kCorrupt if a stuffing bit inside the segment was 0.
   Status finish();
 
  private:
   std::uint32_t next_bit();  // bit_out_psc_layer()
+  // Narrows to [cumul_lo, cumul_hi) of `total` and renormalises.
+  void narrow(std::uint32_t cumul_hi, std::uint32_t cumul_lo, std::uint32_t total, std::uint32_t length);
 
   BitReader* in_ = nullptr;
   std::uint32_t low_ = 0, high_ = 0xFFFF, code_ = 0;

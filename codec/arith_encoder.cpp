@@ -31,11 +31,19 @@ void ArithEncoder::bit_opp_bits(std::uint32_t bit, BitWriter* out) {
 }
 
 void ArithEncoder::encode(int symbol, const ArithModel& m, BitWriter* out) {
-  const std::int32_t* cumul = m.cumul();
-  const std::uint32_t total = static_cast<std::uint32_t>(cumul[0]);
+  const std::uint32_t hi = m.cumul(symbol);
+  narrow(hi, hi - m.freq(symbol), m.total(), out);
+}
+
+void ArithEncoder::encode_uniform(int symbol, int n, BitWriter* out) {
+  const std::uint32_t hi = static_cast<std::uint32_t>(n - symbol);
+  narrow(hi, hi - 1, static_cast<std::uint32_t>(n), out);
+}
+
+void ArithEncoder::narrow(std::uint32_t cumul_hi, std::uint32_t cumul_lo, std::uint32_t total, BitWriter* out) {
   const std::uint32_t length = high_ - low_ + 1;
-  high_ = low_ - 1 + (length * static_cast<std::uint32_t>(cumul[symbol])) / total;
-  low_ += (length * static_cast<std::uint32_t>(cumul[symbol + 1])) / total;
+  high_ = low_ - 1 + (length * cumul_hi) / total;
+  low_ += (length * cumul_lo) / total;
   for (;;) {
     if (high_ < kQ2) {
       bit_opp_bits(0, out);

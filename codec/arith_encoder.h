@@ -21,12 +21,15 @@ class ArithEncoder {
   void reset();
   // Encodes symbol (0..m.size()-1) with model m.
   void encode(int symbol, const ArithModel& m, BitWriter* out);
+  // Encodes a symbol of a fresh (uniform) model of n symbols (cumul[j] = n - j).
+  void encode_uniform(int symbol, int n, BitWriter* out);
   // encoder_flush(): terminates the segment; then reset() state.
   void flush(BitWriter* out);
 
  private:
   void bit_in_psc_layer(std::uint32_t bit, BitWriter* out);
   void bit_opp_bits(std::uint32_t bit, BitWriter* out);
+  void narrow(std::uint32_t cumul_hi, std::uint32_t cumul_lo, std::uint32_t total, BitWriter* out);
 
   std::uint32_t low_ = 0, high_ = 0xFFFF;
   std::uint32_t opposite_bits_ = 0;

@@ -59,6 +59,11 @@ class BitReader {
   bool bits_left_at_most(std::uint64_t limit, std::uint64_t* left);
 
   bool overrun() const { return overrun_; }
+  // Clears the overrun flag when the first missing bit lies at or after `bit`
+  // (it was only read ahead, e.g. by the arithmetic decoder's look-ahead).
+  void forgive_overrun_from(std::uint64_t bit) {
+    if (overrun_ && overrun_bit_ >= bit) overrun_ = false;
+  }
   std::uint64_t overrun_bit() const { return overrun_bit_; }
   // I/O error while reading the file (reported as kIoError by callers).
   bool io_error() const { return io_error_; }

@@ -335,6 +335,9 @@ int FbaDecoder::decode_symbol(ArithModel* model, bool adapt) {
 
 bool FbaDecoder::end_segment(const char* what) {
   Status s = ar_.finish();
+  // Bits the look-ahead wanted beyond the end of the stream do not matter:
+  // the flush bits make the symbols independent of them.
+  in_.forgive_overrun_from(in_.position());
   if (!s) return fail(Errc::kCorrupt, in_.position(), s.message.substr(s.message.find(": ") + 2));
   return check_read(what, in_.position());
 }
@@ -346,8 +349,7 @@ bool FbaDecoder::decode_viseme(bool intra) {
   for (int k = 0; k < 3; ++k) {
     const ParamRange& r = ranges_.ve(k);
     if (intra) {
-      intra_model_.init(r.i_max - r.i_min + 1);
-      q[k] = decode_symbol(&intra_model_, false) + r.i_min;
+      q[k] = ar_.decode_uniform(r.i_max - r.i_min + 1) + r.i_min;
     } else {
       q[k] = decode_symbol(&ve_p_model_[k], true) + r.p_min;
     }
@@ -377,8 +379,7 @@ bool FbaDecoder::decode_expression(bool intra) {
   for (int k = 0; k < 4; ++k) {
     const ParamRange& r = ranges_.ve(3 + k);
     if (intra) {
-      intra_model_.init(r.i_max - r.i_min + 1);
-      q[k] = decode_symbol(&intra_model_, false) + r.i_min;
+      q[k] = ar_.decode_uniform(r.i_max - r.i_min + 1) + r.i_min;
     } else {
       q[k] = decode_symbol(&ve_p_model_[3 + k], true) + r.p_min;
     }
@@ -413,8 +414,7 @@ bool FbaDecoder::decode_fap_values(bool intra) {
     const ParamRange& r = ranges_.fap(i);
     const std::int64_t step = fap_step(i + 1, fq);
     if (intra) {
-      intra_model_.init(r.i_max - r.i_min + 1);
-      const int q = decode_symbol(&intra_model_, false) + r.i_min;
+      const int q = ar_.decode_uniform(r.i_max - r.i_min + 1) + r.i_min;
       fap_.value[i] = static_cast<std::int32_t>(q * step);
     } else {
       const int q = decode_symbol(&fap_p_model_[i], true) + r.p_min;
@@ -505,8 +505,7 @@ bool FbaDecoder::decode_bap_values(bool intra) {
       const ParamRange& r = ranges_.bap(i);
       const std::int64_t step = bap_step(i + 1, bap_intra_.bap_quant);
       if (intra) {
-        intra_model_.init(r.i_max - r.i_min + 1);
-        const int q = decode_symbol(&intra_model_, false) + r.i_min;
+        const int q = ar_.decode_uniform(r.i_max - r.i_min + 1) + r.i_min;
         bap_.value[i] = static_cast<std::int32_t>(q * step);
       } else {
         const int q = decode_symbol(&bap_p_model_[i], true) + r.p_min;

@@ -96,7 +96,6 @@ class FbaDecoder {
   std::array<ArithModel, kNumFaps> fap_p_model_;
   std::array<ArithModel, 7> ve_p_model_;
   std::array<ArithModel, kNumBaps> bap_p_model_;
-  ArithModel intra_model_;  // uniform, rebuilt per intra symbol
 
   FapFrame fap_;  // current reconstructed values (predictor)
   BapFrame bap_;

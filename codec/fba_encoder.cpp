@@ -178,8 +178,7 @@ Status FbaPlaneWriter::code_value(bool intra, std::int64_t x, std::int64_t step,
                              std::to_string(q) + " outside the range [" + std::to_string(lo) + ", " +
                              std::to_string(hi) + "]");
   if (intra) {
-    intra_model_.init(hi - lo + 1);
-    ar_.encode(static_cast<int>(q - lo), intra_model_, out_);
+    ar_.encode_uniform(static_cast<int>(q - lo), hi - lo + 1, out_);
     *rec = static_cast<std::int32_t>(q * step);
   } else {
     ar_.encode(static_cast<int>(q - lo), *p_model, out_);

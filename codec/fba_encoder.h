@@ -80,7 +80,6 @@ class FbaPlaneWriter {
   std::array<ArithModel, kNumFaps> fap_p_model_;
   std::array<ArithModel, kNumVe> ve_p_model_;
   std::array<ArithModel, kNumBaps> bap_p_model_;
-  ArithModel intra_model_;
   FapFrame fap_;
   BapFrame bap_;
 };

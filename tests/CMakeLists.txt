@@ -39,6 +39,7 @@ fba_add_test(test_fba_conformance test_fba_conformance.cpp)
 fba_add_test(test_fba_encoder test_fba_encoder.cpp)
 fba_add_test(test_bit_io test_bit_io.cpp)
 fba_add_test(test_arith test_arith.cpp)
+fba_add_test(test_fba_decoder test_fba_decoder.cpp)
 fba_add_test(test_fba_encoder test_fba_encoder.cpp)
 
 if(FBA_BUILD_BENCHMARKS)

@@ -30,11 +30,11 @@ TEST(ArithModel, UniformAndUpdate) {
   ArithModel m;
   m.init(5);
   EXPECT_EQ(m.total(), 5u);
-  EXPECT_EQ(m.cumul()[5], 0);
+  EXPECT_EQ(m.cumul(5), 0u);
   m.update(2);
   EXPECT_EQ(m.total(), 6u);
-  EXPECT_EQ(m.cumul()[2], 4);  // freq 2,1,1 of symbols 2..4
-  EXPECT_EQ(m.cumul()[3], 2);
+  EXPECT_EQ(m.cumul(2), 4u);  // freq 2,1,1 of symbols 2..4
+  EXPECT_EQ(m.cumul(3), 2u);
 }
 
 TEST(ArithModel, RescalesAtMaxFrequency) {
@@ -43,8 +43,88 @@ TEST(ArithModel, RescalesAtMaxFrequency) {
   for (int i = 0; i < 20000; ++i) {
     m.update(i % 7 == 0 ? 1 : 0);
     ASSERT_LE(m.total(), static_cast<std::uint32_t>(ArithModel::kMaxFrequency));
-    for (int j = 0; j < 3; ++j) ASSERT_GT(m.cumul()[j], m.cumul()[j + 1]);  // every freq >= 1
+    for (int j = 0; j < 3; ++j) ASSERT_GT(m.cumul(j), m.cumul(j + 1));  // every freq >= 1
   }
+}
+
+// The reference model of spec §5.7, literally: descending cumul array, O(n) update.
+struct ReferenceModel {
+  std::vector<int> freq, cumul;
+  explicit ReferenceModel(int n) : freq(n, 1), cumul(n + 1) {
+    for (int j = 0; j <= n; ++j) cumul[j] = n - j;
+  }
+  void update(int sym) {
+    const int n = static_cast<int>(freq.size());
+    if (cumul[0] == ArithModel::kMaxFrequency) {
+      int cum = 0;
+      for (int j = n - 1; j >= 0; --j) {
+        freq[j] = (freq[j] + 1) / 2;
+        cum += freq[j];
+        cumul[j] = cum;
+      }
+    }
+    ++freq[sym];
+    for (int j = 0; j <= sym; ++j) ++cumul[j];
+  }
+};
+
+TEST(ArithModel, MatchesTheReferenceModelExactly) {
+  const std::uint32_t seed = std::random_device{}();
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  for (int n : {1, 2, 3, 29, 127, 1201, 3721}) {
+    ArithModel m;
+    m.init(n);
+    ReferenceModel ref(n);
+    for (int i = 0; i < 40000; ++i) {
+      const int sym = rng() % 3 ? n / 2 : static_cast<int>(rng() % n);
+      m.update(sym);
+      ref.update(sym);
+      if (i % 997 == 0 || i > 39900) {
+        ASSERT_EQ(m.total(), static_cast<std::uint32_t>(ref.cumul[0])) << "seed " << seed << " n " << n;
+        for (int j = 0; j <= n; j += 1 + n / 64)
+          ASSERT_EQ(m.cumul(j), static_cast<std::uint32_t>(ref.cumul[j])) << "seed " << seed << " n " << n;
+        for (int t = 0; t < 20; ++t) {
+          const std::uint32_t cum = rng() % m.total();
+          std::uint32_t cs = 0;
+          const int s = m.find(cum, &cs);
+          ASSERT_LE(static_cast<std::uint32_t>(ref.cumul[s + 1]), cum);
+          ASSERT_LT(cum, static_cast<std::uint32_t>(ref.cumul[s]));
+          ASSERT_EQ(cs, static_cast<std::uint32_t>(ref.cumul[s]));
+        }
+      }
+    }
+  }
+}
+
+TEST(Arith, UniformShortcutEqualsAFreshModel) {
+  const std::uint32_t seed = std::random_device{}();
+  std::printf("seed %u\n", seed);
+  std::mt19937 rng(seed);
+  BitWriter a, b;
+  ArithEncoder ea, eb;
+  ea.reset();
+  eb.reset();
+  std::vector<std::pair<int, int>> syms;
+  for (int i = 0; i < 3000; ++i) {
+    const int n = 1 + static_cast<int>(rng() % 3721);
+    const int s = static_cast<int>(rng() % n);
+    syms.emplace_back(s, n);
+    ArithModel m;
+    m.init(n);
+    ea.encode(s, m, &a);
+    eb.encode_uniform(s, n, &b);
+  }
+  ea.flush(&a);
+  eb.flush(&b);
+  a.zero_pad_to_byte();
+  b.zero_pad_to_byte();
+  ASSERT_EQ(a.bytes(), b.bytes()) << "seed " << seed;
+  BitReader r;
+  r.open_memory(a.bytes().data(), a.bytes().size());
+  ArithDecoder d;
+  d.reset(&r);
+  for (const auto& [s, n] : syms) ASSERT_EQ(d.decode_uniform(n), s) << "seed " << seed;
 }
 
 struct Segment {

@@ -9,6 +9,7 @@ function(fba_add_benchmark name)
 endfunction()
 
 fba_add_benchmark(bench_fap_text bench_fap_text.cpp)
+fba_add_benchmark(bench_fba bench_fba.cpp)
 add_executable(make_long_stream make_long_stream.cpp)
 target_link_libraries(make_long_stream PRIVATE fba_codec fba_core fba_warnings)
 fba_add_benchmark(bench_render bench_render.cpp)
