@@ -227,6 +227,14 @@ struct Builder {
         part.vertices.push_back(static_cast<std::uint32_t>(v));
         part.deltas.push_back(glm::vec3(w * e));
       }
+      // Fade at the cut edges, then renormalise so the FP moves by exactly e.
+      smooth_field_edges(topo, part.vertices, &part.deltas);
+      const auto at = std::lower_bound(part.vertices.begin(), part.vertices.end(), static_cast<std::uint32_t>(vertex));
+      const float peak = (at != part.vertices.end() && *at == static_cast<std::uint32_t>(vertex))
+                             ? part.deltas[at - part.vertices.begin()][a]
+                             : 0.0f;
+      if (peak > 0.0f)
+        for (glm::vec3& d : part.deltas) d /= peak;
     } else {
       for (size_t v = 0; v < m.positions.size(); ++v) {
         const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
@@ -269,9 +277,9 @@ struct Builder {
         const double len = glm::length(d);
         const double cosine = len > 0.0 ? along / len : 0.0;
         // Usable: the muscle pulls the FP within ~66° of the axis, and the FP
-        // gets at least 40% of the field's peak along the axis (so the
-        // calibrated muscle does not blow up elsewhere).
-        if (along > 0.0 && cosine >= 0.4 && along >= 0.4 * peak) {
+        // gets at least 60% of the field's peak along the axis (so the
+        // calibrated muscle moves no vertex much more than the FP).
+        if (along > 0.0 && cosine >= 0.4 && along >= 0.6 * peak) {
           const double gain = t_len / along;
           for (int f : fields) terms->push_back({static_cast<std::uint16_t>(f), static_cast<float>(gain)});
           char buf[96];
@@ -356,9 +364,11 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
       drive.unit = static_cast<float>(unit);
       drive.action = info.motion == Motion::kRotation ? FapAction::kJointRotate : FapAction::kJointTranslate;
       const MeshRole eye_role = joint == kJointEyeL ? MeshRole::kEyeLeft : MeshRole::kEyeRight;
-      if (joint != kJointHead && face.find_mesh(eye_role) < 0)
-        drive.note = "no eyeball mesh: the joint turns nothing";
-      else
+      if (joint != kJointHead && face.find_mesh(eye_role) < 0) {
+        drive = FapDrive{};
+        drive.note = "no eyeball mesh";
+        continue;
+      }
         drive.note = std::string(rig->joints[joint].name) + (drive.action == FapAction::kJointRotate ? " rotation" : " translation");
       continue;
     }

@@ -168,6 +168,10 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
         x_min = std::min<double>(x_min, face.fp_position(c).x);
         x_max = std::max<double>(x_max, face.fp_position(c).x);
       }
+    // Lips are told apart only between the inner corners (less a margin): at and
+    // beyond the corners the lips join (the commissure), which both lips' muscles move.
+    const double x_in_min = std::min(face.fp_position(k24).x, face.fp_position(k25).x) + 0.03 * fapu.mw0;
+    const double x_in_max = std::max(face.fp_position(k24).x, face.fp_position(k25).x) - 0.03 * fapu.mw0;
     const double z_corner = std::min(face.fp_position(k24).z, face.fp_position(k25).z);
     const double z_min = z_corner - 0.6 * fapu.mw0;
     const double y_top = face.has_fp({9, 15}) ? face.fp_position({9, 15}).y
@@ -177,6 +181,7 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const glm::dvec3 p = mesh.positions[v];
       if (p.x <= x_min || p.x >= x_max || p.z < z_min || p.y > y_top || p.y < y_bottom) continue;
+      if (p.x <= x_in_min || p.x >= x_in_max) continue;  // commissure: both lips
       r.label[v] = p.y >= line.at(p.x) ? Region::kUpperLip : Region::kLowerLip;
     }
     const glm::vec3 centre = 0.5f * (face.fp_position(k22) + face.fp_position(k23));
@@ -292,6 +297,36 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
     if (found) seeds.push_back(arg);
   }
   return connected_zone(topo, cand, seeds);
+}
+
+void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        std::vector<glm::vec3>* deltas, int iterations) {
+  const std::uint32_t n = topo.num_vertices;
+  std::vector<int> slot(n, -1);  // canonical id -> index into the canonical list
+  std::vector<std::uint32_t> canon_ids;
+  for (std::uint32_t v : vertices) {
+    const std::uint32_t c = topo.canon(v);
+    if (slot[c] < 0) {
+      slot[c] = static_cast<int>(canon_ids.size());
+      canon_ids.push_back(c);
+    }
+  }
+  std::vector<glm::vec3> cur(canon_ids.size(), glm::vec3(0.0f)), next;
+  for (size_t i = 0; i < vertices.size(); ++i) cur[slot[topo.canon(vertices[i])]] = (*deltas)[i];
+  for (int it = 0; it < iterations; ++it) {
+    next = cur;
+    for (size_t k = 0; k < canon_ids.size(); ++k) {
+      const std::uint32_t c = canon_ids[k];
+      const std::uint32_t deg = topo.degree(c);
+      if (deg == 0) continue;
+      glm::vec3 sum(0.0f);
+      for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb)
+        if (slot[*nb] >= 0) sum += cur[slot[*nb]];
+      next[k] = 0.5f * cur[k] + 0.5f * sum / static_cast<float>(deg);
+    }
+    cur.swap(next);
+  }
+  for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = cur[slot[topo.canon(vertices[i])]];
 }
 
 std::vector<std::uint32_t> paper_zone(const Mesh& skin, const LinearMuscle& m) {

@@ -78,6 +78,14 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
                                         const SphincterMuscle& m, SphincterHalf half, ZoneCut cut, Side side);
 
+// Fades a field (deltas of `vertices`, a zone) towards the edges of its zone, so
+// that where a cut stops a zone abruptly the skin stretches over a few rings of
+// vertices instead of shearing one triangle: `iterations` Jacobi steps of
+// d(v) <- ½ d(v) + ½ mean of the neighbours' d (neighbours outside the zone count
+// as 0). Openings have no edges, so lips and lids at an opening keep their motion.
+void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        std::vector<glm::vec3>* deltas, int iterations = 3);
+
 // The paper's conditions only (no region cut, no connectivity): for comparison
 // and for the evaluation harness.
 std::vector<std::uint32_t> paper_zone(const Mesh& skin, const LinearMuscle& m);

@@ -160,6 +160,38 @@ Status detect_jaw(const Face& face, int skin, const MeshTopology& topo, const Fa
     notes += "mouth closed in the mesh: inner lower lip from the FP mouth line; ";
   }
 
+  // Smooth the sector's edges over the mesh: a few Jacobi steps of averaging
+  // over neighbours, with the lips held (upper 0, lower 1), so the jaw/head
+  // transition spans several rings of vertices instead of one.
+  {
+    const std::uint32_t nc = topo.num_vertices;
+    std::vector<float> wc(nc, 0.0f), next(nc, 0.0f);
+    std::vector<char> held(nc, 0);
+    for (size_t v = 0; v < n; ++v) {
+      const std::uint32_t c = topo.canon(static_cast<std::uint32_t>(v));
+      wc[c] = std::max(wc[c], j.weight[v]);
+      if (regions.label[v] == Region::kUpperLip) {
+        held[c] = 1;
+        wc[c] = 0.0f;
+      } else if (regions.label[v] == Region::kLowerLip) {
+        held[c] = 1;
+      }
+    }
+    for (int iter = 0; iter < 8; ++iter) {
+      for (std::uint32_t c = 0; c < nc; ++c) {
+        next[c] = wc[c];
+        if (held[c] || topo.canon(c) != c) continue;
+        const std::uint32_t deg = topo.degree(c);
+        if (deg == 0) continue;
+        float sum = 0.0f;
+        for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it) sum += wc[*it];
+        next[c] = 0.5f * wc[c] + 0.5f * sum / static_cast<float>(deg);
+      }
+      wc.swap(next);
+    }
+    for (size_t v = 0; v < n; ++v) j.weight[v] = wc[topo.canon(static_cast<std::uint32_t>(v))];
+  }
+
   // Corner fade: every vertex near a lip corner moves halfway, so the corners
   // stretch instead of tearing.
   const double radius = 0.2 * fapu.mw0;

@@ -89,6 +89,18 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // on the left of the chin (a sign slip): mirror it to its own side.
   row("mentalis_r").key[0] = P(2, 1) + (P(2, 12) - P(2, 1)) / 2;
   row("mentalis_l").key[0] = P(2, 1) + (P(2, 11) - P(2, 1)) / 2;
+  // Cheek muscles: the printed insertion K = 5.1 + (5.1 - 8.2) lies outside the
+  // face (about 3 cm on MediaPipe), so r peaks in the air and the face gets the
+  // tail of the falloff only. Corrected: attachment at K (outside, away from the
+  // mouth), insertion on the cheek (Inf/Center at 5.1, Sup halfway 5.1 -> 5.3),
+  // the printed attachment anchors (2.11, 2.13, 5.3) as reference points: the
+  // cheek bulges outwards, as the paper's Fig. 9 shows.
+  row("cheek_inf_r").key = {kKInfR, P(5, 2), P(2, 12)};
+  row("cheek_inf_l").key = {kKInfL, P(5, 1), P(2, 11)};
+  row("cheek_center_r").key = {kKInfR, P(5, 2), P(2, 14)};
+  row("cheek_center_l").key = {kKInfL, P(5, 1), P(2, 13)};
+  row("cheek_sup_r").key = {kKSupR, P(5, 2) + (P(5, 4) - P(5, 2)) / 2, P(5, 4)};
+  row("cheek_sup_l").key = {kKSupL, P(5, 1) + (P(5, 3) - P(5, 1)) / 2, P(5, 3)};
   return t;
 }
 

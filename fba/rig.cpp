@@ -162,6 +162,7 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
         part.deltas.push_back(glm::vec3(d));
       }
       if (part.vertices.empty()) rig.notes.push_back(std::string(def.name) + ": empty zone");
+      smooth_field_edges(rig.skin_topology, part.vertices, &part.deltas);
       f.parts.push_back(std::move(part));
       inst.field = static_cast<int>(rig.fields.size());
       add_field(&rig, std::move(f));
@@ -196,6 +197,7 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
           part.deltas.push_back(glm::vec3(d));
         }
         if (part.vertices.empty()) rig.notes.push_back(f.name + ": empty zone");
+        smooth_field_edges(rig.skin_topology, part.vertices, &part.deltas);
         f.parts.push_back(std::move(part));
         inst.field = static_cast<int>(rig.fields.size());
         add_field(&rig, std::move(f));
@@ -336,6 +338,9 @@ void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
       for (glm::vec3& p : pos) p = glm::vec3(M * glm::vec4(p, 1.0f));
       continue;
     }
+    // Blending identical matrices is not exact in float: skip meshes whose
+    // joints all stand still, so a neutral pose gives the neutral mesh bit for bit.
+    if (identity[kJointHead] && identity[kJointJaw] && identity[kJointEyeL] && identity[kJointEyeR]) continue;
     for (size_t v = 0; v < pos.size(); ++v) {
       const SkinInfluence& in = sk.influences[v];
       const glm::vec4 p(pos[v], 1.0f);

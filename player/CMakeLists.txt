@@ -35,5 +35,6 @@ add_executable(fbaplayer
   cli_decode.cpp
   cli_encode.cpp
   cli_export.cpp
+  cli_muscles.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

@@ -30,6 +30,7 @@ int cli_sheet(const Args& args);
 int cli_decode(const Args& args);
 int cli_encode(const Args& args);
 int cli_export(const Args& args);
+int cli_muscles(const Args& args);
 
 // Prints "error: <message>" to stderr and returns the exit code for `s`
 // (1 for kIoError, 2 for everything else).

@@ -1,0 +1,137 @@
+// Rig benchmarks: build time on Song, evaluation per frame with every field and
+// joint active, on Song and on a subdivided Song of about 50 000 vertices.
+// Reports frames/s and ns per influenced vertex (field entries + skinned vertices).
+// Run: build-rig/tests/bench/bench_rig   (Song from samples/faces/song.glb, else ../shared)
+#include <cstdio>
+#include <filesystem>
+
+#include <benchmark/benchmark.h>
+
+#include "fba/animate.h"
+#include "fba/face_variants.h"
+#include "fba/rig.h"
+#include "player/face_io.h"
+
+namespace fba {
+namespace {
+
+bool load_song(Face* face) {
+  const std::filesystem::path sample = std::filesystem::path(FBA_SOURCE_DIR) / "samples/faces/song.glb";
+  if (std::filesystem::exists(sample)) return player::load_face(sample.string(), {}, face).ok();
+  const std::filesystem::path dir = std::filesystem::path(FBA_SHARED_DIR) / "data/faces/song";
+  player::FaceLoadOptions o;
+  o.fdp_path = (dir / "song.fdp").string();
+  return player::load_face((dir / "song.WRL").string(), o, face).ok();
+}
+
+const Face* song() {
+  static Face face;
+  static bool ok = load_song(&face);
+  return ok ? &face : nullptr;
+}
+
+const Face* big_song() {
+  static Face face;
+  static bool done = false;
+  if (!done) {
+    done = true;
+    Face cur = *song();
+    while (skin_vertex_count(cur) < 50000) {
+      Face next;
+      if (!subdivide_skin(cur, &next).ok()) break;
+      cur = std::move(next);
+    }
+    face = std::move(cur);
+  }
+  return &face;
+}
+
+// Every field at a moderate weight, every joint turned a little.
+Pose busy_pose(const Rig& rig) {
+  Pose pose = make_pose(rig);
+  for (size_t i = 0; i < pose.weights.size(); ++i) pose.weights[i] = 0.01f;
+  for (auto& j : pose.joints) {
+    j.rotation = glm::angleAxis(0.05f, glm::normalize(glm::vec3(1, 1, 0)));
+    j.translation = glm::vec3(0.01f);
+  }
+  return pose;
+}
+
+size_t influenced(const Rig& rig) {
+  size_t n = 0;
+  for (const auto& f : rig.fields)
+    for (const auto& p : f.parts) n += p.vertices.size();
+  for (const auto& m : rig.neutral) n += m.size();  // every vertex is skinned
+  return n;
+}
+
+void run_evaluate(benchmark::State& state, const Face* face) {
+  if (!face) {
+    state.SkipWithError("Song face not found");
+    return;
+  }
+  Rig rig;
+  if (!build_rig(*face, RigOptions{}, &rig).ok()) {
+    state.SkipWithError("build_rig failed");
+    return;
+  }
+  const Pose pose = busy_pose(rig);
+  MeshPositions out = make_positions(rig);
+  for (auto _ : state) {
+    evaluate(rig, pose, &out);
+    benchmark::DoNotOptimize(out[rig.skin_mesh].data());
+  }
+  const double per_frame = static_cast<double>(influenced(rig));
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["ns/influenced"] = benchmark::Counter(static_cast<double>(state.iterations()) * per_frame,
+                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["influenced"] = per_frame;
+  state.counters["skin_vertices"] = static_cast<double>(rig.neutral[rig.skin_mesh].size());
+  state.counters["fields"] = static_cast<double>(rig.fields.size());
+}
+
+void BM_EvaluateSong(benchmark::State& state) { run_evaluate(state, song()); }
+void BM_EvaluateSong50k(benchmark::State& state) { run_evaluate(state, song() ? big_song() : nullptr); }
+
+void BM_AnimateSong(benchmark::State& state) {
+  const Face* face = song();
+  if (!face) {
+    state.SkipWithError("Song face not found");
+    return;
+  }
+  Rig rig;
+  if (!build_rig(*face, RigOptions{}, &rig).ok()) {
+    state.SkipWithError("build_rig failed");
+    return;
+  }
+  FapValues values;
+  for (int n = 3; n <= kNumFaps; ++n) values.set(n, 0.1 * fap_info(n).i_max);
+  RigFrame frame = make_frame(rig);
+  for (auto _ : state) {
+    animate(rig, values, &frame);
+    benchmark::DoNotOptimize(frame.positions[rig.skin_mesh].data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_BuildRigSong(benchmark::State& state) {
+  const Face* face = song();
+  if (!face) {
+    state.SkipWithError("Song face not found");
+    return;
+  }
+  for (auto _ : state) {
+    Rig rig;
+    benchmark::DoNotOptimize(build_rig(*face, RigOptions{}, &rig).ok());
+  }
+}
+
+BENCHMARK(BM_EvaluateSong)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateSong50k)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimateSong)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BuildRigSong)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace fba
+
+BENCHMARK_MAIN();

@@ -1,0 +1,235 @@
+// FAP -> rig fidelity: every FAP 3-68 a face can show moves its FP by v x FAPU
+// along its axis (within 10%, direction cosine >= 0.95), rotations turn by v x AU
+// (within 5%), at +v and -v (v = a quarter of the default I range; + only for
+// unidirectional FAPs). At the range extremes no skin triangle flips and no
+// vertex moves more than 2x the target. Prints the table for both muscle
+// variants and for muscles alone (deformers off), for the report.
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "fba/animate.h"
+#include "fba/fap_mapping.h"
+#include "tests/rig_test_faces.h"
+
+namespace fba {
+namespace {
+
+struct Measure {
+  bool applicable = false;
+  double target = 0;  // model units or radians, signed
+  double moved = 0;   // along the axis (signed) or angle
+  double cosine = 1;
+  bool ok = false;
+};
+
+glm::dvec3 axis_vec(Axis a) {
+  return a == Axis::kX ? glm::dvec3(1, 0, 0) : a == Axis::kY ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+}
+
+// Signed rotation angle of p0 -> p1 about `axis` through `centre`.
+double rotation_angle(glm::dvec3 p0, glm::dvec3 p1, glm::dvec3 centre, glm::dvec3 axis) {
+  glm::dvec3 a = p0 - centre, b = p1 - centre;
+  a -= glm::dot(a, axis) * axis;
+  b -= glm::dot(b, axis) * axis;
+  return std::atan2(glm::dot(glm::cross(a, b), axis), glm::dot(a, b));
+}
+
+Measure measure(const Face& face, const Rig& rig, RigFrame* frame, int n, double v) {
+  Measure m;
+  const FapInfo& info = fap_info(n);
+  const FapDrive& d = rig.drives[n - 1];
+  if (d.action == FapAction::kNone) return m;
+  FapValues values;
+  values.set(n, v);
+  animate(rig, values, frame);
+  if (info.motion == Motion::kRotation && info.axis != Axis::kNone) {
+    const int j = d.joint;
+    glm::dvec3 centre = rig.joints[j].pivot;
+    // Probe: the FP when it lies on a mesh the joint moves, else the nose tip / any far vertex.
+    int mesh = -1, vertex = -1;
+    if (j == kJointHead) {
+      mesh = rig.skin_mesh;
+      vertex = rig.fp_vertex[fp_dense_index({9, 3})];
+    } else {
+      mesh = face.find_mesh(j == kJointEyeL ? MeshRole::kEyeLeft : MeshRole::kEyeRight);
+      if (mesh < 0) return m;
+      double best = -1;
+      for (size_t i = 0; i < rig.neutral[mesh].size(); ++i) {
+        const double z = rig.neutral[mesh][i].z;
+        if (z > best || best < 0) {
+          best = z;
+          vertex = static_cast<int>(i);
+        }
+      }
+    }
+    if (mesh < 0 || vertex < 0) return m;
+    m.applicable = true;
+    m.target = v * rig.fapu.unit(info.unit) * info.sign;
+    m.moved = rotation_angle(rig.neutral[mesh][vertex], frame->positions[mesh][vertex], centre, axis_vec(info.axis));
+    m.ok = std::abs(m.moved - m.target) <= 0.05 * std::abs(m.target);
+    return m;
+  }
+  if (info.motion != Motion::kTranslation) return m;
+  const int dense = fp_dense_index(info.fp);
+  const int mesh = rig.fp_mesh[dense], vertex = rig.fp_vertex[dense];
+  if (mesh < 0 || vertex < 0) return m;
+  m.applicable = true;
+  const glm::dvec3 dir = static_cast<double>(info.sign) * axis_vec(info.axis);
+  const glm::dvec3 disp = glm::dvec3(frame->positions[mesh][vertex]) - glm::dvec3(rig.neutral[mesh][vertex]);
+  m.target = v * rig.fapu.unit(info.unit);
+  m.moved = glm::dot(disp, dir);
+  const double len = glm::length(disp);
+  m.cosine = len > 0 ? glm::dot(disp, (v > 0 ? 1.0 : -1.0) * dir) / len : 0.0;
+  m.ok = std::abs(m.moved - m.target) <= 0.1 * std::abs(m.target) && m.cosine >= 0.95;
+  return m;
+}
+
+double quarter(int n) { return 0.25 * fap_info(n).i_max; }
+
+struct Tally {
+  int applicable = 0, ok = 0;
+  std::string failures;
+};
+
+Tally run_fidelity(const std::string& name, const Face& face, const RigOptions& options, bool verbose) {
+  Tally t;
+  Rig rig;
+  const Status s = build_rig(face, options, &rig);
+  EXPECT_TRUE(s.ok()) << name << ": " << s.message;
+  if (!s.ok()) return t;
+  RigFrame frame = make_frame(rig);
+  for (int n = 3; n <= kNumFaps; ++n) {
+    if (fap_info(n).motion == Motion::kScale || n == 47) continue;  // checked elsewhere
+    for (double sign : {+1.0, -1.0}) {
+      if (sign < 0 && fap_info(n).unidirectional) continue;
+      const double v = sign * quarter(n);
+      const Measure m = measure(face, rig, &frame, n, v);
+      if (!m.applicable) continue;
+      ++t.applicable;
+      if (m.ok) ++t.ok;
+      else {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, " %d%c(%.2f/%.2f cos %.2f)", n, sign > 0 ? '+' : '-', m.moved, m.target, m.cosine);
+        t.failures += buf;
+      }
+      if (verbose)
+        std::printf("%-10s FAP %2d %-22s v=%+8.1f target=%+9.5f moved=%+9.5f cos=%.3f %s\n", name.c_str(), n,
+                    fap_info(n).name, v, m.target, m.moved, m.cosine, m.ok ? "ok" : "FAIL");
+    }
+  }
+  return t;
+}
+
+TEST(FapMapping, EveryFapMovesItsFpAsTheStandardSays) {
+  FBA_REQUIRE_SHARED();
+  const auto faces = test::rig_test_faces();
+  ASSERT_FALSE(faces.empty());
+  for (const auto& [name, face] : faces) {
+    const Tally t = run_fidelity(name, face, RigOptions{}, true);
+    std::printf("%s: %d/%d (FAP, sign) pass%s\n", name.c_str(), t.ok, t.applicable, t.failures.c_str());
+    EXPECT_EQ(t.ok, t.applicable) << name << " fails:" << t.failures;
+    EXPECT_GT(t.applicable, 60) << name;
+  }
+}
+
+// Not a pass/fail criterion of the standard: how much muscles alone achieve,
+// per variant, printed for the README (and a regression floor).
+TEST(FapMapping, MusclesAloneByVariant) {
+  FBA_REQUIRE_SHARED();
+  for (const auto& [name, face] : test::rig_test_faces()) {
+    for (MuscleVariant variant : {MuscleVariant::kPaper, MuscleVariant::kCorrected}) {
+      RigOptions o;
+      o.variant = variant;
+      o.deformers = false;
+      const Tally t = run_fidelity(name, face, o, false);
+      Rig rig;
+      ASSERT_TRUE(build_rig(face, o, &rig).ok());
+      int muscle_drives = 0;
+      for (int n = 3; n <= kNumFaps; ++n)
+        if (rig.drives[n - 1].action == FapAction::kFields) ++muscle_drives;
+      std::printf("%-10s %-9s muscles only: %d FAPs driven, %d/%d (FAP, sign) within 10%% and cos >= 0.95\n",
+                  name.c_str(), to_string(variant), muscle_drives, t.ok, t.applicable);
+    }
+  }
+}
+
+bool flipped(const glm::vec3& a0, const glm::vec3& b0, const glm::vec3& c0, const glm::vec3& a1, const glm::vec3& b1,
+             const glm::vec3& c1) {
+  const glm::vec3 n0 = glm::cross(b0 - a0, c0 - a0), n1 = glm::cross(b1 - a1, c1 - a1);
+  if (glm::length(n0) < 1e-12f) return false;
+  return glm::dot(n0, n1) < 0.0f;
+}
+
+double kExtremeShare = 1.0;
+
+TEST(FapMapping, RangeExtremesNoFlipNoExplosion) {
+  if (const char* e = std::getenv("FBA_EXTREME_SHARE")) kExtremeShare = std::atof(e);
+  FBA_REQUIRE_SHARED();
+  for (const auto& [name, face] : test::rig_test_faces()) {
+    Rig rig;
+    ASSERT_TRUE(build_rig(face, RigOptions{}, &rig).ok());
+    RigFrame frame = make_frame(rig);
+    const Mesh& skin = face.meshes[rig.skin_mesh];
+    std::string failures;
+    for (int n = 3; n <= kNumFaps; ++n) {
+      const FapInfo& info = fap_info(n);
+      if (rig.drives[n - 1].action == FapAction::kNone || info.motion == Motion::kHighLevel) continue;
+      for (double sign : {+1.0, -1.0}) {
+        if (sign < 0 && info.unidirectional) continue;
+        FapValues values;
+        values.set(n, sign * info.i_max * kExtremeShare);
+        animate(rig, values, &frame);
+        int flips = 0;
+        for (const glm::uvec3& t : skin.triangles)
+          if (flipped(rig.neutral[rig.skin_mesh][t.x], rig.neutral[rig.skin_mesh][t.y], rig.neutral[rig.skin_mesh][t.z],
+                      frame.positions[rig.skin_mesh][t.x], frame.positions[rig.skin_mesh][t.y],
+                      frame.positions[rig.skin_mesh][t.z]))
+            ++flips;
+        double max_move = 0;
+        for (size_t v = 0; v < skin.positions.size(); ++v)
+          max_move = std::max(max_move, static_cast<double>(glm::length(frame.positions[rig.skin_mesh][v] -
+                                                                        rig.neutral[rig.skin_mesh][v])));
+        const double target = info.i_max * kExtremeShare * rig.fapu.unit(info.unit);
+        const bool explode = info.motion == Motion::kTranslation && max_move > 2.0 * target;
+        if (flips > 0 || explode) {
+          char buf[128];
+          std::snprintf(buf, sizeof buf, " %d%c(flips %d, max %.3g vs target %.3g)", n, sign > 0 ? '+' : '-', flips,
+                        max_move, target);
+          failures += buf;
+        }
+      }
+    }
+    std::printf("%s extremes:%s\n", name.c_str(), failures.empty() ? " all clean" : failures.c_str());
+    EXPECT_TRUE(failures.empty()) << name << ":" << failures;
+  }
+}
+
+TEST(FapMapping, TableCoversEveryLowLevelFap) {
+  for (int n = 3; n <= kNumFaps; ++n) {
+    EXPECT_EQ(fap_rule(n).fap, n);
+    EXPECT_STRNE(fap_rule(n).positive, "") << n;
+  }
+}
+
+TEST(FapMapping, NonFiniteValuesAreIgnored) {
+  FBA_REQUIRE_SHARED();
+  Face face;
+  ASSERT_TRUE(test::load_mediapipe(&face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig).ok());
+  RigFrame frame = make_frame(rig);
+  FapValues values;
+  values.set(12, std::nan(""));
+  values.set(31, INFINITY);
+  animate(rig, values, &frame);
+  for (size_t v = 0; v < rig.neutral[rig.skin_mesh].size(); ++v)
+    EXPECT_EQ(frame.positions[rig.skin_mesh][v], rig.neutral[rig.skin_mesh][v]);
+}
+
+}  // namespace
+}  // namespace fba

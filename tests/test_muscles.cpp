@@ -1,0 +1,230 @@
+// Muscles: the printed and corrected tables, Waters' linear and sphincter fields,
+// and the zones on a real face (direction of pull, cuts at the mouth and eyes,
+// no flipped triangle at full contraction).
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "fba/animate.h"
+#include "fba/linear_muscle.h"
+#include "fba/muscle_table.h"
+#include "fba/rig.h"
+#include "fba/sphincter_muscle.h"
+#include "tests/rig_test_faces.h"
+
+namespace fba {
+namespace {
+
+double coef_of(const FpCombination& c, FpId id) {
+  for (int i = 0; i < c.count; ++i)
+    if (c.fp[i] == id) return c.coef[i];
+  return 0.0;
+}
+
+TEST(MuscleTable, ThirtyOneUniqueMusclesInBothVariants) {
+  for (MuscleVariant v : {MuscleVariant::kPaper, MuscleVariant::kCorrected}) {
+    const auto& t = muscle_table(v);
+    std::set<std::string> names;
+    int linear = 0, sphincter = 0;
+    for (const MuscleDef& m : t) {
+      names.insert(m.name);
+      (m.kind == MuscleKind::kLinear ? linear : sphincter)++;
+      for (const FpCombination& k : m.key) {
+        double sum = 0;
+        for (int i = 0; i < k.count; ++i) {
+          EXPECT_TRUE(is_valid_fp(k.fp[i])) << m.name;
+          sum += k.coef[i];
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-12) << m.name << " " << to_string(k);  // an affine point
+      }
+    }
+    EXPECT_EQ(names.size(), 31u);
+    EXPECT_EQ(linear, 28);
+    EXPECT_EQ(sphincter, 3);
+  }
+  for (int i = 0; i < kNumMuscles; ++i)
+    EXPECT_STREQ(muscle_table(MuscleVariant::kPaper)[i].name, muscle_table(MuscleVariant::kCorrected)[i].name);
+}
+
+TEST(MuscleTable, PaperRowsAsPrinted) {
+  const auto& t = muscle_table(MuscleVariant::kPaper);
+  const MuscleDef& fi = t[find_muscle("frontalis_inner_r")];  // 11.1 + 1/6 (11.2 - 11.1), 4.2, 4.2 + 1/2 (4.4 - 4.2)
+  EXPECT_NEAR(coef_of(fi.key[0], {11, 1}), 5.0 / 6.0, 1e-12);
+  EXPECT_NEAR(coef_of(fi.key[0], {11, 2}), 1.0 / 6.0, 1e-12);
+  EXPECT_EQ(fi.key[1].count, 1);
+  EXPECT_EQ(fi.key[1].fp[0], (FpId{4, 2}));
+  EXPECT_NEAR(coef_of(fi.key[2], {4, 4}), 0.5, 1e-12);
+  const MuscleDef& zm = t[find_muscle("zygomaticus_major_l")];  // 5.3, 2.8, 9.15
+  EXPECT_EQ(zm.key[0].fp[0], (FpId{5, 3}));
+  EXPECT_EQ(zm.key[1].fp[0], (FpId{2, 8}));
+  EXPECT_EQ(zm.key[2].fp[0], (FpId{9, 15}));
+  const MuscleDef& me = t[find_muscle("mentalis_r")];  // 2.1 + 1/2 (2.1 - 2.12): as printed (crosses the midline)
+  EXPECT_NEAR(coef_of(me.key[0], {2, 1}), 1.5, 1e-12);
+  EXPECT_NEAR(coef_of(me.key[0], {2, 12}), -0.5, 1e-12);
+  // Cheek Inf left: AP = K + 1/2 (K - 2.11), K = 5.1 + (5.1 - 8.2) -> 3*5.1 - 1.5*8.2 - 0.5*2.11.
+  const MuscleDef& ci = t[find_muscle("cheek_inf_l")];
+  EXPECT_NEAR(coef_of(ci.key[0], {5, 1}), 3.0, 1e-12);
+  EXPECT_NEAR(coef_of(ci.key[0], {8, 2}), -1.5, 1e-12);
+  EXPECT_NEAR(coef_of(ci.key[0], {2, 11}), -0.5, 1e-12);
+  // The right cheek rows mirror the left with the even FPs.
+  const MuscleDef& cr = t[find_muscle("cheek_inf_r")];
+  EXPECT_NEAR(coef_of(cr.key[0], {5, 2}), 3.0, 1e-12);
+  EXPECT_NEAR(coef_of(cr.key[0], {2, 12}), -0.5, 1e-12);
+  const MuscleDef& oo = t[find_muscle("orbicularis_oculi_l")];  // 3.7, 3.9, 1/2 (3.7 + 3.11)
+  EXPECT_EQ(oo.kind, MuscleKind::kSphincter);
+  EXPECT_NEAR(coef_of(oo.key[2], {3, 11}), 0.5, 1e-12);
+}
+
+TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
+  const std::set<std::string> changed = {"zygomaticus_major_r", "zygomaticus_major_l", "depressor_anguli_oris_r",
+                                         "depressor_anguli_oris_l", "mentalis_r", "mentalis_l", "cheek_inf_r",
+                                         "cheek_inf_l", "cheek_center_r", "cheek_center_l", "cheek_sup_r", "cheek_sup_l"};
+  for (int i = 0; i < kNumMuscles; ++i) {
+    const MuscleDef& p = muscle_table(MuscleVariant::kPaper)[i];
+    const MuscleDef& c = muscle_table(MuscleVariant::kCorrected)[i];
+    bool same = true;
+    for (int k = 0; k < 3; ++k) same = same && to_string(p.key[k]) == to_string(c.key[k]);
+    EXPECT_EQ(!same, changed.count(p.name) == 1) << p.name;
+  }
+  // Mentalis now attaches on its own side (2.12 is right, x < 0).
+  const MuscleDef& me = muscle_table(MuscleVariant::kCorrected)[find_muscle("mentalis_r")];
+  EXPECT_NEAR(coef_of(me.key[0], {2, 12}), 0.5, 1e-12);
+  EXPECT_EQ(muscle_table(MuscleVariant::kCorrected)[find_muscle("zygomaticus_major_l")].key[1].fp[0], (FpId{8, 3}));
+}
+
+TEST(LinearMuscle, WatersFieldShape) {
+  // AP at the origin, IP at (1,0,0), RP seen from AP at atan(0.3) ~ 16.7 degrees.
+  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.3, 0});
+  EXPECT_DOUBLE_EQ(m.rs, 1.0);
+  EXPECT_NEAR(m.rf, 1.35, 1e-12);
+  EXPECT_NEAR(m.alpha, std::atan(0.3), 1e-12);
+  // Full pull (unit) towards AP at the insertion point.
+  const glm::dvec3 at_ip = displacement(m, {1, 0, 0});
+  EXPECT_NEAR(at_ip.x, -1.0, 1e-12);
+  EXPECT_NEAR(glm::length(at_ip), 1.0, 1e-12);
+  // Zero at AP, at Rf, and outside the cone; continuous through Rs.
+  EXPECT_EQ(glm::length(displacement(m, {0, 0, 0})), 0.0);
+  EXPECT_NEAR(glm::length(displacement(m, {1.35 - 1e-9, 0, 0})), 0.0, 1e-6);
+  EXPECT_EQ(glm::length(displacement(m, {1, 0.5, 0})), 0.0);
+  EXPECT_NEAR(glm::length(displacement(m, {1 - 1e-7, 0, 0})), glm::length(displacement(m, {1 + 1e-7, 0, 0})), 1e-5);
+  // r rises towards Rs (the corrected formula; the printed one would fall).
+  EXPECT_LT(glm::length(displacement(m, {0.3, 0, 0})), glm::length(displacement(m, {0.7, 0, 0})));
+  // a falls off towards the cone's edge.
+  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {1, 0.25, 0})));
+  EXPECT_FALSE(in_zone(m, {1, 0.31, 0}));
+  // Degenerate key points influence nothing.
+  const LinearMuscle d = make_linear_muscle({1, 1, 1}, {1, 1, 1}, {2, 2, 2});
+  EXPECT_FALSE(in_zone(d, {1, 1, 1.5}));
+}
+
+TEST(SphincterMuscle, SqueezesTowardsTheEpicentre) {
+  // Ellipse a = 2 along X, b = 1 along -Y (SN below), c = max(sqrt(3), 1).
+  const SphincterMuscle m = make_sphincter_muscle({2, 0, 0}, {0, -1, 0}, {0, 0, 0});
+  EXPECT_DOUBLE_EQ(m.a, 2.0);
+  EXPECT_DOUBLE_EQ(m.b, 1.0);
+  EXPECT_NEAR(m.c, std::sqrt(3.0), 1e-12);
+  EXPECT_EQ(glm::length(displacement(m, {0, 0, 0})), 0.0);  // centre still
+  EXPECT_NEAR(glm::length(displacement(m, {2 - 1e-9, 0, 0})), 0.0, 1e-6);  // rim: fades to zero
+  const glm::dvec3 d = displacement(m, {1, 0.3, 0});
+  EXPECT_LT(d.x, 0.0);
+  EXPECT_LT(d.y, 0.0);
+  // Depth fades too (the printed r ignores z).
+  EXPECT_GT(glm::length(displacement(m, {1, 0, 0})), glm::length(displacement(m, {1, 0, 1.2})));
+  // Halves: lower = the SN side (y < 0 here).
+  EXPECT_TRUE(in_zone(m, {0.5, -0.5, 0}, SphincterHalf::kLower));
+  EXPECT_FALSE(in_zone(m, {0.5, -0.5, 0}, SphincterHalf::kUpper));
+  EXPECT_TRUE(in_zone(m, {0.5, 0.5, 0}, SphincterHalf::kUpper));
+}
+
+constexpr double kFullContraction = 0.15;
+
+bool region_is_lid(Region r) {
+  return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
+}
+
+// The per-muscle checks of issue 5 on one face; returns the number of muscles failing.
+int check_muscles(const std::string& name, const Face& face, MuscleVariant variant) {
+  RigOptions o;
+  o.variant = variant;
+  Rig rig;
+  const Status s = build_rig(face, o, &rig);
+  EXPECT_TRUE(s.ok()) << s.message;
+  if (!s.ok()) return 1;
+  const Mesh& skin = face.meshes[rig.skin_mesh];
+  int failing = 0;
+  std::string report;
+  for (const MuscleInstance& mi : rig.muscles) {
+    const MuscleDef& def = muscle_table(variant)[mi.def];
+    const DisplacementField& f = rig.fields[mi.field];
+    const FieldPart& part = f.parts[0];
+    std::string why;
+    if (part.vertices.empty()) why += " empty";
+    // Direction: towards AP (linear) or the epicentre (sphincter), at every vertex.
+    int wrong = 0;
+    for (size_t k = 0; k < part.vertices.size(); ++k) {
+      const glm::dvec3 p = skin.positions[part.vertices[k]];
+      const glm::dvec3 to = (mi.kind == MuscleKind::kLinear ? mi.linear.attachment : mi.sphincter.epicenter) - p;
+      if (glm::dot(glm::dvec3(part.deltas[k]), to) <= 0.0) ++wrong;
+    }
+    if (wrong) why += " " + std::to_string(wrong) + " vertices pushed away";
+    // Cuts: no vertex across the mouth or in an eyelid it must not move.
+    int crossed = 0;
+    for (std::uint32_t v : part.vertices) {
+      const Region r = rig.regions.label[v];
+      if (!region_allowed(def.cut, def.side, r)) ++crossed;
+      if (mi.half == SphincterHalf::kUpper && (r == Region::kLowerLidL || r == Region::kLowerLidR)) ++crossed;
+      if (mi.half == SphincterHalf::kLower && (r == Region::kUpperLidL || r == Region::kUpperLidR)) ++crossed;
+    }
+    if (crossed) why += " " + std::to_string(crossed) + " vertices across an opening";
+    // Full contraction: the peak displacement is kFullContraction (15%) of the muscle's size
+    // (its length L, or the sphincter's semi-major axis), about what a real facial
+    // muscle shortens; no triangle may flip.
+    double peak = 0;
+    for (const glm::vec3& d : part.deltas) peak = std::max(peak, static_cast<double>(glm::length(d)));
+    const double size = mi.kind == MuscleKind::kLinear ? mi.linear.rs : mi.sphincter.a;
+    int flips = 0;
+    if (peak > 0) {
+      Pose pose = make_pose(rig);
+      pose.weights[mi.field] = static_cast<float>(kFullContraction * size / peak);
+      MeshPositions out = make_positions(rig);
+      evaluate(rig, pose, &out);
+      const auto& p0 = rig.neutral[rig.skin_mesh];
+      const auto& p1 = out[rig.skin_mesh];
+      for (const glm::uvec3& t : skin.triangles) {
+        const glm::vec3 n0 = glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]);
+        const glm::vec3 n1 = glm::cross(p1[t.y] - p1[t.x], p1[t.z] - p1[t.x]);
+        if (glm::length(n0) > 0 && glm::dot(n0, n1) < 0) ++flips;
+      }
+    }
+    if (flips) why += " " + std::to_string(flips) + " flipped triangles";
+    // The paper's zone alone, for the record: how many of its vertices cross an opening.
+    int paper_leaks = 0;
+    for (std::uint32_t v : mi.paper_zone) {
+      const Region r = rig.regions.label[v];
+      if (!region_allowed(def.cut, def.side, r) || (def.cut == ZoneCut::kEyelids && !region_is_lid(r))) ++paper_leaks;
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  %-28s zone %4zu (paper %4zu, %3d outside its region)%s\n", f.name.c_str(),
+                  part.vertices.size(), mi.paper_zone.size(), paper_leaks, why.empty() ? " ok" : why.c_str());
+    report += buf;
+    if (!why.empty()) ++failing;
+  }
+  std::printf("%s, %s table: %d of %zu muscle fields fail\n%s", name.c_str(), to_string(variant), failing,
+              rig.muscles.size(), report.c_str());
+  return failing;
+}
+
+TEST(Muscles, ZonesPullTheRightWayAndRespectOpenings) {
+  FBA_REQUIRE_SHARED();
+  for (const auto& [name, face] : test::rig_test_faces()) {
+    EXPECT_EQ(check_muscles(name, face, MuscleVariant::kCorrected), 0) << name;
+    check_muscles(name, face, MuscleVariant::kPaper);  // measured, reported; the paper's defects are expected
+  }
+}
+
+}  // namespace
+}  // namespace fba
