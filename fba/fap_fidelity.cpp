@@ -69,7 +69,34 @@ bool measured_fp(const Face& face, const Rig& rig, int n, FpId* id, int* mesh, i
 
 }  // namespace
 
-int fap_default_range(int n) { return fap_info(n).i_max * fap_info(n).qp; }
+int fap_default_range(int n) {
+  const FapInfo& f = fap_info(n);
+  return f.motion == Motion::kRotation ? f.i_max * f.qp : f.i_max;
+}
+
+int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
+                          const std::vector<glm::uvec3>& triangles) {
+  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
+  const MeshSkin& sk = rig.skins[mesh];
+  const std::vector<glm::vec3>& p0 = rig.neutral[mesh];
+  auto vertex_matrix = [&](std::uint32_t v) {
+    if (sk.single_joint >= 0) return glm::mat3(mats[sk.single_joint]);
+    const SkinInfluence& in = sk.influences[v];
+    glm::mat3 m(0.0f);
+    for (int k = 0; k < 4; ++k)
+      if (in.weight[k] != 0.0f) m += in.weight[k] * glm::mat3(mats[in.joint[k]]);
+    return m;
+  };
+  int flipped = 0;
+  for (const glm::uvec3& t : triangles) {
+    const glm::mat3 m = (vertex_matrix(t.x) + vertex_matrix(t.y) + vertex_matrix(t.z)) * (1.0f / 3.0f);
+    const glm::dvec3 n0 = glm::dvec3(glm::cross(m * (p0[t.y] - p0[t.x]), m * (p0[t.z] - p0[t.x])));
+    const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);
+    const glm::dvec3 n1 = glm::cross(b - a, c - a);
+    if (glm::dot(n0, n1) < 0.0) ++flipped;
+  }
+  return flipped;
+}
 
 int fap_test_value(int n) { return fap_default_range(n) / 4; }
 
@@ -177,7 +204,7 @@ Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeC
             ++moved_count;
           }
         }
-        c.flipped += count_flipped_triangles(rig.neutral[m], frame.positions[m], face.meshes[m].triangles);
+        c.flipped += count_flipped_skinned(rig, frame.pose, static_cast<int>(m), frame.positions[m], face.meshes[m].triangles);
       }
       if (is_rotation(f)) {
         if (f.axis == Axis::kNone && moved_count > 0) {

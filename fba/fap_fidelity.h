@@ -2,9 +2,14 @@
 // says on a given face and rig (issue 6 "Evaluation")? Also the range-extreme
 // safety check (no flipped triangle, no exploded vertex).
 //
-// Test value: v = a quarter of the FAP's default I range, where the range in
-// FAPU counts is I max (quantized) x QP at fap_quant 1 (the largest value a
-// default intra frame can carry: spec §5.5-5.6, value = Q·QP·fap_quant).
+// Test value: v = a quarter of the FAP's default I range. The range is the
+// table's I max (spec §1.1) read as FAPU counts for translations (as Greta's
+// editor uses it: open_jaw 0..1080 MNS, lips +-600 MNS) and as I max x QP AU
+// for rotations (Greta: eyeballs 1200 x 128 = 153600 AU = 1.54 rad; head
+// 1860 x 170 AU = 3.16 rad; real streams reach 0.65 rad of head yaw). Reading
+// I max x QP for translations too would put the extremes of lip FAPs at 1.2 to
+// 3.6 MNS0, through the nose; reading I max alone for rotations would make the
+// head range 0.019 rad.
 // Unidirectional FAPs (3, 14, 41, 42, 47) are tested at +v only.
 //
 // Translation FAPs: the FP (on its mesh vertex) moves by d; with e the FAP's
@@ -33,7 +38,7 @@
 
 namespace fba {
 
-// The default I range of FAP n in FAPU counts (I max x QP) and the test value (a quarter).
+// The default range of FAP n (FAPU counts, AU for rotations; see above) and the test value (a quarter).
 int fap_default_range(int n);
 int fap_test_value(int n);
 
@@ -57,7 +62,7 @@ Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFi
 struct ExtremeCheck {
   int fap = 0;
   double value = 0;          // the range extreme, FAPU counts
-  int flipped = 0;           // skin triangles whose normal turned > 90 degrees
+  int flipped = 0;           // triangles flipped beyond their skinning (count_flipped_skinned), all meshes
   double max_move = 0;       // largest vertex displacement, model units
   double bound = 0;          // 2 x the largest target displacement, model units
   bool finite = true;        // every position finite
@@ -68,6 +73,13 @@ struct ExtremeCheck {
 // The largest target displacement is range·FAPU for translations and the chord
 // 2·sin(θ/2)·R of the farthest vertex of the rotating part for rotations.
 Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeCheck>* out);
+
+// Triangles of mesh m whose deformed normal turned by more than 90 degrees
+// from the neutral normal carried by the triangle's skinning (the mean of its
+// vertices' blended joint matrices): rigid head, jaw and eye rotations are not
+// flips, folds made by fields or by skin-weight blending are.
+int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
+                          const std::vector<glm::uvec3>& triangles);
 
 // Bound used to call a vertex "exploded" for arbitrary FAP values (real
 // streams): 2 x the sum over FAPs of their target displacement (model units),

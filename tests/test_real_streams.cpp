@@ -1,6 +1,6 @@
 // Real streams (issue 6): every .fap under shared/data/fap and the reference
 // decodes in shared/conformance/fba/expected animate every sample face without
-// a flipped skin triangle (head rotation removed) or an exploded vertex; the
+// a flipped skin triangle (beyond its skinning: count_flipped_skinned) or an exploded vertex; the
 // decoded yes_0 stream nods (head pitch dominates head yaw).
 #include <gtest/gtest.h>
 
@@ -9,7 +9,6 @@
 #include <filesystem>
 
 #include <glm/geometric.hpp>
-#include <glm/gtc/matrix_inverse.hpp>
 
 #include "codec/fap_text.h"
 #include "fba/animate.h"
@@ -53,7 +52,6 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
   FapValues values;
   RigFrame frame = make_frame(rig);
   const int skin = rig.skin_mesh;
-  std::vector<glm::vec3> local(rig.neutral[skin].size());
   const double radius = rig_radius(rig);
   FapFrame f;
   while (reader.next_frame(&f)) {
@@ -63,9 +61,7 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
     animate(rig, values, &frame);
     ++r->frames;
     const auto joints = joint_matrices(rig, frame.pose);
-    const glm::mat4 inv_head = glm::inverse(joints[kJointHead]);
-    for (size_t v = 0; v < local.size(); ++v) local[v] = glm::vec3(inv_head * glm::vec4(frame.positions[skin][v], 1.0f));
-    const int flips = count_flipped_triangles(rig.neutral[skin], local, face.meshes[skin].triangles);
+    const int flips = count_flipped_skinned(rig, frame.pose, skin, frame.positions[skin], face.meshes[skin].triangles);
     const double bound = explosion_bound(rig, values.value, radius);
     double max_move = 0;
     bool finite = true;
