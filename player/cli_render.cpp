@@ -311,6 +311,7 @@ int cli_render(const Args& args) {
     Renderer renderer;
     RigFrame frame = make_frame(rig);
     Image own;  // this worker's frame buffer when nothing downstream keeps the pixels
+    PngEncoder png;
     Status init = renderer.init(face, ro);
     for (;;) {
       Pipeline::Job job;
@@ -334,7 +335,7 @@ int cli_render(const Args& args) {
       Image& target = keep_images ? image : own;
       animate(rig, job.values, &frame);
       Status s = renderer.render(frame.positions, &target);
-      if (s && !out_dir.empty()) s = write_png(frame_file(out_dir, job.index), target);
+      if (s && !out_dir.empty()) s = png.write(frame_file(out_dir, job.index), target);
       std::lock_guard<std::mutex> lock(pipe.mutex);
       if (!s) {
         pipe.fail(job.index, s);

@@ -138,10 +138,11 @@ TEST(Png, RoundTripRgbaRandom) {
   for (int trial = 0; trial < 20; ++trial) {
     const int w = 1 + static_cast<int>(rng() % 70), h = 1 + static_cast<int>(rng() % 70);
     const fba::Image im = random_image(w, h, rng());
-    for (int level : {0, 1, 6, 9}) {
+    for (int level : {-1, 0, 1, 6, 9}) {  // -1: the fast (run-length) mode
       std::vector<std::uint8_t> png;
       PngOptions o;
-      o.compression_level = level;
+      o.fast = level < 0;
+      o.compression_level = level < 0 ? 6 : level;
       ASSERT_TRUE(encode_png(im, o, &png).ok());
       Decoded d;
       ASSERT_TRUE(decode(png, &d));
@@ -187,6 +188,22 @@ TEST(Png, KnownHeaderBytes) {
 TEST(Png, Deterministic) {
   const fba::Image im = random_image(64, 64, 99);
   EXPECT_EQ(encode_png(im), encode_png(im));
+  // A reused encoder gives the same bytes as a fresh one, across sizes, colour
+  // types and modes.
+  PngEncoder enc;
+  std::vector<std::uint8_t> out;
+  for (int k = 0; k < 6; ++k) {
+    const fba::Image img = random_image(10 + k * 7, 5 + k * 3, 100 + k);
+    PngOptions o;
+    o.fast = k % 2 == 0;
+    o.color = k % 3 == 0 ? PngColor::kRgb : PngColor::kRgba;
+    std::vector<std::uint8_t> fresh;
+    ASSERT_TRUE(encode_png(img, o, &fresh).ok());
+    ASSERT_TRUE(enc.encode(img, o, &out).ok());
+    EXPECT_EQ(out, fresh) << k;
+    Decoded d;
+    ASSERT_TRUE(decode(out, &d));
+  }
 }
 
 TEST(Png, RejectsBadImages) {

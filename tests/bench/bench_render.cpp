@@ -1,7 +1,7 @@
 // Renderer benchmarks at 512x512 on the bundled Song face (samples/faces/song.glb):
 //   BM_Render          render only (normals, projection, rasterization, shading), jaw open
 //   BM_AnimateRender   animate (rig) + render, a changing expression
-//   BM_EncodePng       PNG encoding of a rendered frame, per zlib level
+//   BM_EncodePng       PNG encoding of a rendered frame: fast (Z_RLE) and zlib levels 1, 6
 //   BM_EndToEnd        animate + render + PNG encode + write, per thread; run with
 //                      1 and 2 threads (items_per_second = total frames/s)
 // Run: build-X/tests/bench/bench_render [--benchmark_filter=...]
@@ -135,16 +135,18 @@ void BM_EncodePng(benchmark::State& state) {
   Image im;
   r.render(frame.positions, &im);
   player::PngOptions po;
-  po.compression_level = static_cast<int>(state.range(0));
+  po.fast = state.range(0) < 0;
+  po.compression_level = po.fast ? 6 : static_cast<int>(state.range(0));
   std::vector<std::uint8_t> png;
+  player::PngEncoder encoder;
   for (auto _ : state) {
-    player::encode_png(im, po, &png);
+    encoder.encode(im, po, &png);
     benchmark::DoNotOptimize(png.data());
   }
   state.counters["bytes"] = static_cast<double>(png.size());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_EncodePng)->Arg(1)->Arg(3)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EncodePng)->Arg(-1)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond);  // -1: fast (Z_RLE)
 
 void BM_EndToEnd(benchmark::State& state) {
   if (!setup(state)) return;
@@ -154,6 +156,7 @@ void BM_EndToEnd(benchmark::State& state) {
   RigFrame frame = make_frame(sc.rig);
   FapValues v;
   Image im;
+  player::PngEncoder png;
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("fba_bench_render_" + std::to_string(state.thread_index()) + ".png"))
                                .string();
@@ -162,7 +165,7 @@ void BM_EndToEnd(benchmark::State& state) {
     pose(i++, &v);
     animate(sc.rig, v, &frame);
     r.render(frame.positions, &im);
-    player::write_png(path, im);
+    png.write(path, im);
   }
   std::remove(path.c_str());
   state.SetItemsProcessed(state.iterations());
