@@ -1,16 +1,16 @@
 // fbaplayer export IN --face FACE -o OUT.glb: a FAP stream as a glTF 2.0 animation.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "fba/rig.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 #include "player/face_io.h"
 #include "player/gltf_export.h"
 #include "player/playback.h"
@@ -33,44 +33,6 @@ constexpr const char* kUsage =
     "  --baked          one morph target per frame (evaluated positions), no skin:\n"
     "                   for tools without skinning; much larger\n"
     "  --no-animation   just the rigged face (named morph targets and joints); IN may be omitted\n";
-
-// Output frame range A:B, inclusive; open ends as "A:" / ":B".
-Status parse_frames(const std::string& text, std::int64_t* first, std::int64_t* last) {
-  const std::size_t colon = text.find(':');
-  const Status bad = Status::error(Errc::kInvalidArgument, "option --frames needs A:B (frame numbers, A <= B), got '" + text + "'");
-  if (colon == std::string::npos) return bad;
-  auto number = [](const std::string& s, std::int64_t fallback, std::int64_t* out) {
-    if (s.empty()) {
-      *out = fallback;
-      return true;
-    }
-    char* end = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(s.c_str(), &end, 10);
-    if (*end != '\0' || errno != 0 || v < 0) return false;
-    *out = v;
-    return true;
-  };
-  if (!number(text.substr(0, colon), 0, first) ||
-      !number(text.substr(colon + 1), std::numeric_limits<std::int64_t>::max(), last) || *first > *last)
-    return bad;
-  return Status::success();
-}
-
-// The bundled Song face: beside an installed binary (../share/fba/faces), else
-// in the samples/ of the checkout the binary was built in.
-std::string default_face() {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return "samples/faces/song.glb";
-  for (fs::path dir = exe.parent_path(); !dir.empty(); dir = dir.parent_path()) {
-    for (const fs::path& candidate : {dir / "share/fba/faces/song.glb", dir / "samples/faces/song.glb"})
-      if (fs::is_regular_file(candidate, ec)) return candidate.string();
-    if (dir == dir.root_path()) break;
-  }
-  return "samples/faces/song.glb";
-}
 
 }  // namespace
 
@@ -104,7 +66,7 @@ int cli_export(const Args& args) {
   }
   std::int64_t first = 0, last = std::numeric_limits<std::int64_t>::max();
   if (auto f = a.get("frames")) {
-    if (Status s = parse_frames(*f, &first, &last); !s) return report_error(s);
+    if (Status s = parse_frame_range(*f, &first, &last); !s) return report_error(s);
   }
   double fps = 0.0;
   if (Status s = parse_double_option(a, "fps", &fps); !s) return report_error(s);
@@ -121,7 +83,7 @@ int cli_export(const Args& args) {
 
   FaceLoadOptions face_options;
   face_options.fdp_path = a.get_or("fdp", "");
-  const std::string face_path = a.get_or("face", default_face());
+  const std::string face_path = a.get_or("face", default_face_path());
   Face face;
   std::vector<std::string> warnings;
   if (Status s = load_face(face_path, face_options, &face, &warnings); !s) return report_error(s);
