@@ -27,6 +27,7 @@ bool face_has_vertex_fp(const Face& face, FpId id) {
 }
 
 TEST_P(FapFidelity, EveryFapMovesItsFeaturePointAsTheStandardSays) {
+  FBA_REQUIRE_SAMPLE_FACES();
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
   Rig rig;
@@ -55,6 +56,7 @@ TEST_P(FapFidelity, EveryFapMovesItsFeaturePointAsTheStandardSays) {
 }
 
 TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
+  FBA_REQUIRE_SAMPLE_FACES();
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
   Rig rig;

@@ -66,6 +66,7 @@ const Tables& tables() {
 }
 
 TEST(MuscleRecognition, CorrectedTableRecognisesEveryMuscleInEveryClass) {
+  FBA_REQUIRE_SAMPLE_FACES();
   const Tables& t = tables();
   ASSERT_TRUE(t.ready) << t.error;
   for (int i = 0; i < kNumMuscles; ++i)
@@ -80,6 +81,7 @@ TEST(MuscleRecognition, CorrectedTableRecognisesEveryMuscleInEveryClass) {
 }
 
 TEST(MuscleRecognition, JawOpensTheLowerFaceOnly) {
+  FBA_REQUIRE_SAMPLE_FACES();
   const Tables& t = tables();
   ASSERT_TRUE(t.ready) << t.error;
   for (int c = 0; c < kNumVertexClasses; ++c)
@@ -89,6 +91,7 @@ TEST(MuscleRecognition, JawOpensTheLowerFaceOnly) {
 }
 
 TEST(MuscleRecognition, PaperTableIsMeasured) {
+  FBA_REQUIRE_SAMPLE_FACES();
   const Tables& t = tables();
   ASSERT_TRUE(t.ready) << t.error;
   // The printed table is the paper's variant: reported, not required to pass.

@@ -88,6 +88,7 @@ class RealStreams : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RealStreams, AnimateWithoutFlipsOrExplosions) {
   FBA_REQUIRE_SHARED();
+  FBA_REQUIRE_SAMPLE_FACES();
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
   Rig rig;
@@ -109,6 +110,7 @@ TEST_P(RealStreams, AnimateWithoutFlipsOrExplosions) {
 
 TEST_P(RealStreams, YesNods) {
   FBA_REQUIRE_SHARED();
+  FBA_REQUIRE_SAMPLE_FACES();
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
   Rig rig;

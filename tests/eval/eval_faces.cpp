@@ -10,6 +10,15 @@ std::filesystem::path sample_face_path(const std::filesystem::path& source_dir, 
   return source_dir / "samples" / "faces" / (name + ".glb");
 }
 
+bool sample_faces_present(const std::filesystem::path& source_dir, std::string* missing) {
+  for (const std::string& name : sample_face_names())
+    if (!std::filesystem::exists(sample_face_path(source_dir, name))) {
+      if (missing) *missing = sample_face_path(source_dir, name).string();
+      return false;
+    }
+  return true;
+}
+
 Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out) {
   player::FaceLoadOptions options;
   Status s = player::load_face(sample_face_path(source_dir, name).string(), options, out);
