@@ -125,6 +125,18 @@ Status parse_fdp_json(std::string_view text, const std::string& src, FdpSidecar*
       } else if (k == "flip_textures") {
         if (!v.is_boolean()) return syntax(src, "'flip_textures' must be true or false");
         s.flip_textures = v.get<bool>();
+      } else if (k == "cut_openings") {
+        if (!v.is_array()) return syntax(src, "'cut_openings' must be a list of vertex lists");
+        for (const json& contour : v) {
+          if (!contour.is_array()) return syntax(src, "'cut_openings' must be a list of vertex lists");
+          std::vector<std::uint32_t> ids;
+          for (const json& i : contour) {
+            if (!i.is_number_integer() || i.get<long long>() < 0 || i.get<long long>() > 0x7fffffff)
+              return syntax(src, "'cut_openings' holds a bad vertex index");
+            ids.push_back(static_cast<std::uint32_t>(i.get<long long>()));
+          }
+          s.cut_openings.push_back(std::move(ids));
+        }
       } else if (k == "meshes") {
         if (!v.is_object()) return syntax(src, "'meshes' must be an object");
         for (auto m = v.begin(); m != v.end(); ++m) {
@@ -197,6 +209,7 @@ std::string write_fdp_json(const FdpSidecar& s) {
   if (!s.front.empty()) root["front"] = s.front;
   if (s.scale != 1.0) root["scale"] = s.scale;
   if (s.flip_textures) root["flip_textures"] = true;
+  if (!s.cut_openings.empty()) root["cut_openings"] = s.cut_openings;
   if (!s.meshes.empty()) {
     json meshes = json::object();
     for (const FdpMeshInfo& m : s.meshes) {

@@ -7,6 +7,8 @@
 //     "scale": 1.0,                                // optional: model units per source unit (> 0)
 //     "flip_textures": false,                      // optional: flip texture images vertically (TGAs
 //                                                  //   stored top-down but flagged bottom-up, e.g. Xface's)
+//     "cut_openings": [[78, 95, 88], [33, 7, 163]],  // optional: contours (vertex lists of the skin)
+//                                                  //   closed by triangles; those triangles are removed
 //     "meshes": {                                  // optional: role (and attachment) per mesh
 //       "song_head": "skin",
 //       "song_eyeblow_upper": {"role": "other", "follows": "skin"}
@@ -24,6 +26,7 @@
 // (codec/xface_fdp.h) are read into the same FdpSidecar.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -55,6 +58,7 @@ struct FdpSidecar {
   std::string up, front;  // empty = not stated
   double scale = 1.0;
   bool flip_textures = false;
+  std::vector<std::vector<std::uint32_t>> cut_openings;  // skin vertex contours to open
   std::vector<FdpMeshInfo> meshes;
   std::vector<FdpBinding> points;
   std::optional<Fapu> stated_fapu;  // FAPU0 distances the file states (Xface <fapu>): informative only

@@ -10,6 +10,7 @@
 #include "codec/fdp_json.h"
 #include "codec/xface_fdp.h"
 #include "fba/face_check.h"
+#include "fba/fp_placement.h"
 #include "player/gltf_face.h"
 #include "player/obj_face.h"
 #include "player/off_face.h"
@@ -174,6 +175,13 @@ Status load_face(const std::string& path, const FaceLoadOptions& options, Face* 
     if (front.empty()) front = sidecar.front;
     if (scale == 1.0) scale = sidecar.scale;
     flip_textures = flip_textures || sidecar.flip_textures;
+    if (!sidecar.cut_openings.empty()) {
+      const int skin = f.find_mesh(MeshRole::kSkin);
+      if (skin < 0) return Status::error(Errc::kInvalidMesh, options.fdp_path + ": cut_openings: the face has no skin mesh");
+      const size_t removed = cut_openings(&f.meshes[static_cast<size_t>(skin)], sidecar.cut_openings);
+      if (warnings)
+        warnings->push_back(options.fdp_path + ": cut_openings removed " + std::to_string(removed) + " triangles");
+    }
   }
   if (flip_textures) {
     for (Image& img : f.textures) {
