@@ -46,6 +46,7 @@ fba_add_test(test_arith test_arith.cpp)
 fba_add_test(test_gltf_export test_gltf_export.cpp)
 target_link_libraries(test_gltf_export PRIVATE TinyGLTF::TinyGLTF)
 add_dependencies(test_gltf_export fbaplayer)
+fba_add_test(test_gltf_threejs test_gltf_threejs.cpp)
 fba_add_test(test_fba_decoder test_fba_decoder.cpp)
 fba_add_test(test_fba_encoder test_fba_encoder.cpp)
 
