@@ -14,6 +14,18 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Fold-free amplitudes, as shares of the FAP's default I range (quantized units
+// read as FAPU counts): a muscle drive is kept when the skin's edge stretch stays
+// below kMaxStretch up to kMuscleFoldFreeShare of the range (else the deformer
+// serves the FAP); deformers widen by kWidenFactor per step (at most kMaxWiden
+// steps) to stay fold-free up to kDeformerFoldFreeShare. Beyond that, large FAP
+// values fold small-featured meshes (measured in test_fap_mapping, README).
+constexpr double kMuscleFoldFreeShare = 0.1;
+constexpr double kDeformerFoldFreeShare = 0.25;
+constexpr double kMaxStretch = 0.6;
+constexpr double kWidenFactor = 1.4;
+constexpr int kMaxWiden = 4;
+
 // clang-format off
 // The table of choices: which rig element each FAP drives, for v > 0 and v < 0.
 // Muscle names join with '+' (acting together, equal contraction). "deformer" is
@@ -174,15 +186,16 @@ struct Builder {
   }
 
   // The FP's deformer along axis a (0..2), created on first use; -1 when the FP has no vertex.
-  int deformer(FpId fp, int a) {
-    const std::string name = "deform_" + to_string(fp) + "_" + axis_name(a);
+  int deformer(FpId fp, int a, int widen = 0) {
+    std::string name = "deform_" + to_string(fp) + "_" + axis_name(a);
+    if (widen > 0) name += "_w" + std::to_string(widen);
     const int existing = rig.find_field(name);
     if (existing >= 0) return existing;
     const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
     if (mesh < 0 || vertex < 0) return -1;
     const Mesh& m = face.meshes[mesh];
     const glm::dvec3 centre = m.positions[vertex];
-    const double radius = deformer_radius(fp, face, rig.fapu);
+    const double radius = deformer_radius(fp, face, rig.fapu) * std::pow(kWidenFactor, widen);
     glm::dvec3 e(0.0);
     e[a] = 1.0;
     DisplacementField f;
@@ -247,9 +260,43 @@ struct Builder {
     return add_field(&rig, std::move(f));
   }
 
+  // Largest relative stretch of the skin's edges per FAPU count under `terms`:
+  // max over edges |G(a) − G(b)| / |a − b| with G = Σ gain·D. An edge folds
+  // over (a triangle flips) when |v| times this reaches about 1.
+  double strain(const std::vector<FapTerm>& terms) {
+    const Mesh& skin = face.meshes[rig.skin_mesh];
+    const MeshTopology& topo = rig.skin_topology;
+    // Accumulate once per canonical vertex (welded copies carry the same delta).
+    scratch.assign(skin.positions.size(), glm::dvec3(0.0));
+    std::vector<char>& seen = seen_scratch;
+    for (const FapTerm& t : terms)
+      for (const FieldPart& p : rig.fields[t.field].parts) {
+        if (p.mesh != rig.skin_mesh) continue;
+        seen.assign(skin.positions.size(), 0);
+        for (size_t k = 0; k < p.vertices.size(); ++k) {
+          const std::uint32_t c = topo.canon(p.vertices[k]);
+          if (seen[c]) continue;
+          seen[c] = 1;
+          scratch[c] += static_cast<double>(t.gain) * glm::dvec3(p.deltas[k]);
+        }
+      }
+    double worst = 0.0;
+    for (const TopoEdge& e : topo.edges) {
+      const double len = glm::length(glm::dvec3(skin.positions[e.a]) - glm::dvec3(skin.positions[e.b]));
+      if (!(len > 0.0)) continue;
+      worst = std::max(worst, glm::length(scratch[e.a] - scratch[e.b]) / len);
+    }
+    return worst;
+  }
+  std::vector<glm::dvec3> scratch;
+  std::vector<char> seen_scratch;
+
   // Calibrates one side of a translation FAP: terms that move the FP by `target`
   // (model units per FAPU count). Returns false (with *why) when nothing can.
-  bool calibrate_side(FpId fp, int axis, const glm::dvec3& target, const std::string& rule,
+  // `amplitude` (FAPU counts): the FAP's range; a muscle drive that folds the
+  // skin below kMuscleFoldFreeShare of it is replaced by the deformer, a deformer
+  // that folds below kDeformerFoldFreeShare of it is widened.
+  bool calibrate_side(FpId fp, int axis, const glm::dvec3& target, const std::string& rule, double amplitude,
                       std::vector<FapTerm>* terms, std::string* why) {
     const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
     const double t_len = glm::length(target);
@@ -277,9 +324,9 @@ struct Builder {
         const double len = glm::length(d);
         const double cosine = len > 0.0 ? along / len : 0.0;
         // Usable: the muscle pulls the FP within ~66° of the axis, and the FP
-        // gets at least 60% of the field's peak along the axis (so the
+        // gets at least 55% of the field's peak along the axis (so the
         // calibrated muscle moves no vertex much more than the FP).
-        if (along > 0.0 && cosine >= 0.4 && along >= 0.6 * peak) {
+        if (along > 0.0 && cosine >= 0.4 && along >= 0.55 * peak) {
           const double gain = t_len / along;
           for (int f : fields) terms->push_back({static_cast<std::uint16_t>(f), static_cast<float>(gain)});
           char buf[96];
@@ -294,25 +341,34 @@ struct Builder {
             terms->push_back({static_cast<std::uint16_t>(df), static_cast<float>(residual[a])});
             *why += std::string(" + ") + rig.fields[df].name;
           }
-          return true;
+          const double st = mesh == rig.skin_mesh ? strain(*terms) * amplitude * kMuscleFoldFreeShare : 0.0;
+          if (st <= kMaxStretch || !options.deformers) return true;
+          char sbuf[96];
+          std::snprintf(sbuf, sizeof sbuf, "%s folds the skin (stretch %.2f)", rule.c_str(), st);
+          reason = sbuf;
+          terms->clear();
+        } else {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "%s unusable here (cos %.2f, %.0f%% of its peak)", rule.c_str(), cosine,
+                        peak > 0 ? 100.0 * along / peak : 0.0);
+          reason = buf;
         }
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%s unusable here (cos %.2f, %.0f%% of its peak)", rule.c_str(), cosine,
-                      peak > 0 ? 100.0 * along / peak : 0.0);
-        reason = buf;
       }
     }
     if (!options.deformers) {
       *why = reason.empty() ? "deformers off" : reason + ", deformers off";
       return false;
     }
-    const int df = deformer(fp, axis);
-    if (df < 0) {
-      *why = "FP " + to_string(fp) + " has no vertex";
-      return false;
+    for (int widen = 0; widen <= kMaxWiden; ++widen) {
+      const int df = deformer(fp, axis, widen);
+      if (df < 0) {
+        *why = "FP " + to_string(fp) + " has no vertex";
+        return false;
+      }
+      terms->assign(1, FapTerm{static_cast<std::uint16_t>(df), static_cast<float>(target[axis])});
+      *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
+      if (mesh != rig.skin_mesh || strain(*terms) * amplitude * kDeformerFoldFreeShare <= kMaxStretch) break;
     }
-    terms->push_back({static_cast<std::uint16_t>(df), static_cast<float>(target[axis])});
-    *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
     return true;
   }
 };
@@ -326,7 +382,7 @@ const FapRule& fap_rule(int n) { return kFapRules[n - 1]; }
 // senses from fba/fap_table.h).
 Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* rig) {
   if (!rig || rig->skin_mesh < 0) return Status::error(Errc::kInvalidArgument, "calibrate_fap_mapping: rig has no skin");
-  Builder b{face, options, *rig};
+  Builder b{face, options, *rig, {}, {}};
   const int tongue = face.find_mesh(MeshRole::kTongue);
 
   for (int n = 3; n <= kNumFaps; ++n) {
@@ -462,11 +518,12 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
     const glm::dvec3 target = static_cast<double>(info.sign) * unit * axis;
     std::string why_pos, why_neg;
     const std::string neg_rule = rule.negative;
+    const double amplitude = info.i_max;
     const bool pos_ok = b.calibrate_side(info.fp, axis_index, target, pos_rule == "tongue" ? "deformer" : pos_rule,
-                                         &drive.positive, &why_pos);
+                                         amplitude, &drive.positive, &why_pos);
     bool neg_ok = false;
     if (!info.unidirectional && !neg_rule.empty())
-      neg_ok = b.calibrate_side(info.fp, axis_index, -target, neg_rule, &drive.negative, &why_neg);
+      neg_ok = b.calibrate_side(info.fp, axis_index, -target, neg_rule, amplitude, &drive.negative, &why_neg);
     else if (pos_ok) {
       for (FapTerm t : drive.positive) drive.negative.push_back({t.field, -t.gain});  // linear in v
       neg_ok = true;

@@ -194,7 +194,7 @@ Status detect_jaw(const Face& face, int skin, const MeshTopology& topo, const Fa
 
   // Corner fade: every vertex near a lip corner moves halfway, so the corners
   // stretch instead of tearing.
-  const double radius = 0.2 * fapu.mw0;
+  const double radius = 0.3 * fapu.mw0;
   for (FpId c : {FpId{8, 3}, FpId{8, 4}}) {
     if (!face.has_fp(c) || !(radius > 0.0)) continue;
     const glm::dvec3 pc = face.fp_position(c);

@@ -15,7 +15,7 @@ constexpr double kHalfPi = 1.57079632679489661923;
 // past the insertion (the prototype's value), and Rf >= 1.1 |RP - AP| keeps RP
 // inside the zone (the reference point exists to delimit the moved part of the
 // mesh, §4.2); the cone half-angle is the angle under which RP is seen from AP,
-// so the cone just contains RP, clamped to [12°, 60°] so that collinear key
+// so the cone just contains RP, clamped to [20°, 60°] so that collinear key
 // points still give a usable cone and none becomes a half-space.
 LinearMuscle make_linear_muscle(const glm::dvec3& attachment, const glm::dvec3& insertion,
                                 const glm::dvec3& reference) {

@@ -14,7 +14,7 @@
 //   Rs = L                      (full effect at the insertion point)
 //   Rf = max(1.35·L, 1.1·D)     (the zone reaches past IP and at least to RP: the
 //                                cheek muscles' AP lies far off the face)
-//   α  = clamp(∠(IP − AP, RP − AP), 12°, 60°)   (the cone just contains RP)
+//   α  = clamp(∠(IP − AP, RP − AP), 20°, 60°)   (the cone just contains RP)
 // Units: model units; angles in radians.
 #pragma once
 
@@ -31,7 +31,7 @@ struct LinearMuscle {
   double alpha = 0.0;          // cone half-angle, radians, in (0, π/2)
 };
 
-constexpr double kMinConeAngleRad = 12.0 * 3.14159265358979323846 / 180.0;
+constexpr double kMinConeAngleRad = 20.0 * 3.14159265358979323846 / 180.0;
 constexpr double kMaxConeAngleRad = 60.0 * 3.14159265358979323846 / 180.0;
 
 // Applies the parameter rule above. Degenerate key points (AP == IP) give a

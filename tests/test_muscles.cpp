@@ -97,11 +97,13 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
 }
 
 TEST(LinearMuscle, WatersFieldShape) {
-  // AP at the origin, IP at (1,0,0), RP seen from AP at atan(0.3) ~ 16.7 degrees.
-  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.3, 0});
+  // AP at the origin, IP at (1,0,0), RP seen from AP at atan(0.5) ~ 26.6 degrees.
+  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.5, 0});
   EXPECT_DOUBLE_EQ(m.rs, 1.0);
   EXPECT_NEAR(m.rf, 1.35, 1e-12);
-  EXPECT_NEAR(m.alpha, std::atan(0.3), 1e-12);
+  EXPECT_NEAR(m.alpha, std::atan(0.5), 1e-12);
+  // Nearly collinear key points: the cone opens to the minimum angle.
+  EXPECT_NEAR(make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.01, 0}).alpha, kMinConeAngleRad, 1e-12);
   // Full pull (unit) towards AP at the insertion point.
   const glm::dvec3 at_ip = displacement(m, {1, 0, 0});
   EXPECT_NEAR(at_ip.x, -1.0, 1e-12);
@@ -109,13 +111,13 @@ TEST(LinearMuscle, WatersFieldShape) {
   // Zero at AP, at Rf, and outside the cone; continuous through Rs.
   EXPECT_EQ(glm::length(displacement(m, {0, 0, 0})), 0.0);
   EXPECT_NEAR(glm::length(displacement(m, {1.35 - 1e-9, 0, 0})), 0.0, 1e-6);
-  EXPECT_EQ(glm::length(displacement(m, {1, 0.5, 0})), 0.0);
+  EXPECT_EQ(glm::length(displacement(m, {1, 0.7, 0})), 0.0);
   EXPECT_NEAR(glm::length(displacement(m, {1 - 1e-7, 0, 0})), glm::length(displacement(m, {1 + 1e-7, 0, 0})), 1e-5);
   // r rises towards Rs (the corrected formula; the printed one would fall).
   EXPECT_LT(glm::length(displacement(m, {0.3, 0, 0})), glm::length(displacement(m, {0.7, 0, 0})));
   // a falls off towards the cone's edge.
-  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {1, 0.25, 0})));
-  EXPECT_FALSE(in_zone(m, {1, 0.31, 0}));
+  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {1, 0.4, 0})));
+  EXPECT_FALSE(in_zone(m, {1, 0.51, 0}));
   // Degenerate key points influence nothing.
   const LinearMuscle d = make_linear_muscle({1, 1, 1}, {1, 1, 1}, {2, 2, 2});
   EXPECT_FALSE(in_zone(d, {1, 1, 1.5}));
