@@ -34,6 +34,7 @@ add_executable(fbaplayer
   cli_sheet.cpp
   cli_decode.cpp
   cli_encode.cpp
+  cli_info_fba.cpp
   cli_export.cpp
   cli_muscles.cpp
 )

@@ -29,6 +29,8 @@ int cli_eval(const Args& args);
 int cli_sheet(const Args& args);
 int cli_decode(const Args& args);
 int cli_encode(const Args& args);
+// `info` for a binary .fba stream (player/cli_info_fba.cpp).
+int cli_info_fba(const std::string& path);
 int cli_export(const Args& args);
 int cli_muscles(const Args& args);
 

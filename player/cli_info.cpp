@@ -139,7 +139,7 @@ int cli_info(const Args& args) {
     case codec::StreamKind::kFapText: return info_fap(path);
     case codec::StreamKind::kBapText: return info_bap(path);
     case codec::StreamKind::kFba:
-      return report_error(Status::error(Errc::kUnsupported, path + ": binary FBA info is not built yet"));
+      return cli_info_fba(path);
   }
   return 1;
 }

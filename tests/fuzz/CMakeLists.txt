@@ -8,3 +8,4 @@ function(fba_add_fuzzer name)
 endfunction()
 
 fba_add_fuzzer(fuzz_fap_text fuzz_fap_text.cpp)
+fba_add_fuzzer(fuzz_fba_decoder fuzz_fba_decoder.cpp)
