@@ -37,6 +37,24 @@ bool owns_edge(FixedPoint a, FixedPoint b) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
+// Floor of a / b for b > 0 (C++ division truncates towards zero).
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+// Narrows [lo, hi] to the t with e + t * step >= 0.
+void clip_span(std::int64_t e, std::int64_t step, std::int64_t* lo, std::int64_t* hi) {
+  if (step > 0) {
+    *lo = std::max(*lo, -floor_div(e, step));  // t >= ceil(-e / step)
+  } else if (step < 0) {
+    *hi = std::min(*hi, floor_div(e, -step));  // t <= floor(e / -step)
+  } else if (e < 0) {
+    *lo = 1;
+    *hi = 0;
+  }
+}
+
 }  // namespace
 
 ScreenVertex to_screen(const glm::vec4& clip, int width, int height) {
@@ -138,26 +156,28 @@ void Rasterizer::draw(const ScreenVertex& va, const ScreenVertex& vb, const Scre
   const float dzdy = static_cast<float>(by) * dzb + static_cast<float>(cy) * dzc;
   const float z00 = za + static_cast<float>(row_b + bias_b) * dzb + static_cast<float>(row_c + bias_c) * dzc;
 
+  const std::int64_t span = x1 - x0;
   for (int y = y0; y <= y1; ++y) {
-    std::int64_t ea = row_a, eb = row_b, ec = row_c;
-    const float z_row = z00 + static_cast<float>(y - y0) * dzdy;
-    float* depth_row = depth_.data() + static_cast<std::size_t>(y) * width_;
-    std::uint32_t* id_row = ids_.data() + static_cast<std::size_t>(y) * width_;
-    for (int x = x0; x <= x1; ++x) {
-      if ((ea | eb | ec) >= 0) {
-        const float z = z_row + static_cast<float>(x - x0) * dzdx;
-        if (z < depth_row[x] && z >= 0.0f) {
-          depth_row[x] = z;
-          id_row[x] = id;
-        }
-      }
-      ea += ax;
-      eb += bx;
-      ec += cx;
-    }
+    // The covered samples of a row are one run: solve e + t * step >= 0 for
+    // each edge exactly in integers (t = x - x0) instead of testing every sample.
+    std::int64_t lo = 0, hi = span;
+    clip_span(row_a, ax, &lo, &hi);
+    clip_span(row_b, bx, &lo, &hi);
+    clip_span(row_c, cx, &lo, &hi);
     row_a += ay;
     row_b += by;
     row_c += cy;
+    if (lo > hi) continue;
+    const float z_row = z00 + static_cast<float>(y - y0) * dzdy;
+    float* depth_row = depth_.data() + static_cast<std::size_t>(y) * width_ + x0;
+    std::uint32_t* id_row = ids_.data() + static_cast<std::size_t>(y) * width_ + x0;
+    for (std::int64_t t = lo; t <= hi; ++t) {
+      const float z = z_row + static_cast<float>(t) * dzdx;
+      if (z < depth_row[t] && z >= 0.0f) {
+        depth_row[t] = z;
+        id_row[t] = id;
+      }
+    }
   }
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -59,7 +60,9 @@ inline int srgb_index(float linear) {
 }
 
 // Colours of the built-in materials (sRGB picks, converted to linear).
-struct Palette {
+}  // namespace
+
+struct Renderer::Palette {
   glm::vec3 skin = srgb(222, 170, 146);
   glm::vec3 teeth = srgb(236, 230, 214);
   glm::vec3 tongue = srgb(196, 96, 102);
@@ -69,6 +72,8 @@ struct Palette {
   glm::vec3 iris_rim = srgb(46, 32, 22);
   glm::vec3 pupil = srgb(12, 10, 10);
 };
+
+namespace {
 
 // Painted eye: half-angles (cosines) from the gaze axis. An adult eyeball is
 // ~24 mm across with an ~11.7 mm iris (half-angle ~29°); the pupil is drawn at 11°.
@@ -86,24 +91,30 @@ float smooth_step(float e0, float e1, float x) {
   return t * t * (3.0f - 2.0f * t);
 }
 
-glm::vec3 sample_texture(const fba::Image& tex, glm::vec2 uv) {
+// Wraps texel index i (any integer) into 0..n-1; the common in-range case
+// costs no division.
+inline int wrap_index(long i, int n) {
+  if (i >= 0 && i < n) return static_cast<int>(i);
+  const long m = i % n;
+  return static_cast<int>(m < 0 ? m + n : m);
+}
+
+glm::vec3 sample_texture(const fba::Image& tex, glm::vec2 uv, const float* to_linear) {
   // Bilinear in linear space, wrapping (glTF's default sampler: REPEAT).
   const float fx = uv.x * tex.width - 0.5f, fy = uv.y * tex.height - 0.5f;
-  const float flx = std::floor(fx), fly = std::floor(fy);
+  if (!std::isfinite(fx) || !std::isfinite(fy)) return glm::vec3(0.0f);
+  const float flx = std::floor(std::clamp(fx, -1e9f, 1e9f)), fly = std::floor(std::clamp(fy, -1e9f, 1e9f));
   const float tx = fx - flx, ty = fy - fly;
-  auto wrap = [](long v, int n) { return static_cast<int>(((v % n) + n) % n); };
-  if (!std::isfinite(flx) || !std::isfinite(fly)) return glm::vec3(0.0f);
-  const long ix = static_cast<long>(std::clamp(flx, -1e9f, 1e9f));
-  const long iy = static_cast<long>(std::clamp(fly, -1e9f, 1e9f));
-  const int x0 = wrap(ix, tex.width), x1 = wrap(ix + 1, tex.width);
-  const int y0 = wrap(iy, tex.height), y1 = wrap(iy + 1, tex.height);
-  const auto& lin = tables().to_linear;
-  auto texel = [&](int x, int y) {
-    const std::uint8_t* p = &tex.rgba[(static_cast<std::size_t>(y) * tex.width + x) * 4];
-    return glm::vec3(lin[p[0]], lin[p[1]], lin[p[2]]);
+  const long ix = static_cast<long>(flx), iy = static_cast<long>(fly);
+  const int x0 = wrap_index(ix, tex.width), x1 = x0 + 1 == tex.width ? 0 : x0 + 1;
+  const int y0 = wrap_index(iy, tex.height), y1 = y0 + 1 == tex.height ? 0 : y0 + 1;
+  const std::uint8_t* row0 = &tex.rgba[static_cast<std::size_t>(y0) * tex.width * 4];
+  const std::uint8_t* row1 = &tex.rgba[static_cast<std::size_t>(y1) * tex.width * 4];
+  auto texel = [to_linear](const std::uint8_t* p) {
+    return glm::vec3(to_linear[p[0]], to_linear[p[1]], to_linear[p[2]]);
   };
-  return glm::mix(glm::mix(texel(x0, y0), texel(x1, y0), tx),
-                  glm::mix(texel(x0, y1), texel(x1, y1), tx), ty);
+  return glm::mix(glm::mix(texel(row0 + x0 * 4), texel(row0 + x1 * 4), tx),
+                  glm::mix(texel(row1 + x0 * 4), texel(row1 + x1 * 4), tx), ty);
 }
 
 // Welding key: the position quantized to a grid of `cell` model units (seam
@@ -154,7 +165,8 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
   face_ = &face;
   options_ = options;
 
-  const Palette palette;
+  palette_ = std::make_shared<const Palette>();
+  const Palette& palette = *palette_;
   meshes_.assign(face.meshes.size(), MeshData{});
   materials_.assign(face.meshes.size(), MaterialData{});
   triangle_mesh_.clear();
@@ -205,6 +217,7 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
     const glm::vec3 base(mesh.base_color);
     switch (mesh.role) {
       case MeshRole::kSkin:
+        mat.back_is_inside = true;
         mat.color = textured ? base : palette.skin;
         mat.specular = 0.06f;
         mat.shininess = 12.0f;
@@ -305,7 +318,7 @@ void Renderer::find_mouth_cavity(const fba::Face& face) {
 }
 
 glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh& positions) const {
-  static const Palette palette;
+  const Palette& palette = *palette_;
   const std::uint32_t global = id >> 1;
   const std::uint32_t m = triangle_mesh_[global];
   if (m == meshes_.size()) {
@@ -321,8 +334,10 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
   const glm::uvec3 t = mesh.triangles[global - md.first_triangle];
   const MaterialData& mat = materials_[m];
 
-  // The inside of a surface: the mouth cavity, the back of the head.
-  if (id & 1u) return palette.inner_mouth;
+  // The inside of the head (seen through the mouth, eye or neck openings) is
+  // dark; other open meshes (hair, brows, throat) are lit on both sides.
+  const bool back = (id & 1u) != 0;
+  if (back && mat.back_is_inside) return palette.inner_mouth;
 
   const glm::vec3 w =
       perspective_barycentrics(md.screen[t.x], md.screen[t.y], md.screen[t.z], p);
@@ -331,12 +346,13 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
   glm::vec3 n = w.x * md.normals[t.x] + w.y * md.normals[t.y] + w.z * md.normals[t.z];
   const float len = glm::length(n);
   n = len > 0.0f ? n / len : glm::vec3(0, 0, 1);
+  if (back) n = -n;
   const glm::vec3 view = glm::normalize(camera_.eye - point);
 
   glm::vec3 color = mat.color;
   if (mat.texture) {
     const glm::vec2 uv = w.x * mesh.uvs[t.x] + w.y * mesh.uvs[t.y] + w.z * mesh.uvs[t.z];
-    color *= sample_texture(*mat.texture, uv);
+    color *= sample_texture(*mat.texture, uv, tables().to_linear.data());
   }
   float occlusion = 1.0f;
   if (mat.kind == kKindPaintedEye) {

@@ -21,9 +21,10 @@
 //     (eyeball centre -> FP 3.5 / 3.6, or +Z), attached to the neutral mesh so
 //     they turn with the eyeball (FAPs 23-26);
 //   - kOther meshes: their base_color (× texture).
-// Back faces (the inside of a mesh, seen through the mouth or eye openings) are
-// shaded as a dark inner-mouth colour, so the background never shows through a
-// head. When the skin has a mouth opening (a boundary loop of the skin mesh
+// Back faces of the skin (the inside of the head, seen through the mouth, eye
+// or neck openings) are shaded as a dark inner-mouth colour, so the background
+// never shows through a head; back faces of other open meshes (hair, brows,
+// throat, teeth) are lit like front faces with the normal flipped. When the skin has a mouth opening (a boundary loop of the skin mesh
 // around the lips' FPs 2.2/2.3, or 8.1/8.2), the renderer also closes it every
 // frame with a mouth cavity: a cone from the (deformed) inner-lip loop to a
 // point 0.6 MW0 behind it along the loop's normal, shaded dark red and darker
@@ -37,6 +38,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -95,7 +97,11 @@ class Renderer {
     float specular = 0.0f, shininess = 16.0f;
     glm::vec3 eye_centre{0.0f}, eye_axis{0.0f, 0.0f, 1.0f};  // neutral, for painted eyes
     float lip_z = 0.0f, depth_scale = 1.0f;  // teeth/tongue darkening
+    bool back_is_inside = false;  // back faces show the inner-mouth colour (skin), else lit two-sided
   };
+
+  struct Palette;  // built-in material colours (renderer.cpp)
+  std::shared_ptr<const Palette> palette_;
 
   // The mouth cavity (see above): a fan from the inner-lip loop to a back point.
   struct Cavity {
