@@ -269,6 +269,8 @@ Status FbaPlaneWriter::write_plane(const FbaPlaneSyntax& syntax, const StreamFra
     return Status::error(Errc::kUnsupported, frame_prefix(fn) + "coding_type 1 (DCT) cannot be encoded");
   Status s = write_header(h);
   if (!s) return s;
+  fap_.frame_number = fn;
+  bap_.frame_number = fn;
   if (face) {
     if (h.is_intra) {
       fap_intra_ = syntax.fap;
