@@ -168,6 +168,49 @@ Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFi
   return Status::success();
 }
 
+bool is_joint_fap(int n) { return n == 3 || n == 14 || n == 15 || (n >= 23 && n <= 28) || (n >= 48 && n <= 50); }
+
+Status evaluate_combined_fidelity(const Face& face, const Rig& rig, const FapValues& values,
+                                  std::vector<CombinedFpRow>* rows) {
+  if (Status s = check_rig_matches(face, rig); !s) return s;
+  RigFrame base = make_frame(rig), full = make_frame(rig);
+  FapValues joints;
+  for (int n = 3; n <= kNumFaps; ++n)
+    if (is_joint_fap(n)) joints.set(n, values.get(n));
+  animate(rig, joints, &base);
+  animate(rig, values, &full);
+  std::array<glm::dvec3, kNumFeaturePoints> own{};
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const FapInfo& f = fap_info(n);
+    const double v = values.get(n);
+    if (is_joint_fap(n) || f.motion != Motion::kTranslation || v == 0 || !std::isfinite(v)) continue;
+    own[fp_dense_index(f.fp)] += axis_vector(f.axis) * static_cast<double>(f.sign) * v * rig.fapu.unit(f.unit);
+  }
+  std::vector<CombinedFpRow> all;
+  double largest = 0;
+  for (int d = 0; d < kNumFeaturePoints; ++d) {
+    const FpId id = fp_from_dense_index(d);
+    int mesh = -1, vertex = -1;
+    // Only FPs that a translation FAP of the frame addresses: the others may
+    // move with their neighbours as skin does; the standard says nothing of them.
+    if (own[d] == glm::dvec3(0.0) || !vertex_fp(face, id, &mesh, &vertex)) continue;
+    CombinedFpRow r;
+    r.fp = id;
+    const glm::dvec3 p0(rig.neutral[mesh][vertex]);
+    r.target = glm::dvec3(base.positions[mesh][vertex]) - p0 + own[d];
+    r.moved = glm::dvec3(full.positions[mesh][vertex]) - p0;
+    largest = std::max(largest, glm::length(r.target));
+    all.push_back(r);
+  }
+  for (CombinedFpRow& r : all) {
+    const double t = glm::length(r.target);
+    if (t < 0.05 * largest || t == 0) continue;
+    r.error = glm::length(r.moved - r.target) / t;
+    rows->push_back(r);
+  }
+  return Status::success();
+}
+
 Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeCheck>* out) {
   if (Status s = check_rig_matches(face, rig); !s) return s;
   RigFrame frame = make_frame(rig);

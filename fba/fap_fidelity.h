@@ -33,6 +33,7 @@
 
 #include "fba/face.h"
 #include "fba/fap_table.h"
+#include "fba/fap_values.h"
 #include "fba/rig.h"
 #include "fba/status.h"
 
@@ -58,6 +59,23 @@ struct FapFidelityRow {
 // alone from the neutral face. Rows in FAP order, + before -. Errors: kInvalidArgument
 // when the rig does not belong to the face (mesh count or sizes differ).
 Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows);
+
+// Several FAPs at once (an expression, a viseme, a stream frame): each FP must
+// still move by what its own FAPs ask. target = the FP's displacement under the
+// joint FAPs alone (jaw 3/14/15, head 48-50, eyeballs 23-28: the lips ride on
+// the jaw) + the sum over the translation FAPs of that FP of v·FAPU·e.
+// error = |moved − target| / |target|. Only FPs addressed by a translation FAP
+// of the frame are rows (others may move with their neighbours); FPs whose
+// target is under 5% of the largest target, and FPs that are not mesh
+// vertices, are skipped.
+struct CombinedFpRow {
+  FpId fp;
+  glm::dvec3 target{0.0};  // model units
+  glm::dvec3 moved{0.0};
+  double error = 0;        // relative
+};
+Status evaluate_combined_fidelity(const Face& face, const Rig& rig, const FapValues& values,
+                                  std::vector<CombinedFpRow>* rows);
 
 struct ExtremeCheck {
   int fap = 0;

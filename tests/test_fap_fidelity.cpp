@@ -6,7 +6,10 @@
 
 #include <cstdio>
 
+#include <glm/geometric.hpp>
+
 #include "fba/fap_fidelity.h"
+#include "fba/high_level_faps.h"
 #include "fba/rig.h"
 #include "tests/eval/eval_faces.h"
 #include "tests/shared_data.h"
@@ -68,6 +71,48 @@ TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
     EXPECT_TRUE(c.ok()) << GetParam() << ": FAP " << c.fap << " " << fap_info(c.fap).name << " at " << c.value << ": "
                         << c.flipped << " flipped, max move " << c.max_move << " > bound " << c.bound
                         << (c.finite ? "" : ", non-finite");
+}
+
+// FAPs acting together (the default expressions and visemes): every FP still
+// moves by what its own FAPs ask (10%), the lips riding on the jaw.
+TEST_P(FapFidelity, CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  const HighLevelTable& table = default_high_level_table();
+  for (int k = 1; k < kNumExpressions + kNumVisemes - 1; ++k) {
+    FapValues values;
+    std::string name;
+    if (k < kNumExpressions) {
+      values.expression = Expression{k, kMaxBlend, 0, 0, 0, 0};
+      name = expression_name(k);
+    } else {
+      const int v = k - kNumExpressions + 1;
+      values.viseme = Viseme{v, 0, kMaxBlend, 0};
+      name = std::string("viseme ") + viseme_name(v);
+    }
+    add_high_level_faps(table, &values);
+    std::vector<CombinedFpRow> rows;
+    ASSERT_TRUE(evaluate_combined_fidelity(face, rig, values, &rows));
+    double worst = 0, ratio = 0;
+    std::string worst_fp;
+    int bad = 0;
+    for (const CombinedFpRow& r : rows) {
+      ratio += glm::length(r.moved) / glm::length(r.target);
+      if (r.error > 0.10) ++bad;
+      if (r.error > worst) {
+        worst = r.error;
+        worst_fp = to_string(r.fp);
+      }
+    }
+    std::printf("%s %-10s %2zu FPs, mean |moved|/|target| %.2f, %d off by > 10%%, worst %.0f%% at %s\n",
+                GetParam().c_str(), name.c_str(), rows.size(), rows.empty() ? 0.0 : ratio / rows.size(), bad,
+                100 * worst, worst_fp.c_str());
+    EXPECT_EQ(bad, 0) << GetParam() << " " << name << ": " << bad << " of " << rows.size()
+                      << " FPs off by more than 10% (worst " << 100 * worst << "% at " << worst_fp << ")";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SampleFaces, FapFidelity, ::testing::Values("song", "mediapipe", "cgal-head"),

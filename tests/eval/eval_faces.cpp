@@ -1,5 +1,7 @@
 #include "tests/eval/eval_faces.h"
 
+#include <cstdlib>
+
 #include "player/face_io.h"
 
 namespace fba::eval {
@@ -7,6 +9,7 @@ namespace fba::eval {
 std::vector<std::string> sample_face_names() { return {"song", "mediapipe", "cgal-head"}; }
 
 std::filesystem::path sample_face_path(const std::filesystem::path& source_dir, const std::string& name) {
+  if (const char* dir = std::getenv("FBA_SAMPLE_FACES")) return std::filesystem::path(dir) / (name + ".glb");
   return source_dir / "samples" / "faces" / (name + ".glb");
 }
 

@@ -16,7 +16,7 @@ struct NamedFace {
   Face face;
 };
 
-// samples/faces/<name>.glb under `source_dir`.
+// samples/faces/<name>.glb under `source_dir` (or under $FBA_SAMPLE_FACES when set).
 std::vector<std::string> sample_face_names();
 std::filesystem::path sample_face_path(const std::filesystem::path& source_dir, const std::string& name);
 
