@@ -1,7 +1,7 @@
 // The full muscle recognition run of issue 5: >= 50 variants of the three
 // sample faces (6 per vertex class per face = 54), both muscle tables, the
 // printed recognition table per muscle and class, and the failures.
-// usage: recognition_full [per_class] [seed]    (defaults 6, 1)
+// usage: recognition_full [per_class [seed [face...]]]   (defaults 6, 1, all three faces)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -14,10 +14,18 @@ int main(int argc, char** argv) {
   const int per_class = argc > 1 ? std::atoi(argv[1]) : 6;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   std::printf("variants: %d per class per face, seed %llu\n", per_class, static_cast<unsigned long long>(seed));
+  std::vector<std::string> names;
+  for (int i = 3; i < argc; ++i) names.push_back(argv[i]);
+  if (names.empty()) names = fba::eval::sample_face_names();
   std::vector<fba::eval::NamedFace> faces;
-  if (fba::Status s = fba::eval::load_sample_faces(FBA_SOURCE_DIR, &faces); !s) {
-    std::fprintf(stderr, "error: %s\n", s.message.c_str());
-    return 1;
+  for (const std::string& name : names) {
+    fba::eval::NamedFace f;
+    f.name = name;
+    if (fba::Status s = fba::eval::load_sample_face(FBA_SOURCE_DIR, name, &f.face); !s) {
+      std::fprintf(stderr, "error: %s\n", s.message.c_str());
+      return 1;
+    }
+    faces.push_back(std::move(f));
   }
   fba::eval::RecognitionTable corrected, paper;
   int count = 0;

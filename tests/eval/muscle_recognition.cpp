@@ -294,6 +294,14 @@ JawResult check_jaw(const Face& face, const Rig& rig, RigFrame* frame) {
   }
   j.ok = true;
   char buf[160];
+  // A closed mouth whose upper and lower lip FPs share vertices cannot open.
+  for (auto [up, low] : {std::pair<FpId, FpId>{{2, 2}, {2, 3}}, {{2, 6}, {2, 8}}, {{2, 7}, {2, 9}}})
+    if (face.has_fp(up) && face.has_fp(low) && face.fps[fp_dense_index(up)]->mesh >= 0 &&
+        face.fps[fp_dense_index(up)]->mesh == face.fps[fp_dense_index(low)]->mesh &&
+        face.fps[fp_dense_index(up)]->vertex == face.fps[fp_dense_index(low)]->vertex) {
+      j.ok = false;
+      append(&j.detail, to_string(up) + " and " + to_string(low) + " are the same vertex (closed mouth, lips not split)");
+    }
   for (FpId id : {FpId{2, 1}, FpId{2, 3}, FpId{2, 10}, FpId{8, 2}}) {
     const auto m = moved(id);
     if (!m) continue;
