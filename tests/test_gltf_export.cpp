@@ -725,10 +725,11 @@ TEST(GltfExportValidator, KhronosValidatorFindsNoErrors) {
   std::ifstream in(log);
   std::stringstream text;
   text << in.rdbuf();
-  // Summaries (and any errors) for the test log.
+  // Summaries and issues (errors, warnings, infos) for the test log.
   std::istringstream lines(text.str());
   for (std::string line; std::getline(lines, line);)
-    if (line.find("errors,") != std::string::npos || line.find(": error:") != std::string::npos)
+    if (line.find("errors,") != std::string::npos || line.find(": error:") != std::string::npos ||
+        line.find(": warning:") != std::string::npos || line.find(": info:") != std::string::npos)
       std::printf("%s\n", line.c_str());
   EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 0) << text.str();
   fs::remove_all(dir);

@@ -11,9 +11,11 @@
 //   BM_ExportSkinned  export_gltf in memory, 250 keys
 //   BM_ExportBaked    export_gltf --baked in memory, 250 keys
 // Run: build-X/tests/bench/bench_gltf_export [--benchmark_filter=...]
+// (FBA_BENCH_FACE=face.glb uses another face.)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -54,7 +56,8 @@ bool read_frames(const std::string& path, std::vector<FapValues>* out, double* r
 const Setup& setup() {
   static const std::unique_ptr<Setup> s = [] {
     auto su = std::make_unique<Setup>();
-    const std::string face = std::string(FBA_SOURCE_DIR) + "/samples/faces/song.glb";
+    const char* env = std::getenv("FBA_BENCH_FACE");  // another face file, e.g. one being developed
+    const std::string face = env ? env : std::string(FBA_SOURCE_DIR) + "/samples/faces/song.glb";
     Status st = player::load_face(face, player::FaceLoadOptions{}, &su->face);
     if (st) st = build_rig(su->face, RigOptions{}, &su->rig);
     if (!st) {
