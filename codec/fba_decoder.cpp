@@ -75,9 +75,8 @@ bool FbaDecoder::fail(Errc code, std::uint64_t bit, const std::string& what) {
   return false;
 }
 
-bool FbaDecoder::check_read(const char* element, std::uint64_t start_bit) {
+bool FbaDecoder::check_read(const char* element, std::uint64_t /*start_bit*/) {
   if (!in_.overrun()) return true;
-  (void)start_bit;
   return fail(Errc::kTruncated, in_.overrun_bit(),
               std::string("stream ends inside ") + element + " (frame " +
                   std::to_string(frames_) + ")");
@@ -213,10 +212,8 @@ bool FbaDecoder::fba_object_plane_header() {
   if (!check_read("fba_object_plane_header", start)) return false;
   if (h.fba_object_mask == 0)
     return fail(Errc::kCorrupt, in_.position() - 2, "fba_object_mask is 0 (neither face nor body)");
-  const bool face = (h.fba_object_mask & kFapParamSetMask) != 0;
-  // Frame rate and time code: intra planes, once (with the face part when present).
+  // Frame rate and time code: intra planes, once (before the face part when present).
   if (h.is_intra && !decode_frame_rate_and_time()) return false;
-  (void)face;
   if (!decode_skip_frames()) return false;
   return check_read("fba_object_plane_header", start);
 }
@@ -365,7 +362,8 @@ bool FbaDecoder::decode_viseme(bool intra) {
     v.viseme_select1 += q[0];
     v.viseme_select2 += q[1];
     v.viseme_blend += blend;
-    if (std::abs(v.viseme_select1) > kValueLimit || std::abs(v.viseme_blend) > kValueLimit)
+    if (std::abs(v.viseme_select1) > kValueLimit || std::abs(v.viseme_select2) > kValueLimit ||
+        std::abs(v.viseme_blend) > kValueLimit)
       return fail(Errc::kCorrupt, in_.position(), "viseme value runs away");
   }
   v.viseme_def = static_cast<int>(in_.read_bit());
@@ -398,7 +396,8 @@ bool FbaDecoder::decode_expression(bool intra) {
     e.expression_intensity1 += i1;
     e.expression_select2 += q[2];
     e.expression_intensity2 += i2;
-    if (std::abs(e.expression_intensity1) > kValueLimit || std::abs(e.expression_intensity2) > kValueLimit)
+    if (std::abs(e.expression_select1) > kValueLimit || std::abs(e.expression_intensity1) > kValueLimit ||
+        std::abs(e.expression_select2) > kValueLimit || std::abs(e.expression_intensity2) > kValueLimit)
       return fail(Errc::kCorrupt, in_.position(), "expression value runs away");
   }
   e.init_face = static_cast<int>(in_.read_bit());
