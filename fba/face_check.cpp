@@ -107,25 +107,6 @@ Status check_face(const Face& face, const FaceCheckOptions& options, FaceReport*
       return Status::error(Errc::kOutOfRange, "feature point " + fp_label(id) + ": position is not finite");
   }
 
-  // FAPU.
-  {
-    Fapu f;
-    const Status st = compute_fapu(face.fp_lookup(), &f);
-    if (st.ok()) {
-      r.has_fapu = true;
-      r.fapu = f;
-      const double es_mw = f.es0 / f.mw0, ens_mns = f.ens0 / f.mns0;
-      if (es_mw < 0.9 || es_mw > 2.2)
-        r.warnings.push_back("ES0 / MW0 = " + num(es_mw) + " is outside human proportions (0.9 .. 2.2)");
-      if (ens_mns < 1.0 || ens_mns > 4.0)
-        r.warnings.push_back("ENS0 / MNS0 = " + num(ens_mns) + " is outside human proportions (1.0 .. 4.0)");
-    } else if (st.code == Errc::kMissingFeaturePoint && !options.require_fapu) {
-      r.warnings.push_back(st.message);
-    } else {
-      return st;
-    }
-  }
-
   // Frame relations.
   auto has = [&](FpId id) { return face.has_fp(id); };
   auto pos = [&](FpId id) { return face.fp_position(id); };
@@ -160,6 +141,25 @@ Status check_face(const Face& face, const FaceCheckOptions& options, FaceReport*
                                                    ") is not in front of the outer eye corners 3.7/3.12 (z = " + num(eye_z) +
                                                    "): the face must look along +Z");
   }
+  // FAPU.
+  {
+    Fapu f;
+    const Status st = compute_fapu(face.fp_lookup(), &f);
+    if (st.ok()) {
+      r.has_fapu = true;
+      r.fapu = f;
+      const double es_mw = f.es0 / f.mw0, ens_mns = f.ens0 / f.mns0;
+      if (es_mw < 0.9 || es_mw > 2.2)
+        r.warnings.push_back("ES0 / MW0 = " + num(es_mw) + " is outside human proportions (0.9 .. 2.2)");
+      if (ens_mns < 1.0 || ens_mns > 4.0)
+        r.warnings.push_back("ENS0 / MNS0 = " + num(ens_mns) + " is outside human proportions (1.0 .. 4.0)");
+    } else if (st.code == Errc::kMissingFeaturePoint && !options.require_fapu) {
+      r.warnings.push_back(st.message);
+    } else {
+      return st;
+    }
+  }
+
   // Centre points off the midline.
   if (r.has_fapu) {
     double mid = 0;

@@ -606,8 +606,8 @@ Status place_missing_fps(Face* face, PlacementReport* report) {
 
   // --- Cheeks.
   if (c.has({3, 5}) && c.has({3, 6}) && c.has({8, 3}) && c.has({8, 4})) {
-    c.put_front({5, 1}, c.pos({3, 5}).x, c.pos({8, 3}).y + 0.25 * (p915.y - c.pos({8, 3}).y), "pupil x, 25% from 8.3's height to 9.15");
-    c.put_front({5, 2}, c.pos({3, 6}).x, c.pos({8, 4}).y + 0.25 * (p915.y - c.pos({8, 4}).y), "pupil x, 25% from 8.4's height to 9.15");
+    c.put_front({5, 1}, c.pos({3, 5}).x, c.pos({8, 3}).y + 0.4 * (p915.y - c.pos({8, 3}).y), "pupil x, 40% from 8.3's height to 9.15");
+    c.put_front({5, 2}, c.pos({3, 6}).x, c.pos({8, 4}).y + 0.4 * (p915.y - c.pos({8, 4}).y), "pupil x, 40% from 8.4's height to 9.15");
     c.put_front({5, 3}, c.pos({3, 5}).x + 0.1 * es0, nose.y, "pupil x + 0.1 ES0 at 9.3's height");
     c.put_front({5, 4}, c.pos({3, 6}).x - 0.1 * es0, nose.y, "pupil x - 0.1 ES0 at 9.3's height");
   }

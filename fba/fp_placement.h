@@ -44,8 +44,8 @@
 //  - eyebrows 4.1..4.6: first local maximum of z (the brow ridge) scanning
 //    up from 0.25 W to 1.2 W above the eye, at the inner corner x, the mid x,
 //    and the outer corner + 0.15 W; fallback 0.55 W above the eye.
-//  - cheeks 5.1/5.2 at the pupil x, a quarter of the way from the lip
-//    corner's height to 9.15; cheekbones 5.3/5.4 at pupil x + 0.1 ES0, at 9.3's height.
+//  - cheeks 5.1/5.2 at the pupil x, 40% of the way from the lip corner's
+//    height to 9.15 (Song's Xface FDP: 41%); cheekbones 5.3/5.4 at pupil x + 0.1 ES0, at 9.3's height.
 //  - hairline 11.1 by the rule of facial thirds (hairline - glabella =
 //    glabella - subnasale, glabella = midpoint of 4.1/4.2), clamped to the
 //    top of the mesh; 11.2/11.3 at 4.6/4.5 x, 15% of the forehead lower.

@@ -1,0 +1,86 @@
+// The shipped sample faces (samples/faces/*.glb): they load, declare every FP
+// the FAPU, the muscles and the jaw need, and have human FAPU proportions.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "fba/face_check.h"
+#include "fba/fp_placement.h"
+#include "player/face_io.h"
+#include "tests/shared_data.h"
+
+namespace fba {
+namespace {
+
+struct Loaded {
+  Face face;
+  FaceReport report;
+};
+
+Loaded load_sample(const char* name) {
+  Loaded l;
+  const std::string path = (test::source_dir() / "samples/faces" / name).string();
+  const Status st = player::load_face(path, player::FaceLoadOptions{}, &l.face);
+  EXPECT_TRUE(st.ok()) << st.message;
+  const Status cs = check_face(l.face, {}, &l.report);
+  EXPECT_TRUE(cs.ok()) << cs.message;
+  return l;
+}
+
+class SampleFace : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SampleFace, LoadsWithRequiredFpsAndHumanProportions) {
+  const Loaded l = load_sample(GetParam());
+  for (FpId id : required_sample_fps()) EXPECT_TRUE(l.face.has_fp(id)) << GetParam() << ": " << to_string(id);
+  ASSERT_TRUE(l.report.has_fapu);
+  const Fapu& f = l.report.fapu;
+  std::printf("%s: ES0 %.4g IRISD0 %.4g ENS0 %.4g MNS0 %.4g MW0 %.4g  ES0/MW0 %.3f ENS0/MNS0 %.3f\n", GetParam(), f.es0,
+              f.irisd0, f.ens0, f.mns0, f.mw0, f.es0 / f.mw0, f.ens0 / f.mns0);
+  // Adults: pupil distance ~6.3 cm vs mouth width ~5 cm; eye-nose ~4 cm vs nose-mouth ~1.5-2 cm.
+  EXPECT_GT(f.es0 / f.mw0, 1.0);
+  EXPECT_LT(f.es0 / f.mw0, 1.7);
+  EXPECT_GT(f.ens0 / f.mns0, 1.3);
+  EXPECT_LT(f.ens0 / f.mns0, 3.5);
+  EXPECT_GT(f.irisd0, 0.05 * f.es0);
+  EXPECT_LT(f.irisd0, 0.4 * f.es0);
+  // Every FP of the skin is bound to a skin vertex (except explicit points).
+  const int skin = l.face.find_mesh(MeshRole::kSkin);
+  ASSERT_GE(skin, 0);
+  for (FpId id : {FpId{2, 1}, FpId{2, 3}, FpId{8, 3}, FpId{8, 4}, FpId{10, 7}, FpId{10, 8}, FpId{2, 14}})
+    EXPECT_EQ(l.face.fps[fp_dense_index(id)]->mesh, skin) << to_string(id);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, SampleFace, ::testing::Values("song.glb", "mediapipe.glb", "cgal-head.glb"));
+
+TEST(SampleFaces, SongFapuAgainstItsXfaceFdp) {
+  const Loaded l = load_sample("song.glb");
+  ASSERT_TRUE(l.report.has_fapu);
+  const Fapu& f = l.report.fapu;
+  // Stated in song.fdp: ES0 35.31, IRISD0 5.66, ENS0 25.58, MNS0 13.95, MW0 24.95.
+  EXPECT_NEAR(f.es0, 35.31, 0.10 * 35.31);      // ours 32.72 (-7%): pupils = eyeball front vertices
+  EXPECT_NEAR(f.irisd0, 5.66, 0.10 * 5.66);
+  EXPECT_NEAR(f.ens0, 25.58, 0.10 * 25.58);
+  EXPECT_NEAR(f.mw0, 24.95, 0.10 * 24.95);
+  // MNS0 = 9.15.y - 2.2.y cannot reach 13.95 with song.fdp's own 2.2 (y -27.44)
+  // unless 9.15 sat at y -13.49, above the nose tip (y -15.92): the stated value
+  // is not the standard definition on these points (see README). Ours is the
+  // standard one; check it is the distance from the placed 9.15 to 2.2.
+  EXPECT_NEAR(f.mns0, l.face.fp_position({9, 15}).y - l.face.fp_position({2, 2}).y, 1e-6);
+  EXPECT_LT(l.face.fp_position({9, 15}).y, l.face.fp_position({9, 3}).y);
+  EXPECT_GT(l.face.fp_position({9, 15}).y, l.face.fp_position({8, 1}).y);
+}
+
+TEST(SampleFaces, SongTexturesAndMeshRoles) {
+  const Loaded l = load_sample("song.glb");
+  EXPECT_EQ(l.face.meshes.size(), 10u);
+  EXPECT_EQ(l.face.textures.size(), 8u);
+  for (MeshRole r : {MeshRole::kSkin, MeshRole::kEyeLeft, MeshRole::kEyeRight, MeshRole::kTeethUpper, MeshRole::kTeethLower,
+                     MeshRole::kTongue})
+    EXPECT_GE(l.face.find_mesh(r), 0) << to_string(r);
+  const Mesh& skin = l.face.meshes[static_cast<size_t>(l.face.find_mesh(MeshRole::kSkin))];
+  EXPECT_GE(skin.texture, 0);
+  EXPECT_EQ(skin.uvs.size(), skin.positions.size());
+}
+
+}  // namespace
+}  // namespace fba
