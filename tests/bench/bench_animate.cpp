@@ -73,6 +73,32 @@ void BM_AnimateSong_Angry0(benchmark::State& state) {
 void BM_AnimateSong_Angry0_WithVisemeAndExpression(benchmark::State& state) {
   run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", true);
 }
+// The FAP-state part alone (apply + fill + FAP 1/2 expansion): what this
+// layer adds to the rig's evaluation.
+void BM_FapStateAndHighLevel(benchmark::State& state) {
+  std::vector<fba::FapFrame> frames = load_frames(std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap");
+  if (frames.empty()) {
+    state.SkipWithError("no frames");
+    return;
+  }
+  for (size_t i = 0; i < frames.size(); ++i) {
+    frames[i].mask[0] = frames[i].mask[1] = true;
+    frames[i].viseme = fba::Viseme{static_cast<int>(i % 15), static_cast<int>((i + 3) % 15), static_cast<int>(i % 64), 0};
+    frames[i].expression = fba::Expression{static_cast<int>(i % 7), 40, 1, 20, 0, 0};
+  }
+  fba::FapState fap_state;
+  fba::FapValues values;
+  size_t k = 0;
+  for (auto _ : state) {
+    fap_state.apply(frames[k]);
+    fap_state.fill(&values);
+    fba::add_high_level_faps(fba::default_high_level_table(), &values);
+    benchmark::DoNotOptimize(values.value.data());
+    if (++k == frames.size()) k = 0;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FapStateAndHighLevel);
 BENCHMARK(BM_AnimateSong_XfaceJoy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_Angry0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_Angry0_WithVisemeAndExpression)->Unit(benchmark::kMicrosecond);
