@@ -9,6 +9,7 @@ add_library(fba_core
   face.cpp
   mesh_topology.cpp
   face_check.cpp
+  fp_placement.cpp
   fap_state.cpp
   high_level_faps.cpp
   face_variants.cpp

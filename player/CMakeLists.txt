@@ -27,6 +27,7 @@ target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings 
 add_executable(fbaplayer
   main.cpp
   cli_render.cpp
+  cli_face.cpp
   cli_info.cpp
   cli_convert.cpp
   cli_conform.cpp

@@ -33,6 +33,7 @@ int cli_encode(const Args& args);
 int cli_info_fba(const std::string& path);
 int cli_export(const Args& args);
 int cli_muscles(const Args& args);
+int cli_face(const Args& args);
 
 // Prints "error: <message>" to stderr and returns the exit code for `s`
 // (1 for kIoError, 2 for everything else).

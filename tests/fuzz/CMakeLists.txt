@@ -9,3 +9,4 @@ endfunction()
 
 fba_add_fuzzer(fuzz_fap_text fuzz_fap_text.cpp)
 fba_add_fuzzer(fuzz_fba_decoder fuzz_fba_decoder.cpp)
+fba_add_fuzzer(fuzz_fdp fuzz_fdp.cpp)
