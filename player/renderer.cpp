@@ -85,6 +85,7 @@ constexpr float kEdgeSoftness = 0.006f;  // cosine band blended across each boun
 const glm::vec3 kKeyCamera = glm::normalize(glm::vec3(-0.45f, 0.55f, 0.75f));
 const glm::vec3 kFillCamera = glm::normalize(glm::vec3(0.65f, 0.0f, 0.75f));
 constexpr float kAmbient = 0.16f, kKey = 0.85f, kFill = 0.32f;
+constexpr float kBackdropDepth = 0.99999f;  // depth of the mouth cavity (1 = far plane, the clear value)
 
 float smooth_step(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
@@ -257,7 +258,7 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
     }
   }
   accum_.resize(max_vertices);
-  find_mouth_cavity(face);
+  find_cavities(face);
 
   // Lights are fixed to the camera: rotate camera-space directions to model space.
   const glm::mat3 to_model = glm::transpose(glm::mat3(camera_.view));
@@ -269,65 +270,107 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
   return Status::success();
 }
 
-void Renderer::find_mouth_cavity(const fba::Face& face) {
-  cavity_ = Cavity{};
+void Renderer::find_cavities(const fba::Face& face) {
+  cavities_.clear();
   const int skin = face.find_mesh(MeshRole::kSkin);
-  if (skin < 0 || !face.has_fp({8, 3}) || !face.has_fp({8, 4})) return;
-  glm::vec3 centre;
-  if (face.has_fp({2, 2}) && face.has_fp({2, 3}))
-    centre = 0.5f * (face.fp_position({2, 2}) + face.fp_position({2, 3}));
-  else if (face.has_fp({8, 1}) && face.has_fp({8, 2}))
-    centre = 0.5f * (face.fp_position({8, 1}) + face.fp_position({8, 2}));
-  else
-    return;
-  const float mw0 = glm::length(face.fp_position({8, 3}) - face.fp_position({8, 4}));
-  if (!(mw0 > 0.0f)) return;
+  if (skin < 0) return;
   const fba::Mesh& mesh = face.meshes[skin];
   fba::MeshTopology topo;
   if (!fba::build_topology(mesh, &topo)) return;
-  // The inner-lip loop: a closed boundary loop around the mouth centre, no wider
-  // than the mouth (which excludes a face mask's outer border).
-  int best = -1;
-  float best_dist = 0.0f;
-  for (std::size_t i = 0; i < topo.boundary_loops.size(); ++i) {
-    const auto& loop = topo.boundary_loops[i];
-    if (!loop.closed || loop.vertices.size() < 3) continue;
-    glm::vec3 c(0.0f);
-    for (auto v : loop.vertices) c += mesh.positions[v];
-    c /= static_cast<float>(loop.vertices.size());
-    float radius = 0.0f;
-    for (auto v : loop.vertices) radius = std::max(radius, glm::length(mesh.positions[v] - c));
-    const float dist = glm::length(c - centre);
-    if (radius > 0.8f * mw0 || dist > 0.4f * mw0) continue;
-    if (best < 0 || dist < best_dist) best = static_cast<int>(i), best_dist = dist;
+  // The closed boundary loop nearest `centre`, within `max_dist`, no wider than
+  // `max_radius` (which excludes a face mask's outer border).
+  auto find_loop = [&](glm::vec3 centre, float max_dist, float max_radius) {
+    int best = -1;
+    float best_dist = 0.0f;
+    for (std::size_t i = 0; i < topo.boundary_loops.size(); ++i) {
+      const auto& loop = topo.boundary_loops[i];
+      if (!loop.closed || loop.vertices.size() < 3) continue;
+      glm::vec3 c(0.0f);
+      for (auto v : loop.vertices) c += mesh.positions[v];
+      c /= static_cast<float>(loop.vertices.size());
+      float radius = 0.0f;
+      for (auto v : loop.vertices) radius = std::max(radius, glm::length(mesh.positions[v] - c));
+      const float dist = glm::length(c - centre);
+      if (radius > max_radius || dist > max_dist) continue;
+      if (best < 0 || dist < best_dist) best = static_cast<int>(i), best_dist = dist;
+    }
+    return best;
+  };
+  auto add = [&](int loop_index, bool eye, float depth) {
+    Cavity cav;
+    cav.eye = eye;
+    cav.mesh = skin;
+    cav.loop = topo.boundary_loops[loop_index].vertices;
+    cav.depth = depth;
+    // Newell normal of the neutral loop; make it point to the front (+Z).
+    glm::vec3 n(0.0f);
+    for (std::size_t i = 0; i < cav.loop.size(); ++i)
+      n += glm::cross(mesh.positions[cav.loop[i]], mesh.positions[cav.loop[(i + 1) % cav.loop.size()]]);
+    cav.sign = n.z < 0.0f ? -1.0f : 1.0f;
+    cav.screen.resize(cav.loop.size() + 1);
+    cav.points.resize(cav.loop.size() + 1);
+    cav.first_triangle = static_cast<std::uint32_t>(triangle_mesh_.size());
+    triangle_mesh_.insert(triangle_mesh_.end(), cav.loop.size(),
+                          static_cast<std::uint32_t>(face.meshes.size() + cavities_.size()));
+    cavities_.push_back(std::move(cav));
+  };
+
+  // Mouth: the inner-lip loop.
+  if (face.has_fp({8, 3}) && face.has_fp({8, 4})) {
+    const float mw0 = glm::length(face.fp_position({8, 3}) - face.fp_position({8, 4}));
+    bool have_centre = true;
+    glm::vec3 centre(0.0f);
+    if (face.has_fp({2, 2}) && face.has_fp({2, 3}))
+      centre = 0.5f * (face.fp_position({2, 2}) + face.fp_position({2, 3}));
+    else if (face.has_fp({8, 1}) && face.has_fp({8, 2}))
+      centre = 0.5f * (face.fp_position({8, 1}) + face.fp_position({8, 2}));
+    else
+      have_centre = false;
+    if (have_centre && mw0 > 0.0f) {
+      const int loop = find_loop(centre, 0.4f * mw0, 0.8f * mw0);
+      if (loop >= 0) add(loop, false, 0.6f * mw0);
+    }
   }
-  if (best < 0) return;
-  cavity_.mesh = skin;
-  cavity_.loop = topo.boundary_loops[best].vertices;
-  cavity_.depth = 0.6f * mw0;
-  // Newell normal of the neutral loop; make it point to the front (+Z).
-  glm::vec3 n(0.0f);
-  for (std::size_t i = 0; i < cavity_.loop.size(); ++i)
-    n += glm::cross(mesh.positions[cavity_.loop[i]],
-                    mesh.positions[cavity_.loop[(i + 1) % cavity_.loop.size()]]);
-  cavity_.sign = n.z < 0.0f ? -1.0f : 1.0f;
-  cavity_.screen.resize(cavity_.loop.size() + 1);
-  cavity_.first_triangle = static_cast<std::uint32_t>(triangle_mesh_.size());
-  triangle_mesh_.insert(triangle_mesh_.end(), cavity_.loop.size(),
-                        static_cast<std::uint32_t>(face.meshes.size()));
+  // Eyes, only when the face has no eyeball meshes.
+  if (face.find_mesh(MeshRole::kEyeLeft) < 0 && face.find_mesh(MeshRole::kEyeRight) < 0 &&
+      face.has_fp({3, 5}) && face.has_fp({3, 6})) {
+    const float es0 = glm::length(face.fp_position({3, 5}) - face.fp_position({3, 6}));
+    for (FpId pupil : {FpId{3, 5}, FpId{3, 6}}) {
+      const int loop = find_loop(face.fp_position(pupil), 0.25f * es0, 0.45f * es0);
+      if (loop >= 0) add(loop, true, 0.0f);  // depth set per frame from the loop radius
+    }
+  }
 }
 
 glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh& positions) const {
   const Palette& palette = *palette_;
   const std::uint32_t global = id >> 1;
   const std::uint32_t m = triangle_mesh_[global];
-  if (m == meshes_.size()) {
-    // Mouth cavity: darker towards its back point (vertex c of every fan triangle).
-    const std::size_t k = global - cavity_.first_triangle;
-    const std::size_t nl = cavity_.loop.size();
-    const glm::vec3 w = perspective_barycentrics(cavity_.screen[k], cavity_.screen[(k + 1) % nl],
-                                                 cavity_.screen[nl], p);
-    return palette.inner_mouth * (1.0f - 0.75f * w.z);
+  if (m >= meshes_.size()) {
+    const Cavity& cav = cavities_[m - meshes_.size()];
+    const std::size_t k = global - cav.first_triangle;
+    const std::size_t nl = cav.loop.size();
+    const glm::vec3 w = perspective_barycentrics(cav.screen[k], cav.screen[(k + 1) % nl], cav.screen[nl], p);
+    if (!cav.eye) return palette.inner_mouth * (1.0f - 0.75f * w.z);  // darker towards the back
+    // Painted eye: planar offset from the opening's centre, in loop radii.
+    const glm::vec3 point = w.x * cav.points[k] + w.y * cav.points[(k + 1) % nl] + w.z * cav.points[nl];
+    glm::vec3 off = point - cav.centre;
+    off -= glm::dot(off, cav.normal) * cav.normal;
+    const float r = cav.radius > 0.0f ? glm::length(off) / cav.radius : 0.0f;
+    const float iris_r = 0.42f, pupil_r = 0.17f, soft = 0.03f;
+    const float in_iris = 1.0f - smooth_step(iris_r - soft, iris_r + soft, r);
+    const float in_pupil = 1.0f - smooth_step(pupil_r - soft, pupil_r + soft, r);
+    const glm::vec3 iris = glm::mix(palette.iris, palette.iris_rim, smooth_step(iris_r * 0.6f, iris_r, r));
+    const glm::vec3 color = glm::mix(glm::mix(palette.sclera, iris, in_iris), palette.pupil, in_pupil);
+    // A spherical normal gives the eye its roundness and highlight.
+    const glm::vec3 n = glm::normalize(cav.normal + (cav.radius > 0.0f ? off / cav.radius : glm::vec3(0.0f)) * 0.9f);
+    const glm::vec3 view = glm::normalize(camera_.eye - point);
+    const float key = std::max(0.0f, glm::dot(n, key_dir_));
+    const float fill = std::max(0.0f, glm::dot(n, fill_dir_));
+    const glm::vec3 h = glm::normalize(key_dir_ + view);
+    const float c = std::max(0.0f, glm::dot(n, h));
+    const float specular = key > 0.0f ? 0.45f * c / (80.0f - 80.0f * c + c) : 0.0f;
+    return color * (kAmbient + kKey * key + kFill * fill) + glm::vec3(specular);
   }
   const MeshData& md = meshes_[m];
   const fba::Mesh& mesh = face_->meshes[m];
@@ -433,26 +476,39 @@ Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
     }
   }
 
-  // The mouth cavity, from the deformed inner-lip loop. Both windings are drawn
-  // (it is seen from inside); the skin in front hides it when the mouth is closed.
-  if (cavity_.mesh >= 0) {
+  // The cavities, from the deformed loops. Both windings are drawn (seen from
+  // inside); the skin in front hides them when the opening is closed.
+  for (std::size_t k = 0; k < cavities_.size(); ++k) {
+    Cavity& cav = cavities_[k];
     const std::vector<glm::vec3>& pos =
-        positions[cavity_.mesh].empty() ? face.meshes[cavity_.mesh].positions : positions[cavity_.mesh];
-    const std::size_t nl = cavity_.loop.size();
+        positions[cav.mesh].empty() ? face.meshes[cav.mesh].positions : positions[cav.mesh];
+    const std::size_t nl = cav.loop.size();
     glm::vec3 c(0.0f), n(0.0f);
     for (std::size_t i = 0; i < nl; ++i) {
-      c += pos[cavity_.loop[i]];
-      n += glm::cross(pos[cavity_.loop[i]], pos[cavity_.loop[(i + 1) % nl]]);
+      cav.points[i] = pos[cav.loop[i]];
+      c += cav.points[i];
+      n += glm::cross(pos[cav.loop[i]], pos[cav.loop[(i + 1) % nl]]);
     }
     c /= static_cast<float>(nl);
     const float len = glm::length(n);
-    n = len > 0.0f ? n * (cavity_.sign / len) : glm::vec3(0, 0, 1);
+    n = len > 0.0f ? n * (cav.sign / len) : glm::vec3(0, 0, 1);
+    float radius = 0.0f;
+    for (std::size_t i = 0; i < nl; ++i) radius = std::max(radius, glm::length(cav.points[i] - c));
+    cav.centre = c;
+    cav.normal = n;
+    cav.radius = radius;
+    // Eye caps sit a little behind the lids, a mouth cavity deep behind the lips.
+    cav.points[nl] = c - (cav.eye ? 0.25f * radius : cav.depth) * n;
+    for (std::size_t i = 0; i <= nl; ++i) {
+      cav.screen[i] = to_screen(camera_.view_projection * glm::vec4(cav.points[i], 1.0f), sw, sh);
+      // The mouth cavity is a backdrop: drawn at the far end of the depth range,
+      // it shows only where the face's own geometry (lips, teeth, tongue, a
+      // mouth interior mesh, the inside of the head) leaves the opening empty.
+      if (!cav.eye) cav.screen[i].z = kBackdropDepth;
+    }
     for (std::size_t i = 0; i < nl; ++i)
-      cavity_.screen[i] = to_screen(camera_.view_projection * glm::vec4(pos[cavity_.loop[i]], 1.0f), sw, sh);
-    cavity_.screen[nl] = to_screen(camera_.view_projection * glm::vec4(c - cavity_.depth * n, 1.0f), sw, sh);
-    for (std::size_t i = 0; i < nl; ++i)
-      raster_.draw(cavity_.screen[i], cavity_.screen[(i + 1) % nl], cavity_.screen[nl],
-                   (cavity_.first_triangle + static_cast<std::uint32_t>(i)) << 1);
+      raster_.draw(cav.screen[i], cav.screen[(i + 1) % nl], cav.screen[nl],
+                   (cav.first_triangle + static_cast<std::uint32_t>(i)) << 1);
   }
 
   // Resolve: shade each distinct triangle of a pixel once, weight by its samples.

@@ -28,8 +28,12 @@
 // around the lips' FPs 2.2/2.3, or 8.1/8.2), the renderer also closes it every
 // frame with a mouth cavity: a cone from the (deformed) inner-lip loop to a
 // point 0.6 MW0 behind it along the loop's normal, shaded dark red and darker
-// towards the back. So an open mouth shows dark even on a face mask (no back of
-// the head), with teeth and tongue in front.
+// towards the back, drawn as a backdrop (at the far end of the depth range) so
+// that it shows only where the face's own mouth geometry leaves a gap. So an open mouth shows dark even on a face mask (no back of
+// the head), with teeth and tongue in front. A face without eyeball meshes
+// gets its eye openings (skin loops around FP 3.5 / 3.6) closed the same way
+// by a shallow cap painted as an eye (sclera, iris, pupil centred in the
+// opening, looking straight ahead: such a face cannot turn its eyes).
 // Teeth and tongue are darkened as they lie deeper behind the lips (a cheap
 // stand-in for the mouth's occlusion).
 //
@@ -103,26 +107,33 @@ class Renderer {
   struct Palette;  // built-in material colours (renderer.cpp)
   std::shared_ptr<const Palette> palette_;
 
-  // The mouth cavity (see above): a fan from the inner-lip loop to a back point.
+  // An opening of the skin closed by the renderer (see above): a fan from a
+  // boundary loop to a back point. The mouth shows a dark cavity; an eye
+  // opening of a face without eyeball meshes shows a painted eye.
   struct Cavity {
-    int mesh = -1;                     // skin mesh holding the loop; -1: no cavity
+    bool eye = false;                  // false: mouth
+    int mesh = -1;                     // skin mesh holding the loop
     std::vector<std::uint32_t> loop;   // vertex ids, in loop order
     float depth = 0.0f;                // model units behind the loop
     float sign = 1.0f;                 // orients the loop normal to the front
     std::vector<ScreenVertex> screen;  // loop vertices, then the back point (this frame)
     std::uint32_t first_triangle = 0;  // global index of the first fan triangle
+    // This frame, model units: loop centroid, unit normal (to the front), loop radius.
+    glm::vec3 centre{0.0f}, normal{0.0f, 0.0f, 1.0f};
+    float radius = 0.0f;
+    std::vector<glm::vec3> points;     // loop vertices, then the back point (this frame)
   };
 
   glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const PositionsPerMesh& positions) const;
-  void find_mouth_cavity(const fba::Face& face);
+  void find_cavities(const fba::Face& face);
 
   const fba::Face* face_ = nullptr;
   RenderOptions options_;
   Camera camera_;
   std::vector<MeshData> meshes_;
   std::vector<MaterialData> materials_;
-  std::vector<std::uint32_t> triangle_mesh_;  // global triangle -> mesh (meshes_.size() = cavity)
-  Cavity cavity_;
+  std::vector<std::uint32_t> triangle_mesh_;  // global triangle -> mesh (meshes_.size() + k: cavity k)
+  std::vector<Cavity> cavities_;
   std::vector<glm::vec3> accum_;             // normal accumulation scratch
   glm::vec3 background_linear_{0.0f};
   glm::vec3 key_dir_{0.0f}, fill_dir_{0.0f};  // unit, towards the lights, model space

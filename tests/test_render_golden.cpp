@@ -181,45 +181,57 @@ TEST(Render, DeterministicAcrossRenderersAndThreads) {
   EXPECT_EQ(a.rgba, d.rgba);
 }
 
+// FAP 3 open_jaw = 600 must open a dark mouth (both faces) and show teeth
+// (faces with teeth meshes) inside the box between the lip corners, from the
+// upper inner lip down to halfway to the chin.
 TEST(Render, OpenJawShowsDarkMouthAndTeeth) {
-  LOAD_OR_SKIP(l, "song");
-  const Face& f = l->face;
-  ASSERT_TRUE(f.has_fp({8, 3}) && f.has_fp({8, 4}) && f.has_fp({2, 2}) && f.has_fp({2, 1}));
-  RenderOptions o;
-  o.width = o.height = 256;
-  Renderer r;
-  ASSERT_TRUE(r.init(f, o).ok());
-  // Mouth box: between the lip corners, from the upper inner lip down to halfway to the chin.
-  const glm::vec2 c3 = project(r, f.fp_position({8, 3})), c4 = project(r, f.fp_position({8, 4}));
-  const glm::vec2 top = project(r, f.fp_position({2, 2})), chin = project(r, f.fp_position({2, 1}));
-  const int x0 = static_cast<int>(std::min(c3.x, c4.x)), x1 = static_cast<int>(std::max(c3.x, c4.x));
-  const int y0 = static_cast<int>(top.y), y1 = static_cast<int>(0.5f * (top.y + chin.y));
-  ASSERT_LT(x0, x1);
-  ASSERT_LT(y0, y1);
-  auto stats = [&](const Image& im, int* dark, int* bright) {
-    *dark = *bright = 0;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const std::uint8_t* p = px(im, x, y);
-        const float lum = luma(p);
-        if (lum < 45) ++*dark;
-        // Teeth: light and nearly grey (skin is light but saturated red).
-        if (lum > 120 && std::abs(int(p[0]) - int(p[2])) < 50) ++*bright;
-      }
-  };
-  RigFrame frame = make_frame(l->rig);
-  Image neutral, open;
-  animate(l->rig, FapValues{}, &frame);
-  ASSERT_TRUE(r.render(frame.positions, &neutral).ok());
-  animate(l->rig, pose_values("jaw"), &frame);
-  ASSERT_TRUE(r.render(frame.positions, &open).ok());
-  int dark_n, bright_n, dark_o, bright_o;
-  stats(neutral, &dark_n, &bright_n);
-  stats(open, &dark_o, &bright_o);
-  const int area = (x1 - x0 + 1) * (y1 - y0 + 1);
-  std::printf("mouth box %d px: dark %d -> %d, teeth-like %d -> %d\n", area, dark_n, dark_o, bright_n, bright_o);
-  EXPECT_GT(dark_o, dark_n + area / 20) << "an open jaw must show a dark mouth";
-  EXPECT_GT(bright_o, bright_n + area / 100) << "an open jaw must show teeth";
+  int tested = 0;
+  for (const char* name : {"song", "mediapipe"}) {
+    SCOPED_TRACE(name);
+    const Loaded* l = load(name);
+    if (!l) continue;
+    const Face& f = l->face;
+    ASSERT_TRUE(f.has_fp({8, 3}) && f.has_fp({8, 4}) && f.has_fp({2, 2}) && f.has_fp({2, 1}));
+    RenderOptions o;
+    o.width = o.height = 256;
+    Renderer r;
+    ASSERT_TRUE(r.init(f, o).ok());
+    const glm::vec2 c3 = project(r, f.fp_position({8, 3})), c4 = project(r, f.fp_position({8, 4}));
+    const glm::vec2 top = project(r, f.fp_position({2, 2})), chin = project(r, f.fp_position({2, 1}));
+    const int x0 = static_cast<int>(std::min(c3.x, c4.x)), x1 = static_cast<int>(std::max(c3.x, c4.x));
+    const int y0 = static_cast<int>(top.y), y1 = static_cast<int>(0.5f * (top.y + chin.y));
+    ASSERT_LT(x0, x1);
+    ASSERT_LT(y0, y1);
+    auto stats = [&](const Image& im, int* dark, int* bright) {
+      *dark = *bright = 0;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const std::uint8_t* p = px(im, x, y);
+          const float lum = luma(p);
+          if (lum < 45) ++*dark;
+          // Teeth: light and nearly grey (skin is light but saturated red).
+          if (lum > 120 && std::abs(int(p[0]) - int(p[2])) < 50) ++*bright;
+        }
+    };
+    RigFrame frame = make_frame(l->rig);
+    Image neutral, open;
+    animate(l->rig, FapValues{}, &frame);
+    ASSERT_TRUE(r.render(frame.positions, &neutral).ok());
+    animate(l->rig, pose_values("jaw"), &frame);
+    ASSERT_TRUE(r.render(frame.positions, &open).ok());
+    int dark_n, bright_n, dark_o, bright_o;
+    stats(neutral, &dark_n, &bright_n);
+    stats(open, &dark_o, &bright_o);
+    const int area = (x1 - x0 + 1) * (y1 - y0 + 1);
+    std::printf("%s: mouth box %d px: dark %d -> %d, teeth-like %d -> %d\n", name, area, dark_n, dark_o,
+                bright_n, bright_o);
+    EXPECT_GT(dark_o, dark_n + area / 20) << "an open jaw must show a dark mouth";
+    if (f.find_mesh(MeshRole::kTeethUpper) >= 0 || f.find_mesh(MeshRole::kTeethLower) >= 0) {
+      EXPECT_GT(bright_o, bright_n + area / 100) << "an open jaw must show teeth";
+    }
+    ++tested;
+  }
+  if (tested == 0) GTEST_SKIP() << "sample faces not usable";
 }
 
 // Centroid of the darkest pixels (the pupil) in a window around an eye.
