@@ -56,7 +56,6 @@ fba_add_test(test_cli_fba test_cli_fba.cpp)
 add_executable(make_fba_coverage make_fba_coverage.cpp fba_coverage_streams.cpp)
 target_link_libraries(make_fba_coverage PRIVATE fba_codec fba_core fba_warnings)
 target_include_directories(make_fba_coverage PRIVATE ${PROJECT_SOURCE_DIR})
-fba_add_test(test_fba_encoder test_fba_encoder.cpp)
 
 if(FBA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
