@@ -5,11 +5,12 @@
 # Needs a built fbaplayer (cmake --build BUILD_DIR --target fbaplayer).
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$here/build}
-shared=${2:-$here/../shared}
+build=$(cd "${1:-$here/build}" && pwd)
+cd "$here"  # relative paths below, so the listings (*.txt) carry no machine paths
+shared=${2:-../shared}
 player=$build/player/fbaplayer
 src=$shared/data/faces
-out=$here/samples/faces
+out=samples/faces
 [ -x "$player" ] || { echo "error: $player not found (build the fbaplayer target)" >&2; exit 1; }
 [ -d "$src" ] || { echo "error: $src not found" >&2; exit 1; }
 mkdir -p "$out"
@@ -20,13 +21,13 @@ mkdir -p "$out"
 install -m 644 "$src/song/LICENSE" "$out/song.LICENSE"
 
 # mediapipe: canonical face (cm, MPEG-4 frame); eyes and mouth opened with cut_openings.
-"$player" face "$src/mediapipe-canonical/canonical_face_model.obj" --fdp "$here/scripts/faces/mediapipe.fdp.json" \
+"$player" face "$src/mediapipe-canonical/canonical_face_model.obj" --fdp "scripts/faces/mediapipe.fdp.json" \
   --place --write "$out/mediapipe.glb" --fp-image "$out/mediapipe-fp.png" \
   --reference "$src/mediapipe-canonical/fp_reference.json" > "$out/mediapipe.txt"
 install -m 644 "$src/mediapipe-canonical/LICENSE" "$out/mediapipe.LICENSE"
 
 # cgal-head: OFF head looking along -X, closed mouth, eye holes.
-"$player" face "$src/cgal-head/head.off" --fdp "$here/scripts/faces/cgal-head.fdp.json" --place \
+"$player" face "$src/cgal-head/head.off" --fdp "scripts/faces/cgal-head.fdp.json" --place \
   --write "$out/cgal-head.glb" --fp-image "$out/cgal-head-fp.png" > "$out/cgal-head.txt"
 install -m 644 "$src/cgal-head/COPYRIGHT-excerpt.txt" "$out/cgal-head.COPYRIGHT-excerpt.txt"
 
