@@ -105,15 +105,27 @@ class Decimator {
         alive_v_[m_.triangles[t][k]] = true;
       }
     alive_count_ = static_cast<int>(std::count(alive_v_.begin(), alive_v_.end(), true));
+    // Quadric of each vertex: the sum of the area-weighted planes of its triangles.
+    quadric_.assign(n, Quadric{});
+    for (const glm::uvec3& t : m_.triangles) {
+      const glm::dvec3 a(m_.positions[t.x]), b(m_.positions[t.y]), c(m_.positions[t.z]);
+      const glm::dvec3 cr = glm::cross(b - a, c - a);
+      const double len = glm::length(cr);
+      if (len <= 0) continue;
+      const glm::dvec3 nrm = cr / len;
+      const double d = -glm::dot(nrm, a);
+      Quadric q;
+      q.add_plane(nrm, d, 0.5 * len);
+      for (int k = 0; k < 3; ++k) quadric_[t[k]] += q;
+    }
   }
 
   int alive() const { return alive_count_; }
 
   // Collapses until at most `target` used vertices remain. Returns true when reached.
   bool run(int target) {
-    // Half-edge collapse never moves a surviving vertex, so queued lengths stay
-    // exact; entries whose edge vanished are skipped. A rejected collapse can
-    // become valid after its neighbours change: retry in a few passes.
+    // Entries whose edge vanished are skipped, stale costs re-queued. A rejected
+    // collapse can become valid after its neighbours change: retry in a few passes.
     for (int pass = 0; pass < 4 && alive_count_ > target; ++pass) {
       const int before = alive_count_;
       for (std::uint32_t t = 0; t < m_.triangles.size(); ++t) {
@@ -124,6 +136,12 @@ class Decimator {
         const Candidate c = queue_.top();
         queue_.pop();
         if (!alive_v_[c.u] || !alive_v_[c.v]) continue;
+        // Quadrics grow as vertices merge: a stale entry goes back with its new cost.
+        const double now = cost(c.u, c.v);
+        if (now > c.cost * (1 + 1e-9) + 1e-300) {
+          queue_.push({now, c.u, c.v});
+          continue;
+        }
         try_collapse(c.u, c.v);
       }
       queue_ = {};
@@ -159,10 +177,29 @@ class Decimator {
   }
 
  private:
+  // Symmetric 4x4 quadric (10 coefficients): error of point p = Σ area·(n·p + d)².
+  struct Quadric {
+    double q[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // aa ab ac ad bb bc bd cc cd dd
+    void add_plane(const glm::dvec3& n, double d, double w) {
+      const double a = n.x, b = n.y, c = n.z;
+      const double v[10] = {a * a, a * b, a * c, a * d, b * b, b * c, b * d, c * c, c * d, d * d};
+      for (int i = 0; i < 10; ++i) q[i] += w * v[i];
+    }
+    Quadric& operator+=(const Quadric& o) {
+      for (int i = 0; i < 10; ++i) q[i] += o.q[i];
+      return *this;
+    }
+    double error(const glm::dvec3& p) const {
+      const double x = p.x, y = p.y, z = p.z;
+      return q[0] * x * x + 2 * q[1] * x * y + 2 * q[2] * x * z + 2 * q[3] * x + q[4] * y * y + 2 * q[5] * y * z +
+             2 * q[6] * y + q[7] * z * z + 2 * q[8] * z + q[9];
+    }
+  };
+
   struct Candidate {
-    double len2;
+    double cost;
     std::uint32_t u, v;  // collapse u onto v
-    bool operator<(const Candidate& o) const { return len2 > o.len2; }  // min-heap
+    bool operator<(const Candidate& o) const { return cost > o.cost; }  // min-heap
   };
 
   double length2(std::uint32_t a, std::uint32_t b) const {
@@ -170,10 +207,17 @@ class Decimator {
     return glm::dot(d, d);
   }
 
+  // Quadric error of moving u onto v, plus a tiny length term that orders the
+  // collapses of flat regions (zero quadric error) shortest first.
+  double cost(std::uint32_t u, std::uint32_t v) const {
+    Quadric q = quadric_[u];
+    q += quadric_[v];
+    return std::max(0.0, q.error(glm::dvec3(m_.positions[v]))) + 1e-6 * length2(u, v);
+  }
+
   void push_pair(std::uint32_t a, std::uint32_t b) {
-    const double l = length2(a, b);
-    if (!locked_[a]) queue_.push({l, a, b});
-    if (!locked_[b]) queue_.push({l, b, a});
+    if (!locked_[a]) queue_.push({cost(a, b), a, b});
+    if (!locked_[b]) queue_.push({cost(b, a), b, a});
   }
 
   // Alive triangles containing both a and b.
@@ -263,6 +307,7 @@ class Decimator {
       vtris_[v].push_back(t);
     }
     vtris_[u].clear();
+    quadric_[v] += quadric_[u];
     alive_v_[u] = false;
     --alive_count_;
     neighbours(v, &nv_);
@@ -278,6 +323,7 @@ class Decimator {
   int alive_count_ = 0;
   std::priority_queue<Candidate> queue_;
   std::vector<std::uint32_t> nu_, nv_, common_;
+  std::vector<Quadric> quadric_;
 };
 
 // Vertices that must survive decimation: FP vertices and every vertex that
@@ -305,28 +351,19 @@ std::vector<bool> locked_vertices(const Face& f, int mesh_index) {
 
 void subdivide_mesh(Mesh* m) {
   const std::uint32_t n = static_cast<std::uint32_t>(m->positions.size());
-  // Edge -> opposite vertices (up to 2 distinct triangles); more = non-manifold -> midpoint.
   struct EdgeInfo {
-    std::uint32_t opp[2];
-    int count = 0;
     std::uint32_t mid = 0;
   };
   std::map<std::pair<std::uint32_t, std::uint32_t>, EdgeInfo> edges;
   auto key = [](std::uint32_t a, std::uint32_t b) { return std::make_pair(std::min(a, b), std::max(a, b)); };
   for (const glm::uvec3& t : m->triangles)
-    for (int k = 0; k < 3; ++k) {
-      EdgeInfo& e = edges[key(t[k], t[(k + 1) % 3])];
-      if (e.count < 2) e.opp[e.count] = t[(k + 2) % 3];
-      ++e.count;
-    }
+    for (int k = 0; k < 3; ++k) edges[key(t[k], t[(k + 1) % 3])];
   std::vector<glm::vec3> pos = m->positions;
   std::vector<glm::vec2> uv = m->uvs;
   const bool has_uv = uv.size() == n;
   for (auto& [k, e] : edges) {
     const glm::dvec3 a(m->positions[k.first]), b(m->positions[k.second]);
-    glm::dvec3 p = 0.5 * (a + b);
-    if (e.count == 2)
-      p = 0.375 * (a + b) + 0.125 * (glm::dvec3(m->positions[e.opp[0]]) + glm::dvec3(m->positions[e.opp[1]]));
+    const glm::dvec3 p = 0.5 * (a + b);  // linear: the surface does not change
     e.mid = static_cast<std::uint32_t>(pos.size());
     pos.push_back(glm::vec3(p));
     if (has_uv) uv.push_back(0.5f * (m->uvs[k.first] + m->uvs[k.second]));

@@ -9,20 +9,22 @@
 //     (an eyeball must stay a sphere). The bumps are small against their width,
 //     so the map stays orientation-preserving (|J - I| < 1): no triangle flips.
 //   - remeshing of the skin meshes (MeshRole::kSkin) into a vertex class:
-//     decimation by half-edge collapse (shortest edge first; feature-point
-//     vertices, UV-seam vertices and the shape of mouth/eye openings are kept;
-//     no collapse that flips or degenerates a triangle or breaks manifoldness)
-//     and 1-to-4 subdivision (old vertices kept in place and first, so FP vertex
-//     indices survive; new edge vertices by Loop's edge rule on interior edges,
-//     midpoints on boundary/seam edges so seams and openings stay closed).
+//     decimation by half-edge collapse (least quadric error first, so the dense
+//     detail of lips, nose and eyes is kept and flat cheeks go first;
+//     feature-point vertices, UV-seam vertices and the shape of mouth/eye
+//     openings are kept; no collapse that flips or degenerates a triangle or
+//     breaks manifoldness) and 1-to-4 midpoint subdivision (old vertices kept in
+//     place and first, so FP vertex indices survive; the surface is unchanged,
+//     so seams and openings stay closed and no ripple is added).
 // Feature points are carried: an FP on a skin vertex keeps pointing at that
 // (possibly renumbered) vertex; FPs on other meshes or at explicit positions
 // keep their reference and get the deformed position. Mesh roles, names,
 // colours and textures are copied unchanged.
 //
-// Based on: Garland & Heckbert's half-edge-collapse framework with the
-// link condition of Dey et al. (manifold-preserving collapse), shortest-edge
-// priority instead of quadrics; Loop (1987) edge rule 3/8(a+b) + 1/8(c+d).
+// Based on: Garland & Heckbert 1997 (quadric error metrics; here for
+// half-edge collapses, cost = vᵀ(Q_u + Q_v)v at the kept vertex v) with the
+// link condition of Dey et al. (manifold-preserving collapse); linear 1-to-4
+// subdivision.
 //
 // Units: model units (the face's own); amplitudes are relative to the skin's
 // bounding-box diagonal. Everything is deterministic for a given seed.
