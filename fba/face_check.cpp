@@ -160,6 +160,9 @@ Status check_face(const Face& face, const FaceCheckOptions& options, FaceReport*
     }
   }
 
+  if (has({2, 10}) && has({2, 1}) && pos({2, 10}).y < pos({2, 1}).y)
+    r.warnings.push_back("feature point " + fp_label({2, 10}) + " (y = " + num(pos({2, 10}).y) + ") is below " +
+                         fp_label({2, 1}) + " (y = " + num(pos({2, 1}).y) + ")");
   // Centre points off the midline.
   if (r.has_fapu) {
     double mid = 0;

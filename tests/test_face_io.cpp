@@ -165,6 +165,18 @@ TEST(FaceIo, GltfNodeTransformsAreApplied) {
   EXPECT_NEAR(f.fp_position({9, 3}).x, -12.0f, 1e-4);
   // Rotation keeps handedness: winding unchanged.
   EXPECT_EQ(f.meshes[0].triangles[0], glm::uvec3(0, 1, 2));
+
+  // An FP vertex beyond the primitive, and an accessor beyond its buffer view.
+  std::string bad = gltf;
+  bad.replace(bad.find("\"9.3\": 1"), 8, "\"9.3\": 99");
+  const Status st_fp = load_face(write_file("badfp.gltf", bad), o, &f);
+  EXPECT_EQ(st_fp.code, Errc::kOutOfRange) << st_fp.message;
+  EXPECT_NE(st_fp.message.find("9.3: vertex 99 of 3"), std::string::npos) << st_fp.message;
+  std::string big = gltf;
+  big.replace(big.find("\"count\": 3, \"type\": \"VEC3\""), 10, "\"count\": 30");
+  const Status st_acc = load_face(write_file("badacc.gltf", big), o, &f);
+  EXPECT_EQ(st_acc.code, Errc::kSyntax) << st_acc.message;
+  EXPECT_NE(st_acc.message.find("exceeds"), std::string::npos) << st_acc.message;
 }
 
 TEST(FaceIo, ObjWithSidecarJsonAndAxes) {

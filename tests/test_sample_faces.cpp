@@ -1,6 +1,10 @@
 // The shipped sample faces (samples/faces/*.glb): they load, declare every FP
 // the FAPU, the muscles and the jaw need, and have human FAPU proportions.
 #include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
@@ -80,6 +84,33 @@ TEST(SampleFaces, SongTexturesAndMeshRoles) {
   const Mesh& skin = l.face.meshes[static_cast<size_t>(l.face.find_mesh(MeshRole::kSkin))];
   EXPECT_GE(skin.texture, 0);
   EXPECT_EQ(skin.uvs.size(), skin.positions.size());
+}
+
+TEST(SampleFaces, FbaplayerFaceCommand) {
+  const std::string out = std::string(FBA_BINARY_DIR) + "/test_sample_faces_fp.png";
+  std::remove(out.c_str());
+  const std::string face = (test::source_dir() / "samples/faces/mediapipe.glb").string();
+  const std::string cmd = std::string(FBAPLAYER_PATH) + " face " + face + " --fp-image " + out + " --size 256 > " +
+                          std::string(FBA_BINARY_DIR) + "/test_sample_faces_listing.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::FILE* png = std::fopen(out.c_str(), "rb");
+  ASSERT_NE(png, nullptr);
+  unsigned char sig[8] = {};
+  EXPECT_EQ(std::fread(sig, 1, 8, png), 8u);
+  std::fclose(png);
+  EXPECT_EQ(sig[1], 'P');
+  std::FILE* listing = std::fopen((std::string(FBA_BINARY_DIR) + "/test_sample_faces_listing.txt").c_str(), "rb");
+  ASSERT_NE(listing, nullptr);
+  std::string text(4096, '\0');
+  text.resize(std::fread(&text[0], 1, text.size(), listing));
+  std::fclose(listing);
+  EXPECT_NE(text.find("skin"), std::string::npos);
+  EXPECT_NE(text.find("feature points: 62 of 84"), std::string::npos);
+  // Bad input: exit code 2 with an error; missing file: 1.
+  const std::string bad = std::string(FBAPLAYER_PATH) + " face " + (test::source_dir() / "samples/faces/NOTICE").string() + " 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  const std::string missing = std::string(FBAPLAYER_PATH) + " face /nonexistent/x.glb 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(missing.c_str())), 1);
 }
 
 }  // namespace
