@@ -566,8 +566,12 @@ Status place_missing_fps(Face* face, PlacementReport* report) {
     return best;
   };
   const double tol = 0.03 * c.height;
-  c.put_vertex({10, 7}, lateral(p915.y, tol, +1, back_z), "lateral-most (+X) vertex behind the eye corners at 9.15's height");
-  c.put_vertex({10, 8}, lateral(p915.y, tol, -1, back_z), "lateral-most (-X) vertex behind the eye corners at 9.15's height");
+  // The lobe's lower attachment (otobasion inferius) lies a little above the
+  // nose base: halfway between 9.15 and 9.3 in y (also nearer the jaw joint,
+  // which the jaw pivot through 10.8 stands in for).
+  const double ear_y = 0.5 * (double(p915.y) + nose.y);
+  c.put_vertex({10, 7}, lateral(ear_y, tol, +1, back_z), "lateral-most (+X) vertex behind the eye corners, halfway 9.15-9.3 in y");
+  c.put_vertex({10, 8}, lateral(ear_y, tol, -1, back_z), "lateral-most (-X) vertex behind the eye corners, halfway 9.15-9.3 in y");
   if (c.has({2, 1})) {
     const double yj = c.pos({2, 1}).y + 0.3 * (p915.y - c.pos({2, 1}).y);
     const float front_z = 0.5f * (c.pos({3, 7}).z + c.pos({3, 12}).z);

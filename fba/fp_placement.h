@@ -39,8 +39,8 @@
 //    between 2.10 and 2.1; jaw corners 2.13/2.14 = lateral-most vertex behind
 //    the eye corners in the slice at 2.1 + 30% of (9.15 - 2.1).
 //  - ears 10.7/10.8 (lobe contact) = lateral-most vertex behind the outer eye
-//    corners (z < 3.7.z - 0.3 ES0) in the slice at 9.15's height (the mesh
-//    border on a face mask).
+//    corners (z < 3.7.z - 0.3 ES0) in the slice halfway between 9.15 and 9.3
+//    in y (the mesh border on a face mask).
 //  - eyebrows 4.1..4.6: first local maximum of z (the brow ridge) scanning
 //    up from 0.25 W to 1.2 W above the eye, at the inner corner x, the mid x,
 //    and the outer corner + 0.15 W; fallback 0.55 W above the eye.
