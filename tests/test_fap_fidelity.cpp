@@ -4,7 +4,10 @@
 // or moves a vertex more than twice its largest target displacement.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+
+#include <nlohmann/json.hpp>
 
 #include <glm/geometric.hpp>
 
@@ -112,6 +115,41 @@ TEST_P(FapFidelity, CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
                 100 * worst, worst_fp.c_str());
     EXPECT_EQ(bad, 0) << GetParam() << " " << name << ": " << bad << " of " << rows.size()
                       << " FPs off by more than 10% (worst " << 100 * worst << "% at " << worst_fp << ")";
+  }
+}
+
+// `fbaplayer eval FACE --json`: one object per FAP and sign with exactly the
+// keys of issue 6, agreeing with evaluate_fap_fidelity.
+TEST(FapFidelityCli, JsonHasTheIssueFormat) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  const std::string face = eval::sample_face_path(fba::test::source_dir(), "mediapipe").string();
+  const std::string cmd = std::string(FBAPLAYER_PATH) + " eval '" + face + "' --json 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  ASSERT_EQ(pclose(pipe), 0) << cmd;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  ASSERT_TRUE(j.is_array());
+  Face f;
+  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), "mediapipe", &f));
+  Rig rig;
+  ASSERT_TRUE(build_rig(f, RigOptions{}, &rig));
+  std::vector<FapFidelityRow> rows;
+  ASSERT_TRUE(evaluate_fap_fidelity(f, rig, &rows));
+  ASSERT_EQ(j.size(), rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& o = j[i];
+    ASSERT_EQ(o.size(), 8u) << o.dump();
+    for (const char* key : {"fap", "name", "fp", "value", "target", "moved", "cosine", "ok"}) EXPECT_TRUE(o.contains(key)) << key;
+    EXPECT_EQ(o["fap"].get<int>(), rows[i].fap);
+    EXPECT_EQ(o["name"].get<std::string>(), fap_info(rows[i].fap).name);
+    EXPECT_EQ(o["fp"].get<std::string>(), to_string(rows[i].fp));
+    EXPECT_DOUBLE_EQ(o["value"].get<double>(), rows[i].value);
+    EXPECT_NEAR(o["target"].get<double>(), rows[i].target, 1e-5 * (1 + std::abs(rows[i].target)));
+    EXPECT_EQ(o["ok"].get<bool>(), rows[i].ok);
   }
 }
 
