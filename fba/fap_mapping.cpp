@@ -161,6 +161,14 @@ double deformer_radius(FpId fp, const Face& face, const Fapu& fapu) {
   }
 }
 
+// An edge joining the upper and the lower lip (or lid) closes an opening in the
+// mesh (MediaPipe, cgal-head): it is meant to stretch when the opening opens.
+bool crosses_opening(Region a, Region b) {
+  auto pair = [&](Region x, Region y) { return (a == x && b == y) || (a == y && b == x); };
+  return pair(Region::kUpperLip, Region::kLowerLip) || pair(Region::kUpperLidL, Region::kLowerLidL) ||
+         pair(Region::kUpperLidR, Region::kLowerLidR);
+}
+
 struct Builder {
   const Face& face;
   const RigOptions& options;
@@ -240,14 +248,6 @@ struct Builder {
         part.vertices.push_back(static_cast<std::uint32_t>(v));
         part.deltas.push_back(glm::vec3(w * e));
       }
-      // Fade at the cut edges, then renormalise so the FP moves by exactly e.
-      smooth_field_edges(topo, part.vertices, &part.deltas);
-      const auto at = std::lower_bound(part.vertices.begin(), part.vertices.end(), static_cast<std::uint32_t>(vertex));
-      const float peak = (at != part.vertices.end() && *at == static_cast<std::uint32_t>(vertex))
-                             ? part.deltas[at - part.vertices.begin()][a]
-                             : 0.0f;
-      if (peak > 0.0f)
-        for (glm::vec3& d : part.deltas) d /= peak;
     } else {
       for (size_t v = 0; v < m.positions.size(); ++v) {
         const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
@@ -282,6 +282,7 @@ struct Builder {
       }
     double worst = 0.0;
     for (const TopoEdge& e : topo.edges) {
+      if (crosses_opening(rig.regions.label[e.a], rig.regions.label[e.b])) continue;
       const double len = glm::length(glm::dvec3(skin.positions[e.a]) - glm::dvec3(skin.positions[e.b]));
       if (!(len > 0.0)) continue;
       worst = std::max(worst, glm::length(scratch[e.a] - scratch[e.b]) / len);

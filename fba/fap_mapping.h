@@ -10,7 +10,10 @@
 // e_z at f). Without a usable muscle the FP's deformer along e carries the FAP
 // alone. Hence every FAP moves its FP by v·FAPU along its axis (exactly, for one
 // FAP acting alone). Jaw, head and eyes are joints; the tongue uses deformers on
-// the tongue mesh.
+// the tongue mesh. A drive must not fold the skin (no edge stretched by its own
+// length) up to a share of the FAP's range: a muscle that would is replaced by the
+// deformer, a deformer that would is widened (fap_mapping.cpp, kMaxStretch);
+// edges that close an opening (upper to lower lip or lid) are exempt.
 #pragma once
 
 #include <string>

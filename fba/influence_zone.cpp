@@ -160,7 +160,49 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
       pts.push_back(0.5 * (glm::dvec3(face.fp_position(up_l)) + glm::dvec3(face.fp_position(lo_l))));
     if (face.has_fp(up_r) && face.has_fp(lo_r))
       pts.push_back(0.5 * (glm::dvec3(face.fp_position(up_r)) + glm::dvec3(face.fp_position(lo_r))));
-    const Polyline line = make_polyline(pts);
+    Polyline line = make_polyline(pts);
+    // With a mouth opening in the mesh, the line runs midway between the loop's
+    // two lips (split at the vertices nearest the inner corners; the lower lip is
+    // the chain with the lower mean y): FP 2.3 may sit below the inner contour
+    // (Song), which would put the whole lower contour above the FP line.
+    const glm::vec3 mouth_centre = 0.5f * (face.fp_position(k22) + face.fp_position(k23));
+    r.mouth_loop = find_opening_loop(mesh, topo, mouth_centre, 0.25 * fapu.mw0);
+    std::vector<std::uint32_t> lower_chain, upper_chain;
+    if (r.mouth_loop >= 0) {
+      const BoundaryLoop& loop = topo.boundary_loops[r.mouth_loop];
+      auto nearest = [&](const glm::vec3& q) {
+        std::uint32_t best = loop.vertices[0];
+        float bd = std::numeric_limits<float>::infinity();
+        for (std::uint32_t v : loop.vertices) {
+          const float d = glm::length(mesh.positions[v] - q);
+          if (d < bd) {
+            bd = d;
+            best = v;
+          }
+        }
+        return best;
+      };
+      const std::uint32_t cl = nearest(face.fp_position(k24)), cr = nearest(face.fp_position(k25));
+      std::vector<std::uint32_t> a = loop_path(loop, cl, cr, +1), b = loop_path(loop, cl, cr, -1);
+      auto mean_y = [&](const std::vector<std::uint32_t>& c) {
+        double y = 0;
+        for (std::uint32_t v : c) y += mesh.positions[v].y;
+        return c.empty() ? 0.0 : y / static_cast<double>(c.size());
+      };
+      if (a.size() > 2 && b.size() > 2) {
+        if (mean_y(a) > mean_y(b)) std::swap(a, b);
+        lower_chain = a;
+        upper_chain = b;
+        std::vector<glm::dvec3> lo, up;
+        for (std::uint32_t v : lower_chain) lo.push_back(mesh.positions[v]);
+        for (std::uint32_t v : upper_chain) up.push_back(mesh.positions[v]);
+        const Polyline pl = make_polyline(lo), pu = make_polyline(up);
+        std::vector<glm::dvec3> mid;
+        for (const auto& q : pl.pts) mid.push_back({q.x, 0.5 * (q.y + pu.at(q.x)), 0.0});
+        for (const auto& q : pu.pts) mid.push_back({q.x, 0.5 * (q.y + pl.at(q.x)), 0.0});
+        line = make_polyline(mid);
+      }
+    }
     double x_min = std::min(face.fp_position(k24).x, face.fp_position(k25).x);
     double x_max = std::max(face.fp_position(k24).x, face.fp_position(k25).x);
     for (FpId c : {FpId{8, 3}, FpId{8, 4}})
@@ -184,8 +226,21 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
       if (p.x <= x_in_min || p.x >= x_in_max) continue;  // commissure: both lips
       r.label[v] = p.y >= line.at(p.x) ? Region::kUpperLip : Region::kLowerLip;
     }
-    const glm::vec3 centre = 0.5f * (face.fp_position(k22) + face.fp_position(k23));
-    r.mouth_loop = find_opening_loop(mesh, topo, centre, 0.25 * fapu.mw0);
+    // The loop's own chains, and the lip FPs, are always on their own side.
+    auto force = [&](std::uint32_t v, Region label) {
+      const glm::dvec3 p = mesh.positions[v];
+      if (p.x > x_in_min && p.x < x_in_max) r.label[v] = label;
+    };
+    for (std::uint32_t c : lower_chain)
+      for (size_t v = 0; v < mesh.positions.size(); ++v)
+        if (topo.canon(static_cast<std::uint32_t>(v)) == c) force(static_cast<std::uint32_t>(v), Region::kLowerLip);
+    for (std::uint32_t c : upper_chain)
+      for (size_t v = 0; v < mesh.positions.size(); ++v)
+        if (topo.canon(static_cast<std::uint32_t>(v)) == c) force(static_cast<std::uint32_t>(v), Region::kUpperLip);
+    for (FpId id : {FpId{2, 2}, FpId{2, 6}, FpId{2, 7}, FpId{8, 1}, FpId{8, 5}, FpId{8, 6}})
+      if (face.has_fp(id) && face.fps[fp_dense_index(id)]->mesh == skin) force(face.fps[fp_dense_index(id)]->vertex, Region::kUpperLip);
+    for (FpId id : {FpId{2, 3}, FpId{2, 8}, FpId{2, 9}, FpId{8, 2}, FpId{8, 7}, FpId{8, 8}})
+      if (face.has_fp(id) && face.fps[fp_dense_index(id)]->mesh == skin) force(face.fps[fp_dense_index(id)]->vertex, Region::kLowerLip);
   }
 
   // Eyes (left = +X: outer 3.7, inner 3.11, lids 3.1/3.3, lower fold 3.9, brow 4.3).

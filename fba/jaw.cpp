@@ -29,7 +29,9 @@ std::uint32_t nearest_on_loop(const Mesh& mesh, const BoundaryLoop& loop, const 
   return arg;
 }
 
-// The loop path from `from` to `to` that stays low (the lower lip), of the two directions.
+// The loop path from `from` (near 2.3) to `to` (a corner): the shorter of the two
+// directions (the other runs round the far corner and the upper lip); on a tie
+// the one whose vertices lie lower.
 std::vector<std::uint32_t> lower_path(const Mesh& mesh, const BoundaryLoop& loop, std::uint32_t from,
                                       std::uint32_t to) {
   std::vector<std::uint32_t> best;
@@ -40,7 +42,8 @@ std::vector<std::uint32_t> lower_path(const Mesh& mesh, const BoundaryLoop& loop
     double y = 0.0;
     for (std::uint32_t v : path) y += mesh.positions[v].y;
     y /= static_cast<double>(path.size());
-    if (y < best_y) {
+    const bool shorter = best.empty() || path.size() < best.size();
+    if (shorter || (path.size() == best.size() && y < best_y)) {
       best_y = y;
       best = std::move(path);
     }
@@ -140,8 +143,17 @@ Status detect_jaw(const Face& face, int skin, const MeshTopology& topo, const Fa
   // The paper's inner lower-lip contour walk, when the mouth is open in the mesh.
   if (regions.mouth_loop >= 0 && face.has_fp({2, 3})) {
     const BoundaryLoop& loop = topo.boundary_loops[regions.mouth_loop];
-    const std::uint32_t from = nearest_on_loop(mesh, loop, face.fp_position({2, 3}));
-    for (FpId c : {FpId{8, 3}, FpId{8, 4}}) {
+    // Start on the lower lip's side of the loop (2.3 may lie nearer an upper-lip
+    // vertex when the lips almost touch).
+    BoundaryLoop lower_side;
+    for (std::uint32_t v : loop.vertices)
+      if (regions.label[v] == Region::kLowerLip) lower_side.vertices.push_back(v);
+    const std::uint32_t from =
+        nearest_on_loop(mesh, lower_side.vertices.empty() ? loop : lower_side, face.fp_position({2, 3}));
+    // Walk to the inner lip corners (2.4/2.5), which lie on the loop; the
+    // paper's 8.3/8.4 (outer corners) when the inner ones are missing.
+    for (auto [inner, outer] : {std::pair<FpId, FpId>{{2, 4}, {8, 3}}, std::pair<FpId, FpId>{{2, 5}, {8, 4}}}) {
+      const FpId c = face.has_fp(inner) ? inner : outer;
       if (!face.has_fp(c)) continue;
       const std::uint32_t to = nearest_on_loop(mesh, loop, face.fp_position(c));
       for (std::uint32_t v : lower_path(mesh, loop, from, to)) j.inner_lower_lip.push_back(v);

@@ -7,7 +7,8 @@
 // projections of (2.14, 10.8, 8.3), apex p2; the lower lip likewise with the
 // sector (2.14, 10.8, 2.3)... bounded above by the mouth line (the lower-lip
 // region of fba/influence_zone.h); the inner lower-lip contour is the boundary
-// loop nearest 2.3 walked to the edges nearest 8.3/8.4 (2.4/2.5 when closer).
+// loop nearest 2.3 walked to the vertices nearest the inner corners 2.4/2.5 (the
+// paper's 8.3/8.4 when those are missing).
 // Meshes without a mouth opening (no boundary loop near 2.3) use the mouth line
 // alone (JawDetection::contour_source says which).
 // Our additions: the sector is restricted to the front of the face (in front of

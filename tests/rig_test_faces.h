@@ -11,6 +11,7 @@
 
 #include "fba/face.h"
 #include "fba/influence_zone.h"
+#include "fba/fp_placement.h"
 #include "fba/mesh_topology.h"
 #include "player/face_io.h"
 #include "player/obj_face.h"
@@ -93,11 +94,16 @@ inline bool load_sample(const std::string& name, Face* face) {
 }
 
 // Song from ../shared (VRML + Xface FDP), when the loaders can read it.
+// FPs the FDP lacks are placed by geometry (fba/fp_placement.h), as the sample does.
 inline bool load_song(Face* face) {
   const auto dir = shared_dir() / "data/faces/song";
   player::FaceLoadOptions options;
   options.fdp_path = (dir / "song.fdp").string();
-  return player::load_face((dir / "song.WRL").string(), options, face).ok();
+  options.check = false;
+  options.require_fapu = false;
+  if (!player::load_face((dir / "song.WRL").string(), options, face).ok()) return false;
+  PlacementReport report;
+  return place_missing_fps(face, &report).ok();
 }
 
 // Every face available for the rig tests, by name: the three samples when they

@@ -38,8 +38,8 @@ void check_opening(const std::string& name, const Face& face, bool expect_walk) 
   EXPECT_EQ(j.contour_source == ContourSource::kBoundaryWalk, expect_walk) << name;
   if (expect_walk) {
     EXPECT_GT(j.inner_lower_lip.size(), 4u);
-    const double y_mid = 0.5 * (face.fp_position({2, 2}).y + face.fp_position({2, 3}).y);
-    for (std::uint32_t v : j.inner_lower_lip) EXPECT_LE(face.meshes[rig.skin_mesh].positions[v].y, y_mid + 1e-4) << v;
+    // The walked contour is the lower lip's: none of it above the mouth line.
+    for (std::uint32_t v : j.inner_lower_lip) EXPECT_NE(rig.regions.label[v], Region::kUpperLip) << v;
   }
   RigFrame frame = make_frame(rig);
   FapValues values;
@@ -53,9 +53,16 @@ void check_opening(const std::string& name, const Face& face, bool expect_walk) 
   const double drop = 400 * rig.fapu.mns();
   EXPECT_NEAR(-moved({2, 1}).y, drop, 0.1 * drop) << name;
   for (FpId id : {FpId{2, 3}, FpId{2, 10}, FpId{8, 2}})
-    if (face.has_fp(id)) EXPECT_LT(moved(id).y, -0.5 * drop) << name << " " << to_string(id);
+    if (face.has_fp(id)) {
+      EXPECT_LT(moved(id).y, -0.5 * drop) << name << " " << to_string(id);
+    }
+  const bool lips_share_a_vertex = rig.fp_vertex[fp_dense_index({2, 2})] == rig.fp_vertex[fp_dense_index({2, 3})];
+  if (lips_share_a_vertex) std::printf("%s: 2.2 and 2.3 are one vertex (closed mouth): 2.2 moves with the jaw\n", name.c_str());
   for (FpId id : {FpId{2, 2}, FpId{8, 1}, FpId{9, 3}, FpId{3, 1}, FpId{3, 2}, FpId{4, 1}})
-    if (face.has_fp(id)) EXPECT_LT(glm::length(moved(id)), 1e-3 * drop) << name << " " << to_string(id);
+    if (!(id == FpId{2, 2} && lips_share_a_vertex))
+    if (face.has_fp(id)) {
+      EXPECT_LT(glm::length(moved(id)), 1e-3 * drop) << name << " " << to_string(id);
+    }
   // The lower teeth and the tongue follow the jaw.
   for (MeshRole role : {MeshRole::kTeethLower, MeshRole::kTongue}) {
     const int m = face.find_mesh(role);
