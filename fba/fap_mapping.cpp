@@ -533,6 +533,24 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
     if (pos_ok || neg_ok) drive.action = FapAction::kFields;
     drive.note = "+: " + (pos_ok ? why_pos : "none, " + why_pos) + "; -: " + (neg_ok ? why_neg : "none, " + why_neg);
   }
+  // Drop the deformers no drive uses (candidates the fold check replaced by a
+  // wider one): fewer morph targets to export and to evaluate. Muscles stay.
+  std::vector<char> used(rig->fields.size(), 0);
+  for (const FapDrive& d : rig->drives)
+    for (const auto* terms : {&d.positive, &d.negative})
+      for (const FapTerm& t : *terms) used[t.field] = 1;
+  std::vector<int> remap(rig->fields.size(), -1);
+  std::vector<DisplacementField> kept;
+  for (size_t i = 0; i < rig->fields.size(); ++i)
+    if (used[i] || rig->fields[i].kind == FieldKind::kMuscle) {
+      remap[i] = static_cast<int>(kept.size());
+      kept.push_back(std::move(rig->fields[i]));
+    }
+  rig->fields = std::move(kept);
+  for (FapDrive& d : rig->drives)
+    for (auto* terms : {&d.positive, &d.negative})
+      for (FapTerm& t : *terms) t.field = static_cast<std::uint16_t>(remap[t.field]);
+  for (MuscleInstance& m : rig->muscles) m.field = remap[m.field];
   return Status::success();
 }
 
