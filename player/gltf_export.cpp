@@ -521,8 +521,10 @@ Status export_gltf(const Face& face, const Rig& rig, const ExportAnimation* anim
         gltf_texture[static_cast<std::size_t>(m.texture)] >= 0)
       mat.pbrMetallicRoughness.baseColorTexture.index = gltf_texture[static_cast<std::size_t>(m.texture)];
     if (m.base_color.a < 1.0f) mat.alphaMode = "BLEND";
-    // Open surfaces (the skin's mouth and eye openings, hair) show their inside.
-    mat.doubleSided = m.role == MeshRole::kSkin || m.role == MeshRole::kOther;
+    // Hair and other single-layer meshes show both sides. The skin stays
+    // single-sided: its back faces (the mouth's inside) are culled, so the teeth
+    // and tongue show through an open mouth as in our renderer.
+    mat.doubleSided = m.role == MeshRole::kOther;
     model.materials.push_back(mat);
     prim.material = static_cast<int>(model.materials.size() - 1);
 

@@ -5,7 +5,7 @@
 //   - one node + mesh + primitive per fba::Mesh (no node transform): POSITION
 //     (neutral, model units), NORMAL, TEXCOORD_0 (when the mesh has UVs),
 //     indices, a material (base colour factor, base colour texture embedded as
-//     PNG, metallic 0, roughness 0.8);
+//     PNG, metallic 0, roughness 0.8; double-sided only for kOther meshes);
 //   - morph targets: every rig DisplacementField with a part on the mesh, in
 //     Rig::fields order, POSITION deltas in model units per unit weight; a
 //     sparse accessor (no bufferView, so unlisted vertices are 0) when that is

@@ -207,9 +207,16 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
       "--use-angle=swiftshader --user-data-dir=" +
       quote(dir / "profile") + " --virtual-time-budget=60000 --dump-dom '" + url + "' > " + quote(dir / "dom.html") +
       " 2> " + quote(dir / "chromium.log");
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "chromium failed:\n" << slurp(dir / "chromium.log");
-  const std::string dom = slurp(dir / "dom.html");
+  // One retry: on a loaded machine the page can miss chromium's virtual-time budget.
+  std::string dom;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    fs::remove_all(dir / "profile");
+    const int rc = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "chromium failed:\n" << slurp(dir / "chromium.log");
+    dom = slurp(dir / "dom.html");
+    if (dom.find("<pre id=\"result\"></pre>") == std::string::npos) break;
+    std::printf("the page did not finish (attempt %d)\n", attempt + 1);
+  }
   const size_t a = dom.find("<pre id=\"result\">");
   const size_t b = dom.find("</pre>", a);
   ASSERT_TRUE(a != std::string::npos && b != std::string::npos) << dom.substr(0, 2000);
