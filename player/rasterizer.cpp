@@ -37,18 +37,32 @@ bool owns_edge(FixedPoint a, FixedPoint b) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
-// Floor of a / b for b > 0 (C++ division truncates towards zero).
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-  const std::int64_t q = a / b;
-  return (a % b != 0 && a < 0) ? q - 1 : q;
-}
-
-// Narrows [lo, hi] to the t with e + t * step >= 0.
-void clip_span(std::int64_t e, std::int64_t step, std::int64_t* lo, std::int64_t* hi) {
+// Narrows [lo, hi] (lo >= 0) to the t with e + t * step >= 0. `inv` is
+// 1 / step: the bound is estimated in double precision, then made exact with
+// integer tests (the estimate is off by at most one), so no integer division
+// runs per row.
+inline void clip_span(std::int64_t e, std::int64_t step, double inv, std::int64_t* lo, std::int64_t* hi) {
   if (step > 0) {
-    *lo = std::max(*lo, -floor_div(e, step));  // t >= ceil(-e / step)
+    if (e >= 0) return;  // holds from t = 0 on
+    // Smallest t with e + t * step >= 0, i.e. ceil(-e / step).
+    std::int64_t t = static_cast<std::int64_t>(std::min(std::ceil(-static_cast<double>(e) * inv),
+                                                        static_cast<double>(*hi + 1)));
+    while (t > 0 && e + (t - 1) * step >= 0) --t;
+    while (t <= *hi && e + t * step < 0) ++t;
+    *lo = std::max(*lo, t);
   } else if (step < 0) {
-    *hi = std::min(*hi, floor_div(e, -step));  // t <= floor(e / -step)
+    if (e < 0) {  // fails from t = 0 on
+      *lo = 1;
+      *hi = 0;
+      return;
+    }
+    if (e + *hi * step >= 0) return;  // holds up to t = hi
+    // Largest t with e + t * step >= 0, i.e. floor(e / -step).
+    std::int64_t t = static_cast<std::int64_t>(std::min(std::floor(-static_cast<double>(e) * inv),
+                                                        static_cast<double>(*hi + 1)));
+    while (t > 0 && e + t * step < 0) --t;
+    while (t < *hi && e + (t + 1) * step >= 0) ++t;
+    *hi = std::min(*hi, t);
   } else if (e < 0) {
     *lo = 1;
     *hi = 0;
@@ -157,13 +171,16 @@ void Rasterizer::draw(const ScreenVertex& va, const ScreenVertex& vb, const Scre
   const float z00 = za + static_cast<float>(row_b + bias_b) * dzb + static_cast<float>(row_c + bias_c) * dzc;
 
   const std::int64_t span = x1 - x0;
+  const double inv_a = ax ? 1.0 / static_cast<double>(ax) : 0.0;
+  const double inv_b = bx ? 1.0 / static_cast<double>(bx) : 0.0;
+  const double inv_c = cx ? 1.0 / static_cast<double>(cx) : 0.0;
   for (int y = y0; y <= y1; ++y) {
     // The covered samples of a row are one run: solve e + t * step >= 0 for
     // each edge exactly in integers (t = x - x0) instead of testing every sample.
     std::int64_t lo = 0, hi = span;
-    clip_span(row_a, ax, &lo, &hi);
-    clip_span(row_b, bx, &lo, &hi);
-    clip_span(row_c, cx, &lo, &hi);
+    clip_span(row_a, ax, inv_a, &lo, &hi);
+    clip_span(row_b, bx, inv_b, &lo, &hi);
+    clip_span(row_c, cx, inv_c, &lo, &hi);
     row_a += ay;
     row_b += by;
     row_c += cy;

@@ -202,8 +202,15 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
       md.weld[v] =
           first.emplace(key_of(mesh.positions[v], cell), static_cast<std::uint32_t>(v)).first->second;
     md.closed = is_closed(mesh, md.weld);
+    if (!md.closed && mesh.role == MeshRole::kSkin) {
+      fba::MeshTopology topo;
+      if (fba::build_topology(mesh, &topo))
+        for (const auto& loop : topo.boundary_loops) md.loops.push_back(loop.vertices);
+      md.loop_boxes.resize(md.loops.size());
+    }
     md.normals.resize(nv);
     md.screen.resize(nv);
+    md.light.resize(nv);
     max_vertices = std::max(max_vertices, nv);
 
     MaterialData& mat = materials_[m];
@@ -384,6 +391,18 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
 
   const glm::vec3 w =
       perspective_barycentrics(md.screen[t.x], md.screen[t.y], md.screen[t.z], p);
+  glm::vec3 color = mat.color;
+  if (mat.texture) {
+    const glm::vec2 uv = w.x * mesh.uvs[t.x] + w.y * mesh.uvs[t.y] + w.z * mesh.uvs[t.z];
+    color *= sample_texture(*mat.texture, uv, tables().to_linear.data());
+  }
+  if (mat.kind != kKindPaintedEye) {
+    // Gouraud: lighting interpolated from the vertices (render() computed it).
+    const glm::vec4 l = w.x * md.light[t.x] + w.y * md.light[t.y] + w.z * md.light[t.z];
+    return back ? color * l.z + glm::vec3(l.w) : color * l.x + glm::vec3(l.y);
+  }
+
+  // Painted eyes are lit per pixel (their highlight is small and sharp).
   const std::vector<glm::vec3>& pos = positions[m].empty() ? mesh.positions : positions[m];
   const glm::vec3 point = w.x * pos[t.x] + w.y * pos[t.y] + w.z * pos[t.z];
   glm::vec3 n = w.x * md.normals[t.x] + w.y * md.normals[t.y] + w.z * md.normals[t.z];
@@ -391,14 +410,7 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
   n = len > 0.0f ? n / len : glm::vec3(0, 0, 1);
   if (back) n = -n;
   const glm::vec3 view = glm::normalize(camera_.eye - point);
-
-  glm::vec3 color = mat.color;
-  if (mat.texture) {
-    const glm::vec2 uv = w.x * mesh.uvs[t.x] + w.y * mesh.uvs[t.y] + w.z * mesh.uvs[t.z];
-    color *= sample_texture(*mat.texture, uv, tables().to_linear.data());
-  }
-  float occlusion = 1.0f;
-  if (mat.kind == kKindPaintedEye) {
+  {
     // Painted on the neutral eyeball, so it turns with the eye.
     const glm::vec3 neutral =
         w.x * mesh.positions[t.x] + w.y * mesh.positions[t.y] + w.z * mesh.positions[t.z];
@@ -411,24 +423,22 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
     const float rim = smooth_step(kIrisCos, kIrisCos + 0.06f, c);
     const glm::vec3 iris = glm::mix(palette.iris_rim, palette.iris, rim);
     color = glm::mix(glm::mix(palette.sclera, iris, in_iris), palette.pupil, in_pupil);
-  } else if (mat.kind == kKindMouthPart && mat.depth_scale > 0.0f) {
-    // Deeper behind the lips (neutral z) is darker: up to 65% at half a mouth width.
-    const float neutral_z =
-        w.x * mesh.positions[t.x].z + w.y * mesh.positions[t.y].z + w.z * mesh.positions[t.z].z;
-    const float depth = std::clamp((mat.lip_z - neutral_z) * mat.depth_scale, 0.0f, 1.0f);
-    occlusion = 1.0f - 0.65f * depth;
   }
+  const glm::vec2 l = light(n, view, mat.specular, mat.shininess);
+  return color * l.x + glm::vec3(l.y);
+}
 
+glm::vec2 Renderer::light(glm::vec3 n, glm::vec3 view, float specular, float shininess) const {
   const float key = std::max(0.0f, glm::dot(n, key_dir_));
   const float fill = std::max(0.0f, glm::dot(n, fill_dir_));
-  float specular = 0.0f;
-  if (mat.specular > 0.0f && key > 0.0f) {
-    // Schlick's rational approximation of cos^n (no pow() per pixel).
+  float spec = 0.0f;
+  if (specular > 0.0f && key > 0.0f) {
+    // Schlick's rational approximation of cos^n (no pow()).
     const glm::vec3 h = glm::normalize(key_dir_ + view);
     const float c = std::max(0.0f, glm::dot(n, h));
-    specular = mat.specular * c / (mat.shininess - mat.shininess * c + c);
+    spec = specular * c / (shininess - shininess * c + c);
   }
-  return occlusion * (color * (kAmbient + kKey * key + kFill * fill) + glm::vec3(specular));
+  return {kAmbient + kKey * key + kFill * fill, spec};
 }
 
 Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
@@ -460,17 +470,49 @@ Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
       accum_[md.weld[t.y]] += n;
       accum_[md.weld[t.z]] += n;
     }
+    const MaterialData& mat = materials_[m];
     for (std::size_t v = 0; v < pos.size(); ++v) {
       const glm::vec3 a = accum_[md.weld[v]];
       const float len = glm::length(a);
-      md.normals[v] = len > 0.0f ? a / len : glm::vec3(0, 0, 1);
+      const glm::vec3 n = len > 0.0f ? a / len : glm::vec3(0, 0, 1);
+      md.normals[v] = n;
       md.screen[v] = to_screen(camera_.view_projection * glm::vec4(pos[v], 1.0f), sw, sh);
+      if (mat.kind == kKindPaintedEye) continue;  // lit per pixel
+      // Lighting of both sides, scaled by the mouth parts' occlusion: deeper
+      // behind the lips (neutral z) is darker, up to 65% at half a mouth width.
+      float occlusion = 1.0f;
+      if (mat.kind == kKindMouthPart && mat.depth_scale > 0.0f)
+        occlusion = 1.0f - 0.65f * std::clamp((mat.lip_z - mesh.positions[v].z) * mat.depth_scale, 0.0f, 1.0f);
+      const glm::vec3 view = glm::normalize(camera_.eye - pos[v]);
+      const glm::vec2 front = light(n, view, mat.specular, mat.shininess);
+      const glm::vec2 back = light(-n, view, mat.specular, mat.shininess);
+      md.light[v] = occlusion * glm::vec4(front, back);
     }
+    for (std::size_t l = 0; l < md.loops.size(); ++l) {
+      glm::vec4 box(1e30f, 1e30f, -1e30f, -1e30f);
+      for (std::uint32_t v : md.loops[l]) {
+        const ScreenVertex& sv = md.screen[v];
+        box = glm::vec4(std::min(box.x, sv.x), std::min(box.y, sv.y), std::max(box.z, sv.x), std::max(box.w, sv.y));
+      }
+      md.loop_boxes[l] = box;
+    }
+    const bool cull_back = !md.loops.empty();  // open skin: back faces only inside openings
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
       const glm::uvec3 t = mesh.triangles[i];
       const ScreenVertex &a = md.screen[t.x], &b = md.screen[t.y], &c = md.screen[t.z];
       const bool back = screen_area2(a, b, c) < 0.0f;
       if (back && md.closed) continue;
+      if (back && cull_back) {
+        const float x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
+        const float y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});
+        bool seen = false;
+        for (const glm::vec4& box : md.loop_boxes)
+          if (x1 >= box.x && x0 <= box.z && y1 >= box.y && y0 <= box.w) {
+            seen = true;
+            break;
+          }
+        if (!seen) continue;
+      }
       const std::uint32_t global = md.first_triangle + static_cast<std::uint32_t>(i);
       raster_.draw(a, b, c, (global << 1) | (back ? 1u : 0u));
     }

@@ -13,7 +13,8 @@
 //
 // Shading (linear RGB, output sRGB): ambient + a key light (upper left of the
 // camera) + a fill light (right), both fixed to the camera, Lambert diffuse and
-// a Blinn highlight per material. Materials by mesh role:
+// a Blinn highlight per material, evaluated at the vertices and interpolated
+// (Gouraud; per pixel for painted eyes), times the per-pixel base colour. Materials by mesh role:
 //   - a mesh with a base-colour texture: texture (sRGB, bilinear, v = 0 at the
 //     top, wrapping) × base_color;
 //   - untextured skin, teeth, tongue: a built-in colour for the role;
@@ -90,9 +91,16 @@ class Renderer {
   struct MeshData {
     std::vector<std::uint32_t> weld;      // vertex -> first vertex with the same neutral position
     std::vector<glm::vec3> normals;       // per vertex, this frame
+    std::vector<glm::vec4> light;         // per vertex, this frame: (diffuse, specular) front, back
     std::vector<ScreenVertex> screen;     // per vertex, this frame
     std::uint32_t first_triangle = 0;     // global triangle index of triangles[0]
     bool closed = false;                  // no boundary edge: back faces never show, not drawn
+    // Boundary loops (openings) of an open mesh, and their screen bounding
+    // boxes this frame (min x, min y, max x, max y in samples): a back face of
+    // the skin can only be seen through an opening, so only back faces whose
+    // box meets an opening's box are drawn.
+    std::vector<std::vector<std::uint32_t>> loops;
+    std::vector<glm::vec4> loop_boxes;
   };
   struct MaterialData {
     int kind = 0;           // see renderer.cpp
@@ -125,6 +133,8 @@ class Renderer {
   };
 
   glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const PositionsPerMesh& positions) const;
+  // (diffuse factor, specular) of a unit normal seen along `view` (unit, towards the eye).
+  glm::vec2 light(glm::vec3 n, glm::vec3 view, float specular, float shininess) const;
   void find_cavities(const fba::Face& face);
 
   const fba::Face* face_ = nullptr;

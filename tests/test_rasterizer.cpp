@@ -84,6 +84,50 @@ TEST(Rasterizer, SharedEdgesCoverEachSampleOnce) {
     for (int x = 0; x < w; ++x) ASSERT_EQ(total[y * w + x], 1) << "sample " << x << "," << y;
 }
 
+// Reference coverage: the documented rule evaluated sample by sample (fixed
+// point 1/256, inside when every edge function is > 0, or == 0 on an edge with
+// dy > 0 or dy == 0 and dx < 0, after orienting the triangle positively).
+bool reference_covers(ScreenVertex a, ScreenVertex b, ScreenVertex c, int x, int y) {
+  auto fx = [](float v) { return static_cast<long long>(std::lround(v * 256.0f)); };
+  long long ax = fx(a.x), ay = fx(a.y), bx = fx(b.x), by = fx(b.y), cx = fx(c.x), cy = fx(c.y);
+  auto orient = [](long long x0, long long y0, long long x1, long long y1, long long px, long long py) {
+    return (x1 - x0) * (py - y0) - (y1 - y0) * (px - x0);
+  };
+  long long area = orient(ax, ay, bx, by, cx, cy);
+  if (area == 0) return false;
+  if (area < 0) std::swap(bx, cx), std::swap(by, cy);
+  const long long px = x * 256LL + 128, py = y * 256LL + 128;
+  auto inside = [&](long long x0, long long y0, long long x1, long long y1) {
+    const long long e = orient(x0, y0, x1, y1, px, py);
+    const bool owns = (y1 - y0) > 0 || ((y1 - y0) == 0 && (x1 - x0) < 0);
+    return e > 0 || (e == 0 && owns);
+  };
+  return inside(bx, by, cx, cy) && inside(cx, cy, ax, ay) && inside(ax, ay, bx, by);
+}
+
+TEST(Rasterizer, MatchesSampleBySampleReference) {
+  const std::uint32_t seed = std::random_device{}();
+  std::printf("seed %u\n", seed);
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  std::mt19937 rng(seed);
+  const int w = 40, h = 30;
+  for (int trial = 0; trial < 400; ++trial) {
+    // Small, large (mostly off-buffer) and snapped-to-grid triangles.
+    const float range = trial % 4 == 0 ? 3000.0f : 60.0f;
+    std::uniform_real_distribution<float> u(-range / 2 + 20, range / 2 + 20);
+    ScreenVertex v[3];
+    for (auto& p : v) {
+      p = sv(u(rng), u(rng));
+      if (trial % 3 == 0) p.x = std::floor(p.x) + 0.5f, p.y = std::floor(p.y);
+    }
+    const auto cov = coverage(w, h, v[0], v[1], v[2]);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        ASSERT_EQ(cov[y * w + x] == 1, reference_covers(v[0], v[1], v[2], x, y))
+            << "trial " << trial << " sample " << x << "," << y;
+  }
+}
+
 TEST(Rasterizer, CoversSampleCentresOnly) {
   // A thin triangle along the left border: only sample centres (x + 0.5,
   // y + 0.5) strictly inside it are covered, whatever the bounding box holds.
