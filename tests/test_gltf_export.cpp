@@ -298,10 +298,10 @@ const RiggedFace* test_face() {
   return face;
 }
 
+// The sample faces need no ../shared; without them MediaPipe comes from there.
 #define REQUIRE_FACE()                                                  \
-  FBA_REQUIRE_SHARED();                                                 \
   const RiggedFace* rf = test_face();                                   \
-  if (rf == nullptr) GTEST_SKIP() << "no face builds a rig (yet)";      \
+  if (rf == nullptr) GTEST_SKIP() << "no face (samples/faces/*.glb or ../shared) builds a rig"; \
   const Face& face = rf->face;                                          \
   const Rig& rig = rf->rig;                                             \
   (void)face;                                                          \

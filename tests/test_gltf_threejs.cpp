@@ -132,7 +132,6 @@ FapValues motion(int frame) {
 }
 
 TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
-  FBA_REQUIRE_SHARED();
   const fs::path threejs = test::source_dir() / "tests/threejs";
   if (run_quiet("chromium --version") != 0)
     GTEST_SKIP() << "chromium not installed (apt-get install -y chromium)";
