@@ -37,6 +37,17 @@ bool owns_edge(FixedPoint a, FixedPoint b) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
+// floor / ceil of a double known to be within +-2^62, without a libm call
+// (baseline x86-64 has no rounding instruction).
+inline std::int64_t floor_i64(double v) {
+  const std::int64_t t = static_cast<std::int64_t>(v);
+  return static_cast<double>(t) > v ? t - 1 : t;
+}
+inline std::int64_t ceil_i64(double v) {
+  const std::int64_t t = static_cast<std::int64_t>(v);
+  return static_cast<double>(t) < v ? t + 1 : t;
+}
+
 // Narrows [lo, hi] (lo >= 0) to the t with e + t * step >= 0. `inv` is
 // 1 / step: the bound is estimated in double precision, then made exact with
 // integer tests (the estimate is off by at most one), so no integer division
@@ -45,8 +56,7 @@ inline void clip_span(std::int64_t e, std::int64_t step, double inv, std::int64_
   if (step > 0) {
     if (e >= 0) return;  // holds from t = 0 on
     // Smallest t with e + t * step >= 0, i.e. ceil(-e / step).
-    std::int64_t t = static_cast<std::int64_t>(std::min(std::ceil(-static_cast<double>(e) * inv),
-                                                        static_cast<double>(*hi + 1)));
+    std::int64_t t = ceil_i64(std::min(-static_cast<double>(e) * inv, static_cast<double>(*hi + 1)));
     while (t > 0 && e + (t - 1) * step >= 0) --t;
     while (t <= *hi && e + t * step < 0) ++t;
     *lo = std::max(*lo, t);
@@ -58,8 +68,7 @@ inline void clip_span(std::int64_t e, std::int64_t step, double inv, std::int64_
     }
     if (e + *hi * step >= 0) return;  // holds up to t = hi
     // Largest t with e + t * step >= 0, i.e. floor(e / -step).
-    std::int64_t t = static_cast<std::int64_t>(std::min(std::floor(-static_cast<double>(e) * inv),
-                                                        static_cast<double>(*hi + 1)));
+    std::int64_t t = floor_i64(std::min(-static_cast<double>(e) * inv, static_cast<double>(*hi + 1)));
     while (t > 0 && e + t * step < 0) --t;
     while (t < *hi && e + (t + 1) * step >= 0) ++t;
     *hi = std::min(*hi, t);

@@ -104,9 +104,12 @@ glm::vec3 sample_texture(const fba::Image& tex, glm::vec2 uv, const float* to_li
   // Bilinear in linear space, wrapping (glTF's default sampler: REPEAT).
   const float fx = uv.x * tex.width - 0.5f, fy = uv.y * tex.height - 0.5f;
   if (!std::isfinite(fx) || !std::isfinite(fy)) return glm::vec3(0.0f);
-  const float flx = std::floor(std::clamp(fx, -1e9f, 1e9f)), fly = std::floor(std::clamp(fy, -1e9f, 1e9f));
-  const float tx = fx - flx, ty = fy - fly;
-  const long ix = static_cast<long>(flx), iy = static_cast<long>(fly);
+  // floor without a libm call (baseline x86-64 has no rounding instruction).
+  const float cx = std::clamp(fx, -1e9f, 1e9f), cy = std::clamp(fy, -1e9f, 1e9f);
+  long ix = static_cast<long>(cx), iy = static_cast<long>(cy);
+  if (static_cast<float>(ix) > cx) --ix;
+  if (static_cast<float>(iy) > cy) --iy;
+  const float tx = fx - static_cast<float>(ix), ty = fy - static_cast<float>(iy);
   const int x0 = wrap_index(ix, tex.width), x1 = x0 + 1 == tex.width ? 0 : x0 + 1;
   const int y0 = wrap_index(iy, tex.height), y1 = y0 + 1 == tex.height ? 0 : y0 + 1;
   const std::uint8_t* row0 = &tex.rgba[static_cast<std::size_t>(y0) * tex.width * 4];
