@@ -24,7 +24,7 @@ constexpr double kMuscleFoldFreeShare = 0.1;
 constexpr double kDeformerFoldFreeShare = 0.25;
 constexpr double kMaxStretch = 0.6;
 constexpr double kWidenFactor = 1.4;
-constexpr int kMaxWiden = 4;
+constexpr int kMaxWiden = 1;  // wider deformers overlap their neighbours (lead note: lips over-move)
 
 // clang-format off
 // The table of choices: which rig element each FAP drives, for v > 0 and v < 0.
