@@ -20,9 +20,14 @@ struct FixedPoint {
   std::int64_t x, y;
 };
 
+// Round half away from zero (as lround), without the libm call.
+inline std::int64_t round_i64(float v) {
+  const double d = v;  // exact; float + 0.5f could round to even above 2^23
+  return static_cast<std::int64_t>(d >= 0.0 ? d + 0.5 : d - 0.5);
+}
+
 FixedPoint to_fixed(const ScreenVertex& v) {
-  return {static_cast<std::int64_t>(std::lround(v.x * static_cast<float>(kOne))),
-          static_cast<std::int64_t>(std::lround(v.y * static_cast<float>(kOne)))};
+  return {round_i64(v.x * static_cast<float>(kOne)), round_i64(v.y * static_cast<float>(kOne))};
 }
 
 // (b - a) x (p - a), exact. In y-down coordinates.

@@ -170,6 +170,7 @@ Status Renderer::init(const fba::Face& face, const RenderOptions& options) {
   options_ = options;
 
   palette_ = std::make_shared<const Palette>();
+  to_linear_ = tables().to_linear.data();
   const Palette& palette = *palette_;
   meshes_.assign(face.meshes.size(), MeshData{});
   materials_.assign(face.meshes.size(), MaterialData{});
@@ -397,7 +398,7 @@ glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh&
   glm::vec3 color = mat.color;
   if (mat.texture) {
     const glm::vec2 uv = w.x * mesh.uvs[t.x] + w.y * mesh.uvs[t.y] + w.z * mesh.uvs[t.z];
-    color *= sample_texture(*mat.texture, uv, tables().to_linear.data());
+    color *= sample_texture(*mat.texture, uv, to_linear_);
   }
   if (mat.kind != kKindPaintedEye) {
     // Gouraud: lighting interpolated from the vertices (render() computed it).

@@ -114,6 +114,7 @@ class Renderer {
 
   struct Palette;  // built-in material colours (renderer.cpp)
   std::shared_ptr<const Palette> palette_;
+  const float* to_linear_ = nullptr;  // sRGB byte -> linear table (renderer.cpp)
 
   // An opening of the skin closed by the renderer (see above): a fan from a
   // boundary loop to a back point. The mouth shows a dark cavity; an eye
