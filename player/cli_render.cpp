@@ -260,13 +260,7 @@ int cli_render(const Args& args) {
   Renderer probe_renderer;  // validates the options once, before any thread starts
   if (Status s = probe_renderer.init(face, ro); !s) return report_error(s);
 
-  // Outputs.
-  if (!out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec || !fs::is_directory(out_dir))
-      return report_error(Status::error(Errc::kIoError, out_dir + ": cannot create directory: " + ec.message()));
-  }
+  // Outputs (ffmpeg first: a missing ffmpeg must not leave an empty frame directory).
   ContactSheet sheet;
   if (!sheet_path.empty())
     if (Status s = sheet.init(last - first, ro.width, ro.height); !s) return report_error(s);
@@ -281,6 +275,12 @@ int cli_render(const Args& args) {
     if (Status s = video.open(vo); !s) return report_error(s);
   }
 
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec || !fs::is_directory(out_dir))
+      return report_error(Status::error(Errc::kIoError, out_dir + ": cannot create directory: " + ec.message()));
+  }
   Playback playback;
   if (Status s = playback.open(in); !s) return report_error(s);
 
