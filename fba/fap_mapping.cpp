@@ -374,6 +374,282 @@ struct Builder {
   }
 };
 
+// Two FAPs interact when one's drive moves the other's FP by more than this
+// share of the other's FAPU (per FAPU count).
+constexpr double kCouplingThreshold = 0.03;
+
+// Joint calibration, build side. Fields are linear in their weights and a
+// translation FAP drives only fields, so on the neutral mesh the FPs' motion
+// under several FAPs is the sum of each FAP's response. For every translation
+// FAP driven by fields: its response at every other such FAP's FP; FAPs linked
+// by a response above kCouplingThreshold (either way, either side) form a
+// group; every FP of a group gets its three axis deformers as correctors (so
+// off-axis pulls of the neighbours can be cancelled as calibrate_side cancels
+// a muscle's own). Based on: lead notes 22:25 (overlapping lip fields over-move
+// the FPs when FAPs act together).
+void build_fap_groups(Builder& b, Rig* rig) {
+  rig->fap_groups.clear();
+  struct Member {
+    int fap;
+    FpId fp;
+    int mesh, vertex, axis;
+    double unit;  // sign · FAPU, model units per FAPU count along the axis
+  };
+  std::vector<Member> members;
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const FapInfo& info = fap_info(n);
+    const FapDrive& d = rig->drives[n - 1];
+    if (d.action != FapAction::kFields || info.motion != Motion::kTranslation || info.axis == Axis::kNone) continue;
+    if (!b.face.has_fp(info.fp)) continue;
+    const int mesh = b.fp_mesh(info.fp), vertex = b.fp_vertex(info.fp);
+    if (mesh < 0 || vertex < 0) continue;
+    const double unit = rig->fapu.unit(info.unit);
+    if (!(unit > 0.0)) continue;
+    const int axis = info.axis == Axis::kX ? 0 : info.axis == Axis::kY ? 1 : 2;
+    members.push_back({n, info.fp, mesh, vertex, axis, static_cast<double>(info.sign) * unit});
+  }
+  const size_t m = members.size();
+  auto response = [&](size_t j, int s, int mesh, int vertex) {
+    const FapDrive& d = rig->drives[members[j].fap - 1];
+    const auto& terms = s == 0 ? d.positive : d.negative;
+    glm::dvec3 disp(0.0);
+    for (const FapTerm& t : terms) disp += static_cast<double>(t.gain) * b.field_delta_at(t.field, mesh, vertex);
+    return s == 0 ? disp : -disp;  // terms are per |v|; the response is per signed v
+  };
+  std::vector<size_t> parent(m);
+  for (size_t i = 0; i < m; ++i) parent[i] = i;
+  auto find = [&](size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (size_t j = 0; j < m; ++j)
+    for (size_t i = 0; i < m; ++i) {
+      if (i == j || members[i].fp == members[j].fp) {
+        if (i != j && members[i].fp == members[j].fp) parent[find(i)] = find(j);
+        continue;
+      }
+      for (int s = 0; s < 2; ++s)
+        if (glm::length(response(j, s, members[i].mesh, members[i].vertex)) >
+            kCouplingThreshold * std::abs(members[i].unit))
+          parent[find(i)] = find(j);
+    }
+  std::vector<std::vector<size_t>> comps(m);
+  for (size_t i = 0; i < m; ++i) comps[find(i)].push_back(i);
+  for (const std::vector<size_t>& comp : comps) {
+    if (comp.size() < 2) continue;
+    std::vector<FpId> fps;
+    for (size_t i : comp)
+      if (std::find(fps.begin(), fps.end(), members[i].fp) == fps.end()) fps.push_back(members[i].fp);
+    if (comp.size() > static_cast<size_t>(kMaxFapGroup) || fps.size() > static_cast<size_t>(kMaxGroupFps)) {
+      rig->notes.push_back("joint FAP calibration: a group of " + std::to_string(comp.size()) +
+                           " FAPs is too large; calibrated alone");
+      continue;
+    }
+    FapGroup g;
+    g.size = static_cast<int>(comp.size());
+    g.num_fps = static_cast<int>(fps.size());
+    g.scale = static_cast<float>(std::abs(members[comp[0]].unit));
+    for (int f = 0; f < g.num_fps; ++f) {
+      g.fp_mesh[f] = b.fp_mesh(fps[f]);
+      g.fp_vertex[f] = b.fp_vertex(fps[f]);
+    }
+    const double scale = g.scale;
+    std::string list;
+    for (int j = 0; j < g.size; ++j) {
+      const Member& mj = members[comp[j]];
+      g.fap[j] = static_cast<std::uint8_t>(mj.fap);
+      const int slot = static_cast<int>(std::find(fps.begin(), fps.end(), mj.fp) - fps.begin());
+      g.row[j] = static_cast<std::uint8_t>(3 * slot + mj.axis);
+      g.target[j] = static_cast<float>(mj.unit / scale);
+      list += (j ? " " : "") + std::to_string(mj.fap);
+      for (int s = 0; s < 2; ++s)
+        for (int f = 0; f < g.num_fps; ++f) {
+          const glm::dvec3 r = response(comp[j], s, b.fp_mesh(fps[f]), b.fp_vertex(fps[f])) / scale;
+          for (int a = 0; a < 3; ++a) g.fap_response[s][j][3 * f + a] = static_cast<float>(r[a]);
+        }
+    }
+    g.corrector.fill(-1);
+    if (b.options.deformers)
+      for (int c = 0; c < 3 * g.num_fps; ++c) {
+        const int df = b.deformer(fps[c / 3], c % 3);
+        g.corrector[c] = df;
+        if (df < 0) continue;
+        for (int f = 0; f < g.num_fps; ++f) {
+          const glm::dvec3 r = b.field_delta_at(df, b.fp_mesh(fps[f]), b.fp_vertex(fps[f]));
+          for (int a = 0; a < 3; ++a) g.corrector_response[c][3 * f + a] = static_cast<float>(r[a]);
+        }
+      }
+    rig->notes.push_back("joint FAP calibration group: " + list);
+    rig->fap_groups.push_back(g);
+  }
+}
+
+// Joint calibration, frame side. Over the FPs of the group's non-zero FAPs
+// (rows: x, y, z of each), unknowns: each non-zero FAP's effective value u_j
+// (its response column of the side of u_j) and the corrector deformer of every
+// row that no non-zero FAP targets; targets: v_i·FAPU along FAP i's axis, 0 on
+// the other rows. Solved as regularised least squares (AᵀA + λI)x = Aᵀt
+// (Cholesky, fixed-size arrays, no allocation). When u_j comes out against the
+// side its column assumed, the column switches to the other side once; a
+// second disagreement fixes u_j at 0 (active set) and the rest is re-solved.
+// Based on: Lawson & Hanson, "Solving Least Squares Problems" (1974), ch. 23
+// (active-set least squares with sign constraints); Tikhonov regularisation.
+// λ: rows and FAP columns are in FAPU-sized units (a FAP moves its own row by
+// ~1 per count), so λ = 0.003 damps directions the FPs cannot tell apart
+// (singular values below ~0.05: Song's inner and outer mid lower lip, 2.3 and
+// 8.2, under overlapping widened deformers) and shrinks the others by < 0.3%.
+// Measured on the sample faces (tests/test_fap_joint.cpp): 1e-4 lets Song's
+// lower lip FAPs reach ±2000 counts against each other; 0.03 leaves more FPs
+// off their targets.
+constexpr double kJointRegularisation = 0.003;
+constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-conditioned systems)
+
+void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
+                 std::array<double, kNumFaps>* eff, float* w, size_t nw) {
+  constexpr int kMaxUnknowns = kMaxGroupRows;
+  int nf = 0;
+  std::array<int, kMaxFapGroup> fj{};  // group slots of the non-zero FAPs
+  std::array<double, kMaxFapGroup> v{};
+  std::array<char, kMaxGroupFps> fp_on{};
+  std::array<char, kMaxGroupRows> row_targeted{};
+  for (int k = 0; k < g.size; ++k) {
+    const double x = (*eff)[g.fap[k] - 1];
+    if (x == 0.0) continue;
+    fj[nf] = k;
+    v[nf] = x;
+    ++nf;
+    fp_on[g.row[k] / 3] = 1;
+    row_targeted[g.row[k]] = 1;
+  }
+  if (nf < 2) return;
+  // Rows and targets.
+  std::array<int, kMaxGroupRows> rows{};
+  std::array<double, kMaxGroupRows> t{};
+  int nr = 0;
+  for (int f = 0; f < g.num_fps; ++f)
+    if (fp_on[f])
+      for (int a = 0; a < 3; ++a) rows[nr++] = 3 * f + a;
+  // Each FP's field displacement reaches the world through its skinning's
+  // linear part (the lips ride on the jaw): L_f = Σ_j weight_j · M_j.
+  std::array<glm::dmat3, kMaxGroupFps> frame{};
+  for (int r = 0; r < nr; r += 3) {
+    const int f = rows[r] / 3;
+    const MeshSkin& skin = rig.skins[g.fp_mesh[f]];
+    glm::dmat3 l(0.0);
+    if (skin.single_joint >= 0) {
+      l = glm::dmat3(glm::mat3(mats[skin.single_joint]));
+    } else {
+      const SkinInfluence& inf = skin.influences[g.fp_vertex[f]];
+      for (int k = 0; k < 4; ++k)
+        if (inf.weight[k] != 0.0f) l += static_cast<double>(inf.weight[k]) * glm::dmat3(glm::mat3(mats[inf.joint[k]]));
+    }
+    frame[f] = l;
+  }
+  for (int r = 0; r < nr; ++r) {
+    t[r] = 0.0;
+    for (int a = 0; a < nf; ++a)
+      if (g.row[fj[a]] == rows[r]) t[r] += g.target[fj[a]] * v[a];
+  }
+  // Unknowns: nf FAPs, then correctors of the untargeted rows.
+  std::array<int, kMaxGroupRows> corr{};
+  int nc = 0;
+  for (int r = 0; r < nr; ++r)
+    if (!row_targeted[rows[r]] && g.corrector[rows[r]] >= 0) corr[nc++] = rows[r];
+  const int n = nf + nc;
+  std::array<int, kMaxFapGroup> side{}, switched{};
+  std::array<char, kMaxUnknowns> on{};
+  for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
+  for (int a = 0; a < n; ++a) on[a] = 1;
+  std::array<double, kMaxUnknowns * kMaxUnknowns> m{};
+  std::array<double, kMaxUnknowns> rhs{}, x{};
+  std::array<double, kMaxGroupRows> col_a{}, col_c{};
+  auto column = [&](int a, std::array<double, kMaxGroupRows>* col) {
+    const float* resp = a < nf ? g.fap_response[side[a]][fj[a]].data() : g.corrector_response[corr[a - nf]].data();
+    for (int r = 0; r < nr; r += 3) {
+      const glm::dvec3 d = frame[rows[r] / 3] * glm::dvec3(resp[rows[r]], resp[rows[r] + 1], resp[rows[r] + 2]);
+      for (int k = 0; k < 3; ++k) (*col)[r + k] = d[k];
+    }
+  };
+  for (int pass = 0; pass < 2 * nf + 1; ++pass) {
+    for (int a = 0; a < n; ++a) {
+      rhs[a] = 0.0;
+      for (int c = 0; c < n; ++c) m[a * kMaxUnknowns + c] = 0.0;
+    }
+    for (int a = 0; a < n; ++a) {
+      if (!on[a]) continue;
+      column(a, &col_a);
+      for (int r = 0; r < nr; ++r) rhs[a] += col_a[r] * t[r];
+      for (int c = 0; c <= a; ++c) {
+        if (!on[c]) continue;
+        column(c, &col_c);
+        double sum = 0.0;
+        for (int r = 0; r < nr; ++r) sum += col_a[r] * col_c[r];
+        m[a * kMaxUnknowns + c] = sum;
+      }
+      m[a * kMaxUnknowns + a] += kJointRegularisation;
+    }
+    // Cholesky of the active block (lower triangle), then the two triangular solves.
+    for (int a = 0; a < n; ++a) {
+      if (!on[a]) continue;
+      for (int c = 0; c <= a; ++c) {
+        if (!on[c]) continue;
+        double sum = m[a * kMaxUnknowns + c];
+        for (int k = 0; k < c; ++k)
+          if (on[k]) sum -= m[a * kMaxUnknowns + k] * m[c * kMaxUnknowns + k];
+        if (a == c) {
+          if (!(sum > 0.0)) return;  // cannot happen with λ > 0; keep the values as given
+          m[a * kMaxUnknowns + a] = std::sqrt(sum);
+        } else {
+          m[a * kMaxUnknowns + c] = sum / m[c * kMaxUnknowns + c];
+        }
+      }
+    }
+    for (int a = 0; a < n; ++a) {
+      x[a] = 0.0;
+      if (!on[a]) continue;
+      double sum = rhs[a];
+      for (int k = 0; k < a; ++k)
+        if (on[k]) sum -= m[a * kMaxUnknowns + k] * x[k];
+      x[a] = sum / m[a * kMaxUnknowns + a];
+    }
+    for (int a = n - 1; a >= 0; --a) {
+      if (!on[a]) continue;
+      double sum = x[a];
+      for (int k = a + 1; k < n; ++k)
+        if (on[k]) sum -= m[k * kMaxUnknowns + a] * x[k];
+      x[a] = sum / m[a * kMaxUnknowns + a];
+    }
+    bool changed = false;
+    for (int a = 0; a < nf; ++a) {
+      if (!on[a]) continue;
+      const bool against = side[a] == 0 ? x[a] < 0.0 : x[a] > 0.0;
+      if (!against) continue;
+      changed = true;
+      if (!switched[a]) {
+        switched[a] = 1;
+        side[a] = 1 - side[a];
+      } else {
+        on[a] = 0;
+        x[a] = 0.0;
+      }
+    }
+    if (!changed) break;
+  }
+  double vmax = 0.0;
+  for (int a = 0; a < nf; ++a) {
+    const double cap = kMaxEffectiveGain * std::abs(v[a]);
+    vmax = std::max(vmax, cap);
+    (*eff)[g.fap[fj[a]] - 1] = on[a] ? std::clamp(x[a], -cap, cap) : 0.0;
+  }
+  for (int c = 0; c < nc; ++c) {
+    if (!on[nf + c]) continue;
+    const int field = g.corrector[corr[c]];
+    // Row units are g.scale model units; the corrector responds per unit weight in model units.
+    const double weight = std::clamp(x[nf + c], -vmax, vmax) * g.scale;
+    if (field >= 0 && static_cast<size_t>(field) < nw) w[field] += static_cast<float>(weight);
+  }
+}
+
 }  // namespace
 
 const FapRule& fap_rule(int n) { return kFapRules[n - 1]; }
@@ -533,12 +809,16 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
     if (pos_ok || neg_ok) drive.action = FapAction::kFields;
     drive.note = "+: " + (pos_ok ? why_pos : "none, " + why_pos) + "; -: " + (neg_ok ? why_neg : "none, " + why_neg);
   }
+  build_fap_groups(b, rig);
   // Drop the deformers no drive uses (candidates the fold check replaced by a
   // wider one): fewer morph targets to export and to evaluate. Muscles stay.
   std::vector<char> used(rig->fields.size(), 0);
   for (const FapDrive& d : rig->drives)
     for (const auto* terms : {&d.positive, &d.negative})
       for (const FapTerm& t : *terms) used[t.field] = 1;
+  for (const FapGroup& g : rig->fap_groups)
+    for (int c : g.corrector)
+      if (c >= 0) used[c] = 1;
   std::vector<int> remap(rig->fields.size(), -1);
   std::vector<DisplacementField> kept;
   for (size_t i = 0; i < rig->fields.size(); ++i)
@@ -551,6 +831,9 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
     for (auto* terms : {&d.positive, &d.negative})
       for (FapTerm& t : *terms) t.field = static_cast<std::uint16_t>(remap[t.field]);
   for (MuscleInstance& m : rig->muscles) m.field = remap[m.field];
+  for (FapGroup& g : rig->fap_groups)
+    for (int& c : g.corrector)
+      if (c >= 0) c = remap[c];
   return Status::success();
 }
 
@@ -562,19 +845,19 @@ void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose) {
   const size_t nw = pose->weights.size();
   std::array<glm::vec3, kNumJoints> angles{};  // per joint, radians about X, Y, Z
   std::array<glm::vec3, kNumJoints> shift{};
+  std::array<double, kNumFaps> eff{};  // FAPU counts; non-finite values count as 0
   for (int n = 3; n <= kNumFaps; ++n) {
-    double v = values.value[n - 1];
-    if (!std::isfinite(v) || v == 0.0) continue;
+    const double v = values.value[n - 1];
+    eff[n - 1] = std::isfinite(v) ? v : 0.0;
+  }
+  // Joints first: the joint calibration solves in the frame the skinning gives each FP.
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const double v = eff[n - 1];
+    if (v == 0.0) continue;
     const FapDrive& d = rig.drives[n - 1];
     switch (d.action) {
-      case FapAction::kNone: break;
-      case FapAction::kFields: {
-        const auto& terms = v > 0 ? d.positive : d.negative;
-        const float a = static_cast<float>(std::abs(v));
-        for (const FapTerm& t : terms)
-          if (t.field < nw) w[t.field] += t.gain * a;
-        break;
-      }
+      case FapAction::kNone:
+      case FapAction::kFields: break;
       case FapAction::kJawOpen: {
         if (v <= 0.0) break;
         const double drop = v * d.unit / std::max(rig.jaw_chin_weight, 0.05f);
@@ -601,6 +884,20 @@ void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose) {
     const glm::quat qz = glm::angleAxis(a.z, glm::vec3(0, 0, 1));
     pose->joints[j].rotation = qy * qx * qz;
     pose->joints[j].translation = shift[j];
+  }
+  // Effective values: as given, except FAPs of a jointly calibrated group acting together.
+  if (!rig.fap_groups.empty()) {
+    const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, *pose);
+    for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, &eff, w, nw);
+  }
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const double v = eff[n - 1];
+    const FapDrive& d = rig.drives[n - 1];
+    if (v == 0.0 || d.action != FapAction::kFields) continue;
+    const auto& terms = v > 0 ? d.positive : d.negative;
+    const float a = static_cast<float>(std::abs(v));
+    for (const FapTerm& t : terms)
+      if (t.field < nw) w[t.field] += t.gain * a;
   }
 }
 

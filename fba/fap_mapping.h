@@ -14,6 +14,18 @@
 // length) up to a share of the FAP's range: a muscle that would is replaced by the
 // deformer, a deformer that would is widened (fap_mapping.cpp, kMaxStretch);
 // edges that close an opening (upper to lower lip or lid) are exempt.
+//
+// Joint calibration (FAPs acting together): neighbouring FAPs' fields overlap
+// (4, 8, 9, 51, 55, 56 all lift the upper lip), so summing the single-FAP
+// drives moves each FP 1.2-14x its target. At build, translation FAPs whose
+// drives move each other's FPs by > 3% of a FAPU form groups (Rig::fap_groups,
+// derived from the fields: the lips, cheeks, brows); each group stores every
+// FAP's response (per sign) at every FP of the group and every FP's three axis
+// deformers as correctors. Per frame, for a group with two or more non-zero
+// FAPs, fap_to_pose solves a small regularised least-squares system in the
+// FPs' skinned frame (jaw) for effective FAP values (signs kept, else the other
+// side or 0) and corrector weights, so each FP moves by its own FAPs' v·FAPU
+// and not along the other axes. A FAP alone is driven exactly as before.
 #pragma once
 
 #include <string>
@@ -41,7 +53,8 @@ const FapRule& fap_rule(int n);
 Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* rig);
 
 // Turns current FAP values into a pose (weights and joint transforms). `pose` must
-// come from make_pose(rig); no allocation. FAPs 1, 2 are ignored (already
+// come from make_pose(rig); no allocation (the joint solve uses fixed-size
+// arrays, O(rows³) per active group, rows <= 3·kMaxGroupFps). FAPs 1, 2 are ignored (already
 // expanded into low-level values); non-finite values count as 0.
 void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose);
 

@@ -73,7 +73,7 @@ MeshPositions make_positions(const Rig& rig) { return rig.neutral; }
 int add_field(Rig* rig, DisplacementField field) {
   const auto& followers = rig->skin_followers;
   if (!field.parts.empty() && field.parts[0].mesh == rig->skin_mesh) {
-    const FieldPart& skin_part = field.parts[0];
+    const FieldPart skin_part = field.parts[0];  // a copy: field.parts grows below
     std::vector<int> slot(rig->neutral[rig->skin_mesh].size(), -1);
     for (size_t i = 0; i < skin_part.vertices.size(); ++i) slot[skin_part.vertices[i]] = static_cast<int>(i);
     for (size_t m = 0; m < followers.size(); ++m) {

@@ -112,6 +112,30 @@ struct FapDrive {
   std::string note;               // what drives it ("zygomaticus_major_l + deform_2.4_x"), or why not
 };
 
+// Translation FAPs whose fields overlap (one's drive moves another's FP),
+// calibrated jointly (fba/fap_mapping.h): per frame, when two or more of a
+// group's FAPs are non-zero, fap_to_pose solves for effective FAP values and
+// corrector deformer weights that move each of their FPs by its own target.
+constexpr int kMaxFapGroup = 32;   // FAPs per group
+constexpr int kMaxGroupFps = 24;   // FPs per group (3 rows each: x, y, z)
+constexpr int kMaxGroupRows = 3 * kMaxGroupFps;
+struct FapGroup {
+  int size = 0;                                    // FAPs (2..kMaxFapGroup)
+  int num_fps = 0;                                 // distinct FPs of those FAPs
+  float scale = 1.0f;                              // model units per row unit (a FAPU of the group)
+  std::array<int, kMaxGroupFps> fp_mesh{}, fp_vertex{};  // where each FP slot is
+  std::array<std::uint8_t, kMaxFapGroup> fap{};    // FAP numbers
+  std::array<std::uint8_t, kMaxFapGroup> row{};    // row of each FAP's target: 3·fp slot + axis
+  std::array<float, kMaxFapGroup> target{};        // row units per FAPU count (sign·FAPU/scale)
+  // fap_response[s][j][r]: displacement of row r (FP slot r/3, axis r%3; model
+  // units / scale) per signed FAPU count of FAP fap[j] driven by side s (0: v > 0, 1: v < 0).
+  std::array<std::array<std::array<float, kMaxGroupRows>, kMaxFapGroup>, 2> fap_response{};
+  // The region deformer of FP slot c/3 along axis c%3 (-1: none), and its
+  // response: displacement of row r (model units) per unit weight.
+  std::array<int, kMaxGroupRows> corrector{};
+  std::array<std::array<float, kMaxGroupRows>, kMaxGroupRows> corrector_response{};
+};
+
 // A muscle as built on this face (for drawing and for the evaluation harness).
 struct MuscleInstance {
   int def = -1;           // index into muscle_table(variant)
@@ -130,6 +154,7 @@ struct Rig {
   std::array<Joint, kNumJoints> joints{};
   std::vector<MeshSkin> skins;                  // per mesh
   std::array<FapDrive, kNumFaps> drives{};      // drives[n-1] for FAP n (1, 2 unused: kNone)
+  std::vector<FapGroup> fap_groups;             // jointly calibrated FAPs (fap_mapping.cpp)
   Fapu fapu;
   MuscleVariant variant = MuscleVariant::kCorrected;
   // Jaw opening: 2.1 relative to the jaw pivot in the YZ plane (model units), and
