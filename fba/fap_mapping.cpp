@@ -506,7 +506,7 @@ constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-condit
 
 void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
                  std::array<double, kNumFaps>* eff, float* w, size_t nw) {
-  constexpr int kMaxUnknowns = kMaxGroupRows;
+  constexpr int kMaxUnknowns = kMaxFapGroup + kMaxGroupRows;
   int nf = 0;
   std::array<int, kMaxFapGroup> fj{};  // group slots of the non-zero FAPs
   std::array<double, kMaxFapGroup> v{};
@@ -550,16 +550,17 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
     for (int a = 0; a < nf; ++a)
       if (g.row[fj[a]] == rows[r]) t[r] += g.target[fj[a]] * v[a];
   }
-  // Unknowns: nf FAPs, then correctors of the untargeted rows.
+  // Unknowns: nf FAPs, then the correctors of the rows (on for the rows no
+  // FAP targets; a targeted row's corrector stands in when its FAP drops out).
   std::array<int, kMaxGroupRows> corr{};
   int nc = 0;
   for (int r = 0; r < nr; ++r)
-    if (!row_targeted[rows[r]] && g.corrector[rows[r]] >= 0) corr[nc++] = rows[r];
+    if (g.corrector[rows[r]] >= 0) corr[nc++] = rows[r];
   const int n = nf + nc;
   std::array<int, kMaxFapGroup> side{}, switched{};
   std::array<char, kMaxUnknowns> on{};
   for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
-  for (int a = 0; a < n; ++a) on[a] = 1;
+  for (int a = 0; a < n; ++a) on[a] = a < nf || !row_targeted[corr[a - nf]];
   std::array<double, kMaxUnknowns * kMaxUnknowns> m{};
   std::array<double, kMaxUnknowns> rhs{}, x{};
   std::array<double, kMaxGroupRows> col_a{}, col_c{};
@@ -631,6 +632,8 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
       } else {
         on[a] = 0;
         x[a] = 0.0;
+        for (int c = 0; c < nc; ++c)
+          if (corr[c] == g.row[fj[a]]) on[nf + c] = 1;
       }
     }
     if (!changed) break;
