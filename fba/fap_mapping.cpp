@@ -561,9 +561,9 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
   std::array<char, kMaxUnknowns> on{};
   for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
   for (int a = 0; a < n; ++a) on[a] = a < nf || !row_targeted[corr[a - nf]];
-  std::array<double, kMaxUnknowns * kMaxUnknowns> m{};
+  std::array<double, kMaxUnknowns * kMaxUnknowns> m;  // entries [0, n)² are set each pass
   std::array<double, kMaxUnknowns> rhs{}, x{};
-  std::array<double, kMaxGroupRows> col_a{}, col_c{};
+  std::array<std::array<double, kMaxGroupRows>, kMaxUnknowns> cols;  // A's active columns (rows[0..nr))
   auto column = [&](int a, std::array<double, kMaxGroupRows>* col) {
     const float* resp = a < nf ? g.fap_response[side[a]][fj[a]].data() : g.corrector_response[corr[a - nf]].data();
     for (int r = 0; r < nr; r += 3) {
@@ -571,55 +571,51 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
       for (int k = 0; k < 3; ++k) (*col)[r + k] = d[k];
     }
   };
+  for (int a = 0; a < n; ++a) column(a, &cols[a]);
   for (int pass = 0; pass < 2 * nf + 1; ++pass) {
-    for (int a = 0; a < n; ++a) {
-      rhs[a] = 0.0;
-      for (int c = 0; c < n; ++c) m[a * kMaxUnknowns + c] = 0.0;
-    }
-    for (int a = 0; a < n; ++a) {
-      if (!on[a]) continue;
-      column(a, &col_a);
-      for (int r = 0; r < nr; ++r) rhs[a] += col_a[r] * t[r];
-      for (int c = 0; c <= a; ++c) {
-        if (!on[c]) continue;
-        column(c, &col_c);
+    // Normal equations over the active unknowns, compacted to k x k.
+    std::array<int, kMaxUnknowns> act;
+    int k = 0;
+    for (int a = 0; a < n; ++a)
+      if (on[a]) act[k++] = a;
+    for (int p = 0; p < k; ++p) {
+      const std::array<double, kMaxGroupRows>& cp = cols[act[p]];
+      double b = 0.0;
+      for (int r = 0; r < nr; ++r) b += cp[r] * t[r];
+      rhs[p] = b;
+      for (int q = 0; q <= p; ++q) {
+        const std::array<double, kMaxGroupRows>& cq = cols[act[q]];
         double sum = 0.0;
-        for (int r = 0; r < nr; ++r) sum += col_a[r] * col_c[r];
-        m[a * kMaxUnknowns + c] = sum;
+        for (int r = 0; r < nr; ++r) sum += cp[r] * cq[r];
+        m[p * kMaxUnknowns + q] = sum;
       }
-      m[a * kMaxUnknowns + a] += kJointRegularisation;
+      m[p * kMaxUnknowns + p] += kJointRegularisation;
     }
-    // Cholesky of the active block (lower triangle), then the two triangular solves.
-    for (int a = 0; a < n; ++a) {
-      if (!on[a]) continue;
-      for (int c = 0; c <= a; ++c) {
-        if (!on[c]) continue;
-        double sum = m[a * kMaxUnknowns + c];
-        for (int k = 0; k < c; ++k)
-          if (on[k]) sum -= m[a * kMaxUnknowns + k] * m[c * kMaxUnknowns + k];
-        if (a == c) {
+    // Cholesky (lower triangle in place), then the two triangular solves.
+    for (int p = 0; p < k; ++p)
+      for (int q = 0; q <= p; ++q) {
+        double sum = m[p * kMaxUnknowns + q];
+        for (int i = 0; i < q; ++i) sum -= m[p * kMaxUnknowns + i] * m[q * kMaxUnknowns + i];
+        if (p == q) {
           if (!(sum > 0.0)) return;  // cannot happen with λ > 0; keep the values as given
-          m[a * kMaxUnknowns + a] = std::sqrt(sum);
+          m[p * kMaxUnknowns + p] = std::sqrt(sum);
         } else {
-          m[a * kMaxUnknowns + c] = sum / m[c * kMaxUnknowns + c];
+          m[p * kMaxUnknowns + q] = sum / m[q * kMaxUnknowns + q];
         }
       }
+    std::array<double, kMaxUnknowns> y;
+    for (int p = 0; p < k; ++p) {
+      double sum = rhs[p];
+      for (int i = 0; i < p; ++i) sum -= m[p * kMaxUnknowns + i] * y[i];
+      y[p] = sum / m[p * kMaxUnknowns + p];
     }
-    for (int a = 0; a < n; ++a) {
-      x[a] = 0.0;
-      if (!on[a]) continue;
-      double sum = rhs[a];
-      for (int k = 0; k < a; ++k)
-        if (on[k]) sum -= m[a * kMaxUnknowns + k] * x[k];
-      x[a] = sum / m[a * kMaxUnknowns + a];
+    for (int p = k - 1; p >= 0; --p) {
+      double sum = y[p];
+      for (int i = p + 1; i < k; ++i) sum -= m[i * kMaxUnknowns + p] * y[i];
+      y[p] = sum / m[p * kMaxUnknowns + p];
     }
-    for (int a = n - 1; a >= 0; --a) {
-      if (!on[a]) continue;
-      double sum = x[a];
-      for (int k = a + 1; k < n; ++k)
-        if (on[k]) sum -= m[k * kMaxUnknowns + a] * x[k];
-      x[a] = sum / m[a * kMaxUnknowns + a];
-    }
+    for (int a = 0; a < n; ++a) x[a] = 0.0;
+    for (int p = 0; p < k; ++p) x[act[p]] = y[p];
     bool changed = false;
     for (int a = 0; a < nf; ++a) {
       if (!on[a]) continue;
@@ -629,6 +625,7 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
       if (!switched[a]) {
         switched[a] = 1;
         side[a] = 1 - side[a];
+        column(a, &cols[a]);
       } else {
         on[a] = 0;
         x[a] = 0.0;
