@@ -3,17 +3,12 @@
 #include <cmath>
 
 #include <glm/geometric.hpp>
-#include <glm/mat4x4.hpp>
 
-#include "fba/face_variants.h"
 #include "fba/fap_fidelity.h"
 
 namespace fba {
 
-FrameChecker::FrameChecker(const Face& face, const Rig& rig)
-    : face_(face), rig_(rig), radius_(rig_radius(rig)) {
-  if (rig.skin_mesh >= 0) local_.resize(rig.neutral[rig.skin_mesh].size());
-}
+FrameChecker::FrameChecker(const Face& face, const Rig& rig) : face_(face), rig_(rig), radius_(rig_radius(rig)) {}
 
 FrameCheck FrameChecker::check(const FapValues& values, const RigFrame& frame) {
   FrameCheck c;
@@ -30,13 +25,8 @@ FrameCheck FrameChecker::check(const FapValues& values, const RigFrame& frame) {
     }
   }
   const int skin = rig_.skin_mesh;
-  if (skin >= 0) {
-    // Undo the head's rigid motion so only the face's own deformation is judged.
-    const glm::mat4 inv_head = glm::inverse(joint_matrices(rig_, frame.pose)[kJointHead]);
-    const std::vector<glm::vec3>& p = frame.positions[skin];
-    for (size_t v = 0; v < local_.size(); ++v) local_[v] = glm::vec3(inv_head * glm::vec4(p[v], 1.0f));
-    c.flipped = count_flipped_triangles(rig_.neutral[skin], local_, face_.meshes[skin].triangles);
-  }
+  if (skin >= 0)
+    c.flipped = count_flipped_skinned(rig_, frame.pose, skin, frame.positions[skin], face_.meshes[skin].triangles);
   return c;
 }
 

@@ -1,19 +1,16 @@
-// FrameChecker: is an animated frame sane? No flipped skin triangle (the head's
-// rigid rotation removed first, so a turned head is not a flip), no vertex
-// beyond the explosion bound, every position finite.
+// FrameChecker: is an animated frame sane? No flipped skin triangle (measured
+// against the normal its skinning carries, so rigid head, jaw and eye rotations
+// are not flips: count_flipped_skinned), no vertex beyond the explosion bound,
+// every position finite.
 //
 // Based on: issue 6/9 ("no triangle flips and no vertex explodes"); the bound
 // is fba/fap_fidelity.h explosion_bound(): 2 x the sum of the FAPs' target
-// displacements plus a small epsilon. Flips: count_flipped_triangles()
-// (fba/face_variants.h), a normal turning by more than 90 degrees.
-// check() does not allocate (the head-local buffer is made once).
+// displacements plus a small epsilon. Flips: count_flipped_skinned()
+// (fba/fap_fidelity.h), a normal turning by more than 90 degrees from its
+// skinned neutral normal. check() does not allocate.
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
-#include <glm/vec3.hpp>
-
 #include "fba/animate.h"
 #include "fba/face.h"
 #include "fba/fap_values.h"
@@ -40,7 +37,6 @@ class FrameChecker {
   const Face& face_;
   const Rig& rig_;
   double radius_ = 0;
-  std::vector<glm::vec3> local_;  // skin positions with the head rotation undone
 };
 
 }  // namespace fba
