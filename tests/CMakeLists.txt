@@ -66,5 +66,9 @@ if(FBA_FUZZ)
 endif()
 
 # find_package(fba) from an installed tree, by a separate tiny project.
-add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR})
+set(FBA_CONSUMER_ARGS "")
+if(FBA_SANITIZE)  # the installed static libraries need the sanitizer runtimes at link time
+  set(FBA_CONSUMER_ARGS "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
+add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR} ${FBA_CONSUMER_ARGS})
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "open_jaw=512")
