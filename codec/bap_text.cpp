@@ -28,29 +28,10 @@ Status BapTextReader::read_header() {
 
 bool BapTextReader::next_frame(BapFrame* frame) {
   if (!status_.ok() || done_) return false;
-  if (!in_.next_tokens()) {
-    done_ = true;
-    if (!in_.status().ok()) {
-      status_ = in_.status();
-    } else if (frames_read_ != header_.frame_count) {
-      status_ = Status::error(Errc::kSyntax,
-                              in_.name() + ":" + std::to_string(in_.line_number()) + ": header declares " +
-                                  std::to_string(header_.frame_count) + " frames, file has " +
-                                  std::to_string(frames_read_));
-    }
-    return false;
-  }
-  if (frames_read_ == header_.frame_count) {
-    status_ = in_.fail(Errc::kSyntax, "more frames than the " + std::to_string(header_.frame_count) +
-                                          " the header declares");
-    return false;
-  }
   frame->mask.fill(false);
   int set_count = 0;
-  status_ = parse_mask(in_, bap_count_, 0, frame->mask.data(), &set_count, &warnings_);
-  if (!status_.ok()) return false;
-  if (!in_.next_tokens()) {
-    status_ = in_.status().ok() ? in_.fail(Errc::kTruncated, "mask line without its value line") : in_.status();
+  if (!begin_frame(in_, header_, frames_read_, bap_count_, 0, frame->mask.data(), &set_count, &warnings_, &status_)) {
+    done_ = true;
     return false;
   }
   if (in_.token_count() != 1 + set_count) {
@@ -91,24 +72,12 @@ Status BapTextWriter::open(const std::string& path, const std::string& name, dou
   comment_ = comment;
   frame_rate_ = frame_rate;
   frames_ = 0;
-  last_frame_number_ = -1;
   return sink_.open(path);
 }
 
 Status BapTextWriter::write(const BapFrame& frame) {
-  if (frame.frame_number < 0 || frame.frame_number < last_frame_number_)
-    return Status::error(Errc::kInvalidArgument, "frame number " + std::to_string(frame.frame_number) +
-                                                     " goes back (previous " +
-                                                     std::to_string(last_frame_number_) + ")");
-  last_frame_number_ = frame.frame_number;
-  line_.clear();
-  for (int i = 0; i < kNumBaps; ++i) {
-    if (i) line_ += ' ';
-    line_ += frame.mask[i] ? '1' : '0';
-  }
-  line_ += '\n';
+  if (Status st = sink_.begin_frame(frame.frame_number, frame.mask.data(), kNumBaps, &line_); !st.ok()) return st;
   char buf[24];
-  line_.append(buf, std::to_chars(buf, buf + sizeof buf, frame.frame_number).ptr);
   for (int i = 0; i < kNumBaps; ++i) {
     if (!frame.mask[i]) continue;
     line_ += ' ';

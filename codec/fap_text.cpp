@@ -50,28 +50,9 @@ Status FapTextReader::read_header() {
 
 bool FapTextReader::next_frame(FapFrame* frame) {
   if (!status_.ok() || done_) return false;
-  if (!in_.next_tokens()) {
-    done_ = true;
-    if (!in_.status().ok()) {
-      status_ = in_.status();
-    } else if (frames_read_ != header_.frame_count) {
-      status_ = Status::error(Errc::kSyntax,
-                              in_.name() + ":" + std::to_string(in_.line_number()) + ": header declares " +
-                                  std::to_string(header_.frame_count) + " frames, file has " +
-                                  std::to_string(frames_read_));
-    }
-    return false;
-  }
-  if (frames_read_ == header_.frame_count) {
-    status_ = in_.fail(Errc::kSyntax, "more frames than the " + std::to_string(header_.frame_count) +
-                                          " the header declares");
-    return false;
-  }
   int set_count = 0;
-  status_ = parse_mask(in_, kNumFaps, 1, frame->mask.data(), &set_count, &warnings_);
-  if (!status_.ok()) return false;
-  if (!in_.next_tokens()) {
-    status_ = in_.status().ok() ? in_.fail(Errc::kTruncated, "mask line without its value line") : in_.status();
+  if (!begin_frame(in_, header_, frames_read_, kNumFaps, 1, frame->mask.data(), &set_count, &warnings_, &status_)) {
+    done_ = true;
     return false;
   }
   status_ = parse_values(frame, set_count);
@@ -153,23 +134,11 @@ Status FapTextWriter::open(const std::string& path, const std::string& name, dou
   comment_ = comment;
   frame_rate_ = frame_rate;
   frames_ = 0;
-  last_frame_number_ = -1;
   return sink_.open(path);
 }
 
 Status FapTextWriter::write(const FapFrame& frame) {
-  if (frame.frame_number < 0 || frame.frame_number < last_frame_number_)
-    return Status::error(Errc::kInvalidArgument, "frame number " + std::to_string(frame.frame_number) +
-                                                     " goes back (previous " +
-                                                     std::to_string(last_frame_number_) + ")");
-  last_frame_number_ = frame.frame_number;
-  line_.clear();
-  for (int i = 0; i < kNumFaps; ++i) {
-    if (i) line_ += ' ';
-    line_ += frame.mask[i] ? '1' : '0';
-  }
-  line_ += '\n';
-  append_int(line_, frame.frame_number);
+  if (Status st = sink_.begin_frame(frame.frame_number, frame.mask.data(), kNumFaps, &line_); !st.ok()) return st;
   if (frame.mask[0]) {
     const Viseme& v = frame.viseme;
     for (int x : {v.viseme_select1, v.viseme_select2, v.viseme_blend, v.viseme_def}) {

@@ -90,7 +90,6 @@ class FapTextWriter {
   std::string comment_;
   double frame_rate_ = 25.0;
   std::int64_t frames_ = 0;
-  std::int64_t last_frame_number_ = -1;
   std::string line_;  // reused line buffer
 };
 

@@ -96,6 +96,32 @@ Status parse_frame_number(LineReader& in, std::int64_t previous, bool first, std
   return Status::success();
 }
 
+bool begin_frame(LineReader& in, const ParamFileHeader& header, std::int64_t frames_read, int count,
+                 int extra_allowed, bool* mask, int* set_count, Warnings* warnings, Status* status) {
+  if (!in.next_tokens()) {
+    if (!in.status().ok()) {
+      *status = in.status();
+    } else if (frames_read != header.frame_count) {
+      *status = Status::error(Errc::kSyntax, in.name() + ":" + std::to_string(in.line_number()) +
+                                                 ": header declares " + std::to_string(header.frame_count) +
+                                                 " frames, file has " + std::to_string(frames_read));
+    }
+    return false;
+  }
+  if (frames_read == header.frame_count) {
+    *status = in.fail(Errc::kSyntax,
+                      "more frames than the " + std::to_string(header.frame_count) + " the header declares");
+    return false;
+  }
+  *status = parse_mask(in, count, extra_allowed, mask, set_count, warnings);
+  if (!status->ok()) return false;
+  if (!in.next_tokens()) {
+    *status = in.status().ok() ? in.fail(Errc::kTruncated, "mask line without its value line") : in.status();
+    return false;
+  }
+  return true;
+}
+
 std::string format_rate(double rate) {
   char buf[64];
   for (int precision = 1; precision <= 17; ++precision) {
@@ -111,6 +137,7 @@ ParamTextSink::~ParamTextSink() {
 
 Status ParamTextSink::open(const std::string& path) {
   path_ = path;
+  last_frame_number_ = -1;
   body_ = std::tmpfile();
   failed_ = false;
   if (!body_) return Status::error(Errc::kIoError, path + ": cannot create a temporary file: " + std::strerror(errno));
@@ -119,6 +146,23 @@ Status ParamTextSink::open(const std::string& path) {
 
 void ParamTextSink::append(const char* data, size_t size) {
   if (body_ && !failed_ && std::fwrite(data, 1, size, body_) != size) failed_ = true;
+}
+
+Status ParamTextSink::begin_frame(std::int64_t frame_number, const bool* mask, int count, std::string* line) {
+  if (frame_number < 0 || frame_number < last_frame_number_)
+    return Status::error(Errc::kInvalidArgument, "frame number " + std::to_string(frame_number) +
+                                                     " goes back (previous " + std::to_string(last_frame_number_) +
+                                                     ")");
+  last_frame_number_ = frame_number;
+  line->clear();
+  for (int i = 0; i < count; ++i) {
+    if (i) *line += ' ';
+    *line += mask[i] ? '1' : '0';
+  }
+  *line += '\n';
+  char buf[24];
+  line->append(buf, std::to_chars(buf, buf + sizeof buf, frame_number).ptr);
+  return Status::success();
 }
 
 Status ParamTextSink::finish(const std::string& comment, const std::string& header_line) {

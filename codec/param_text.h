@@ -59,6 +59,13 @@ Status parse_mask(LineReader& in, int count, int extra_allowed, bool* mask, int*
 Status parse_frame_number(LineReader& in, std::int64_t previous, bool first, std::int64_t* out,
                           Warnings* warnings);
 
+// Starts reading the next frame: reads its mask line (`count` flags plus
+// `extra_allowed`), checks it against the header's frame count, and advances
+// to its value line. Returns false at the clean end of input (*status ok) or on
+// an error (*status set); true with the reader on the value line.
+bool begin_frame(LineReader& in, const ParamFileHeader& header, std::int64_t frames_read, int count,
+                 int extra_allowed, bool* mask, int* set_count, Warnings* warnings, Status* status);
+
 // Formats a frame rate as the shortest text that reads back exactly ("25", "29.97").
 std::string format_rate(double rate);
 
@@ -75,6 +82,10 @@ class ParamTextSink {
   // Prepares the body store (an anonymous temporary file). Errors: kIoError.
   Status open(const std::string& path);
   void append(const char* data, size_t size);
+  // Checks that frame numbers do not go back, then writes the mask line
+  // ("0 1 ...", `count` flags) and the frame number into *line (cleared first).
+  // Errors: kInvalidArgument.
+  Status begin_frame(std::int64_t frame_number, const bool* mask, int count, std::string* line);
   // Writes "<# comment>\n<header_line>\n<body>" to the path atomically.
   Status finish(const std::string& comment, const std::string& header_line);
 
@@ -82,6 +93,7 @@ class ParamTextSink {
   std::string path_;
   std::FILE* body_ = nullptr;  // std::tmpfile(): removed by the system when closed
   bool failed_ = false;
+  std::int64_t last_frame_number_ = -1;
 };
 
 }  // namespace fba::codec
