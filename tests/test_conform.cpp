@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "player/conform.h"
+#include "tests/cli_run.h"
 #include "tests/shared_data.h"
 
 namespace fs = std::filesystem;
@@ -18,22 +19,8 @@ namespace fs = std::filesystem;
 namespace fba::player {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  CliRun r;
-  FILE* p = popen((std::string(FBAPLAYER_PATH) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test::CliRun;
+CliRun run(const std::string& args) { return test::run_fbaplayer(args); }
 
 fs::path temp_dir() {
   fs::path d = fs::temp_directory_path() / ("fba_test_conform_" + std::to_string(::getpid()));
