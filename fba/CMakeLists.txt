@@ -22,6 +22,7 @@ add_library(fba_core
   jaw.cpp
   rig.cpp
   fap_mapping.cpp
+  fap_joint_solve.cpp
   animate.cpp
 )
 add_library(fba::core ALIAS fba_core)

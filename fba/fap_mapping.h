@@ -31,6 +31,7 @@
 #include <string>
 
 #include "fba/face.h"
+#include "fba/fap_joint_solve.h"
 #include "fba/fap_values.h"
 #include "fba/rig.h"
 
@@ -57,5 +58,9 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
 // arrays, O(rows³) per active group, rows <= 3·kMaxGroupFps). FAPs 1, 2 are ignored (already
 // expanded into low-level values); non-finite values count as 0.
 void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose);
+// Same, with a caller-owned workspace (make_joint_solve_workspace(rig)) that
+// keeps the joint solve's state from frame to frame (faster on streams; same
+// results to float noise). nullptr: none.
+void fap_to_pose(const Rig& rig, const FapValues& values, Pose* pose, JointSolveWorkspace* workspace);
 
 }  // namespace fba
