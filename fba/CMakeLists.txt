@@ -20,6 +20,7 @@ add_library(fba_core
   sphincter_muscle.cpp
   influence_zone.cpp
   jaw.cpp
+  mouth_cut.cpp
   rig.cpp
   fap_mapping.cpp
   fap_joint_solve.cpp

@@ -11,6 +11,7 @@
 #include "codec/xface_fdp.h"
 #include "fba/face_check.h"
 #include "fba/fp_placement.h"
+#include "fba/mouth_cut.h"
 #include "player/gltf_face.h"
 #include "player/obj_face.h"
 #include "player/off_face.h"
@@ -195,6 +196,9 @@ Status load_face(const std::string& path, const FaceLoadOptions& options, Face* 
   if (st = orient_face(up, front, scale, &f); !st) return st;
   if (st = resolve_fp_positions(&f); !st) return st;
   if (st = fix_inside_out(&f, warnings); !st) return st;
+  std::string mouth_note;  // a mouth closed in the mesh is cut open (fba/mouth_cut.h)
+  if (st = open_closed_mouth(&f, &mouth_note); !st) return Status::error(st.code, path + ": " + st.message);
+  if (!mouth_note.empty() && warnings) warnings->push_back(path + ": " + mouth_note);
   for (Mesh& m : f.meshes)
     if (m.normals.size() != m.positions.size()) compute_normals(m);
   if (options.check) {

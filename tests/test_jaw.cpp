@@ -73,10 +73,9 @@ void check_opening(const std::string& name, const Face& face, bool expect_walk) 
 
 TEST(Jaw, OpeningMovesChinAndLowerLipOnly) {
   FBA_REQUIRE_SHARED();
-  for (const auto& [name, face] : test::rig_test_faces()) {
-    const bool open = face.meshes.size() > 0 && name != "cgal-head";
-    check_opening(name, face, open);
-  }
+  // Every sample face walks the paper's contour: cgal-head's closed mouth is
+  // cut open when it is loaded (fba/mouth_cut.h).
+  for (const auto& [name, face] : test::rig_test_faces()) check_opening(name, face, true);
 }
 
 TEST(Jaw, ClosedMouthUsesTheMouthLine) {

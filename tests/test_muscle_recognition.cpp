@@ -83,10 +83,9 @@ TEST(MuscleRecognition, DISABLED_CorrectedTableRecognisesEveryMuscleInEveryClass
     if (f.find(": jaw:") == std::string::npos && shown++ < 60) ADD_FAILURE() << f;
 }
 
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 5 is
-// not met yet (the closed mouth of cgal-head is not split, so its jaw cannot open the lips: 67% in every class; README "Known gaps"). The test still runs on demand:
-//   build/tests/test_muscle_recognition --gtest_also_run_disabled_tests --gtest_filter='*JawOpens*'
-TEST(MuscleRecognition, DISABLED_JawOpensTheLowerFaceOnly) {
+// cgal-head's closed mouth is cut open when it is loaded (fba/mouth_cut.h), so
+// its jaw opens the lips like the other faces'.
+TEST(MuscleRecognition, JawOpensTheLowerFaceOnly) {
   FBA_REQUIRE_SAMPLE_FACES();
   const Tables& t = tables();
   ASSERT_TRUE(t.ready) << t.error;
