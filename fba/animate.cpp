@@ -6,12 +6,14 @@ RigFrame make_frame(const Rig& rig) {
   RigFrame f;
   f.pose = make_pose(rig);
   f.positions = make_positions(rig);
+  f.limiter = make_fold_limiter(rig);
   return f;
 }
 
 void animate(const Rig& rig, const FapValues& values, RigFrame* frame) {
   fap_to_pose(rig, values, &frame->pose);
   evaluate(rig, frame->pose, &frame->positions);
+  frame->fold = frame->limit_folds ? limit_folds(rig, &frame->limiter, &frame->pose, &frame->positions) : FoldReport{};
 }
 
 }  // namespace fba

@@ -4,6 +4,7 @@
 
 #include "fba/fap_mapping.h"
 #include "fba/fap_values.h"
+#include "fba/fold_limiter.h"
 #include "fba/rig.h"
 
 namespace fba {
@@ -12,12 +13,19 @@ namespace fba {
 struct RigFrame {
   Pose pose;
   MeshPositions positions;  // per mesh, like Rig::neutral
+  // Fold limiting (fba/fold_limiter.h), on by default: the pose's field weights
+  // are scaled back where they would fold the skin. `fold` is what the last
+  // animate() did.
+  bool limit_folds = true;
+  FoldLimiter limiter;
+  FoldReport fold;
 };
 
 RigFrame make_frame(const Rig& rig);
 
-// Fills frame->pose from the values and frame->positions from the pose. frame
-// must come from make_frame(rig). No allocation.
+// Fills frame->pose from the values and frame->positions from the pose, then
+// limits folds (when frame->limit_folds). frame must come from make_frame(rig).
+// No allocation.
 void animate(const Rig& rig, const FapValues& values, RigFrame* frame);
 
 }  // namespace fba

@@ -8,6 +8,7 @@
 
 #include "fba/animate.h"
 #include "fba/face_variants.h"
+#include "fba/fold_limiter.h"
 
 namespace fba {
 namespace {
@@ -75,7 +76,7 @@ int fap_default_range(int n) {
 }
 
 int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
-                          const std::vector<glm::uvec3>& triangles) {
+                          const std::vector<glm::uvec3>& triangles, double min_edge) {
   const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
   const MeshSkin& sk = rig.skins[mesh];
   const std::vector<glm::vec3>& p0 = rig.neutral[mesh];
@@ -89,6 +90,7 @@ int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std:
   };
   int flipped = 0;
   for (const glm::uvec3& t : triangles) {
+    if (!fold_checked(p0, t, min_edge)) continue;
     const glm::mat3 m = (vertex_matrix(t.x) + vertex_matrix(t.y) + vertex_matrix(t.z)) * (1.0f / 3.0f);
     const glm::dvec3 n0 = glm::dvec3(glm::cross(m * (p0[t.y] - p0[t.x]), m * (p0[t.z] - p0[t.x])));
     const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);
@@ -100,9 +102,10 @@ int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std:
 
 int fap_test_value(int n) { return fap_default_range(n) / 4; }
 
-Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows) {
+Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows, bool limit_folds) {
   if (Status s = check_rig_matches(face, rig); !s) return s;
   RigFrame frame = make_frame(rig);
+  frame.limit_folds = limit_folds;
   FapValues values;
   for (int n = 3; n <= kNumFaps; ++n) {
     const FapInfo& f = fap_info(n);
@@ -128,6 +131,7 @@ Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFi
       values.clear();
       values.set(n, row.value);
       animate(rig, values, &frame);
+      row.folded = frame.fold.folded;
       const glm::dvec3 p0(rig.neutral[mesh][vertex]);
       const glm::dvec3 p1(frame.positions[mesh][vertex]);
       const glm::dvec3 d = p1 - p0;
@@ -215,6 +219,8 @@ Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeC
   if (Status s = check_rig_matches(face, rig); !s) return s;
   RigFrame frame = make_frame(rig);
   FapValues values;
+  std::vector<double> min_edge;
+  for (size_t m = 0; m < face.meshes.size(); ++m) min_edge.push_back(fold_min_edge(rig.neutral[m], face.meshes[m].triangles));
   for (int n = 3; n <= kNumFaps; ++n) {
     const FapInfo& f = fap_info(n);
     const FapDrive& drive = rig.drives[n - 1];
@@ -247,7 +253,8 @@ Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeC
             ++moved_count;
           }
         }
-        c.flipped += count_flipped_skinned(rig, frame.pose, static_cast<int>(m), frame.positions[m], face.meshes[m].triangles);
+        c.flipped += count_flipped_skinned(rig, frame.pose, static_cast<int>(m), frame.positions[m], face.meshes[m].triangles,
+                                           min_edge[m]);
       }
       if (is_rotation(f)) {
         if (f.axis == Axis::kNone && moved_count > 0) {

@@ -52,13 +52,17 @@ struct FapFidelityRow {
   double moved = 0;   // model units or radians
   double cosine = 0;
   bool ok = false;
+  int folded = 0;      // skin triangles the fold limiter found folded (and scaled back) at this value
   std::string reason;  // why not shown / not ok; empty when ok
 };
 
 // Evaluates every FAP 3..68 on the rig at +v and (bidirectional) -v, each FAP
 // alone from the neutral face. Rows in FAP order, + before -. Errors: kInvalidArgument
 // when the rig does not belong to the face (mesh count or sizes differ).
-Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows);
+// limit_folds: measure what the player shows (animate() with the fold limiter,
+// fba/fold_limiter.h); false measures the calibrated fields alone.
+Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows,
+                             bool limit_folds = true);
 
 // Several FAPs at once (an expression, a viseme, a stream frame): each FP must
 // still move by what its own FAPs ask. target = the FP's displacement under the
@@ -95,9 +99,11 @@ Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeC
 // Triangles of mesh m whose deformed normal turned by more than 90 degrees
 // from the neutral normal carried by the triangle's skinning (the mean of its
 // vertices' blended joint matrices): rigid head, jaw and eye rotations are not
-// flips, folds made by fields or by skin-weight blending are.
+// flips, folds made by fields or by skin-weight blending are. Only triangles
+// passing fold_checked(neutral, t, min_edge) count (fba/fold_limiter.h; pass
+// fold_min_edge(rig.neutral[mesh], triangles), computed once).
 int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
-                          const std::vector<glm::uvec3>& triangles);
+                          const std::vector<glm::uvec3>& triangles, double min_edge);
 
 // Bound used to call a vertex "exploded" for arbitrary FAP values (real
 // streams): 2 x the sum over FAPs of their target displacement (model units),

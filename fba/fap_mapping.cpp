@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -169,6 +170,63 @@ bool crosses_opening(Region a, Region b) {
          pair(Region::kUpperLidR, Region::kLowerLidR);
 }
 
+// Fade of a deformer towards the skin it must not move (Based on: the fold
+// test of fba/fold_limiter.h: a field cut hard at a region border compresses
+// the border's triangles until they fold). Per canonical vertex: smoothstep of
+// the geodesic distance (edge paths through the kept vertices, never across an
+// opening) to the nearest vertex left out within the radius, over a band of
+// that distance at the FP (capped at the radius): 1 at the FP, 0 at the cut.
+std::vector<double> cut_fade(const Mesh& m, const MeshTopology& topo, const std::vector<char>& cand,
+                             const std::vector<char>& reached, int fp_vertex, double radius) {
+  const size_t n = m.positions.size();
+  const double kInf = std::numeric_limits<double>::infinity();
+  std::vector<double> dist(n, kInf);
+  std::vector<char> kept(n, 0), near(n, 0);
+  const glm::dvec3 centre = m.positions[fp_vertex];
+  for (size_t v = 0; v < n; ++v) {
+    const std::uint32_t c = topo.canon(static_cast<std::uint32_t>(v));
+    if (cand[v] && reached[c]) kept[c] = 1;
+    if (glm::length(glm::dvec3(m.positions[v]) - centre) < 1.2 * radius) near[c] = 1;
+  }
+  // Seeds: left-out vertices next to kept ones (the cut), distance 0.
+  using Item = std::pair<double, std::uint32_t>;
+  std::vector<Item> heap;
+  for (std::uint32_t c = 0; c < n; ++c) {
+    if (kept[c] || !near[c] || topo.canon(c) != c) continue;
+    for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
+      if (kept[*it]) {
+        dist[c] = 0.0;
+        heap.emplace_back(0.0, c);
+        break;
+      }
+  }
+  std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+    const Item top = heap.back();
+    heap.pop_back();
+    if (top.first > dist[top.second]) continue;
+    for (const std::uint32_t* it = topo.neighbours_begin(top.second); it != topo.neighbours_end(top.second); ++it) {
+      if (!kept[*it]) continue;
+      const double d = top.first + glm::length(glm::dvec3(m.positions[*it]) - glm::dvec3(m.positions[top.second]));
+      if (d < dist[*it]) {
+        dist[*it] = d;
+        heap.emplace_back(d, *it);
+        std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+      }
+    }
+  }
+  std::vector<double> fade(n, 1.0);
+  const double band = std::min(dist[topo.canon(static_cast<std::uint32_t>(fp_vertex))], radius);
+  if (!(band > 0.0) || !std::isfinite(band)) return fade;
+  for (size_t c = 0; c < n; ++c) {
+    if (!std::isfinite(dist[c])) continue;
+    const double x = std::min(1.0, dist[c] / band);
+    fade[c] = x * x * (3.0 - 2.0 * x);
+  }
+  return fade;
+}
+
 struct Builder {
   const Face& face;
   const RigOptions& options;
@@ -215,13 +273,33 @@ struct Builder {
       const Region label = rig.regions.label[vertex];
       const ZoneCut cut = deformer_cut(fp, label);
       const Side side = fp_info(fp).side;
+      // Lid margins: lid vertices on the eye's opening (boundary edges, or edges
+      // joining the upper and the lower lid of a closed eye).
+      const MeshTopology& topo0 = rig.skin_topology;
+      auto topo_canon = [&](size_t v) { return topo0.canon(static_cast<std::uint32_t>(v)); };
+      std::vector<char> margin;
+      if (fp.group == 4) {
+        margin.assign(m.positions.size(), 0);
+        auto lid = [](Region r) {
+          return r == Region::kUpperLidL || r == Region::kUpperLidR || r == Region::kLowerLidL || r == Region::kLowerLidR;
+        };
+        for (const TopoEdge& edge : topo0.edges) {
+          const Region ra = rig.regions.label[edge.a], rb = rig.regions.label[edge.b];
+          if ((edge.face_count == 1 && lid(ra) && lid(rb)) || (lid(ra) && lid(rb) && crosses_opening(ra, rb)))
+            margin[edge.a] = margin[edge.b] = 1;
+        }
+      }
       // Candidates inside the radius and the FP's region, kept when connected to the FP.
       std::vector<char> cand(m.positions.size(), 0);
       for (size_t v = 0; v < m.positions.size(); ++v) {
         if (glm::length(glm::dvec3(m.positions[v]) - centre) >= radius) continue;
         Region r = rig.regions.label[v];
         bool ok = region_allowed(cut, side, r);
-        if (cut == ZoneCut::kEyelids) ok = r == label;  // only the FP's own lid
+        // A lid's deformer moves its own lid and the skin around it, not the other lid.
+        if (cut == ZoneCut::kEyelids) ok = r == label || r == Region::kNone;
+        // A brow pressed down pushes the upper lid's skin before it; the lid margin stays.
+        if (fp.group == 4 && (r == Region::kUpperLidL || r == Region::kUpperLidR))
+          ok = !margin[topo_canon(v)];
         cand[v] = ok ? 1 : 0;
       }
       cand[vertex] = 1;
@@ -241,9 +319,11 @@ struct Builder {
             stack.push_back(*it);
           }
       }
+      const std::vector<double> fade = cut_fade(m, topo, cand, reached, vertex, radius);
       for (size_t v = 0; v < m.positions.size(); ++v) {
         if (!cand[v] || !reached[topo.canon(static_cast<std::uint32_t>(v))]) continue;
-        const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
+        const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius) *
+                         fade[topo.canon(static_cast<std::uint32_t>(v))];
         if (w <= 0.0) continue;
         part.vertices.push_back(static_cast<std::uint32_t>(v));
         part.deltas.push_back(glm::vec3(w * e));

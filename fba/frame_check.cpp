@@ -5,10 +5,13 @@
 #include <glm/geometric.hpp>
 
 #include "fba/fap_fidelity.h"
+#include "fba/fold_limiter.h"
 
 namespace fba {
 
-FrameChecker::FrameChecker(const Face& face, const Rig& rig) : face_(face), rig_(rig), radius_(rig_radius(rig)) {}
+FrameChecker::FrameChecker(const Face& face, const Rig& rig) : face_(face), rig_(rig), radius_(rig_radius(rig)) {
+  if (rig.skin_mesh >= 0) min_edge_ = fold_min_edge(rig.neutral[rig.skin_mesh], face.meshes[rig.skin_mesh].triangles);
+}
 
 FrameCheck FrameChecker::check(const FapValues& values, const RigFrame& frame) {
   FrameCheck c;
@@ -26,7 +29,7 @@ FrameCheck FrameChecker::check(const FapValues& values, const RigFrame& frame) {
   }
   const int skin = rig_.skin_mesh;
   if (skin >= 0)
-    c.flipped = count_flipped_skinned(rig_, frame.pose, skin, frame.positions[skin], face_.meshes[skin].triangles);
+    c.flipped = count_flipped_skinned(rig_, frame.pose, skin, frame.positions[skin], face_.meshes[skin].triangles, min_edge_);
   return c;
 }
 

@@ -37,6 +37,7 @@ class FrameChecker {
   const Face& face_;
   const Rig& rig_;
   double radius_ = 0;
+  double min_edge_ = 0;  // fold_min_edge of the skin (fba/fold_limiter.h)
 };
 
 }  // namespace fba

@@ -730,13 +730,13 @@ void lerp_fap_values(const FapValues& a, const FapValues& b, double t, FapValues
 }
 
 KeySampler::KeySampler(const Rig& rig, double stream_rate, double fps, ExportAnimation* out)
-    : rig_(&rig), stream_rate_(stream_rate), fps_(fps), out_(out) {
+    : rig_(&rig), stream_rate_(stream_rate), fps_(fps), out_(out), frame_(make_frame(rig)) {
   out_->frame_rate = fps;
 }
 
 void KeySampler::emit(const FapValues& values) {
-  out_->poses.push_back(make_pose(*rig_));
-  fap_to_pose(*rig_, values, &out_->poses.back());
+  animate(*rig_, values, &frame_);
+  out_->poses.push_back(frame_.pose);
   ++next_key_;
 }
 

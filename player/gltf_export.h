@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "fba/animate.h"
 #include "fba/face.h"
 #include "fba/fap_values.h"
 #include "fba/rig.h"
@@ -125,6 +126,7 @@ class KeySampler {
   std::int64_t next_key_ = 0;
   fba::FapValues previous_;
   fba::FapValues scratch_;
+  fba::RigFrame frame_;  // animate() per key: the pose with folds limited, as the player shows it
 };
 
 }  // namespace fba::player

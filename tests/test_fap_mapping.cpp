@@ -103,6 +103,7 @@ Tally run_fidelity(const std::string& name, const Face& face, const RigOptions& 
   EXPECT_TRUE(s.ok()) << name << ": " << s.message;
   if (!s.ok()) return t;
   RigFrame frame = make_frame(rig);
+  frame.limit_folds = false;  // the calibration of the fields (test_fap_fidelity also measures what the player shows)
   for (int n = 3; n <= kNumFaps; ++n) {
     if (fap_info(n).motion == Motion::kScale || n == 47) continue;  // checked elsewhere
     for (double sign : {+1.0, -1.0}) {

@@ -328,9 +328,10 @@ ExportAnimation poses_of(const Rig& rig, const std::vector<FapValues>& values, d
   ExportAnimation a;
   a.name = "random";
   a.frame_rate = rate;
+  RigFrame frame = make_frame(rig);
   for (const FapValues& v : values) {
-    a.poses.push_back(make_pose(rig));
-    fap_to_pose(rig, v, &a.poses.back());
+    animate(rig, v, &frame);  // the pose as the player shows it (folds limited), like KeySampler
+    a.poses.push_back(frame.pose);
   }
   return a;
 }

@@ -159,10 +159,11 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   anim.name = "motion";
   anim.frame_rate = 25.0;
   std::vector<FapValues> values;
+  RigFrame rig_frame = make_frame(rig);
   for (int f = 0; f < kFrames; ++f) {
     values.push_back(motion(f));
-    anim.poses.push_back(make_pose(rig));
-    fap_to_pose(rig, values.back(), &anim.poses.back());
+    animate(rig, values.back(), &rig_frame);  // the pose as the player shows it (folds limited)
+    anim.poses.push_back(rig_frame.pose);
   }
   const fs::path dir = fs::temp_directory_path() / ("fba_threejs_" + std::to_string(::getpid()));
   fs::remove_all(dir);

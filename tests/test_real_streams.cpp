@@ -53,6 +53,7 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
   RigFrame frame = make_frame(rig);
   const int skin = rig.skin_mesh;
   const double radius = rig_radius(rig);
+  const double min_edge = fold_min_edge(rig.neutral[skin], face.meshes[skin].triangles);
   FapFrame f;
   while (reader.next_frame(&f)) {
     state.apply(f);
@@ -61,7 +62,7 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
     animate(rig, values, &frame);
     ++r->frames;
     const auto joints = joint_matrices(rig, frame.pose);
-    const int flips = count_flipped_skinned(rig, frame.pose, skin, frame.positions[skin], face.meshes[skin].triangles);
+    const int flips = count_flipped_skinned(rig, frame.pose, skin, frame.positions[skin], face.meshes[skin].triangles, min_edge);
     const double bound = explosion_bound(rig, values.value, radius);
     double max_move = 0;
     bool finite = true;

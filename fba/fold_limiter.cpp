@@ -1,0 +1,226 @@
+#include "fba/fold_limiter.h"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace fba {
+namespace {
+
+// Each step scales the folding fields by kStep; the last one sets them to 0.
+// 0.8^10 ≈ 0.11: eleven steps at most.
+constexpr float kStep = 0.8f;
+constexpr int kMaxSteps = 11;
+
+// Linear part of a vertex's skinning (Σ w_j · M_j, 3x3).
+glm::mat3 vertex_linear(const MeshSkin& sk, const std::array<glm::mat3, kNumJoints>& lin, std::uint32_t v) {
+  if (sk.single_joint >= 0) return lin[sk.single_joint];
+  const SkinInfluence& in = sk.influences[v];
+  if (in.weight[0] == 1.0f) return lin[in.joint[0]];
+  glm::mat3 m(0.0f);
+  for (int k = 0; k < 4; ++k)
+    if (in.weight[k] != 0.0f) m += in.weight[k] * lin[in.joint[k]];
+  return m;
+}
+
+struct Frame {
+  const Rig& rig;
+  const FoldLimiter& lim;
+  std::array<glm::mat3, kNumJoints> lin;
+  std::array<bool, kNumJoints> still;
+
+  // The neutral normal as the skinning carries it (count_flipped_skinned's N0').
+  glm::vec3 carried_normal(std::uint32_t t) const {
+    const int j = lim.joint[t];
+    if (j >= 0) return still[j] ? lim.neutral_normal[t] : lin[j] * lim.neutral_normal[t];
+    const MeshSkin& sk = rig.skins[lim.mesh];
+    const glm::uvec3 tri = lim.triangles[t];
+    const glm::mat3 m = (vertex_linear(sk, lin, tri.x) + vertex_linear(sk, lin, tri.y) + vertex_linear(sk, lin, tri.z)) *
+                        (1.0f / 3.0f);
+    const std::vector<glm::vec3>& p0 = rig.neutral[lim.mesh];
+    return glm::cross(m * (p0[tri.y] - p0[tri.x]), m * (p0[tri.z] - p0[tri.x]));
+  }
+
+  void find_folds(const std::vector<glm::vec3>& p, std::vector<std::uint32_t>* out) const {
+    out->clear();
+    const std::uint32_t n = static_cast<std::uint32_t>(lim.triangles.size());
+    for (std::uint32_t t = 0; t < n; ++t) {
+      const glm::uvec3 tri = lim.triangles[t];
+      const glm::vec3 a = p[tri.x];
+      const glm::vec3 n1 = glm::cross(p[tri.y] - a, p[tri.z] - a);
+      if (glm::dot(carried_normal(t), n1) < 0.0f) out->push_back(t);
+    }
+  }
+
+  // Displacement of skin vertex v per unit weight of field f (posed frame), 0 when f does not list v.
+  glm::vec3 field_delta(std::uint32_t f, std::uint32_t v) const {
+    for (std::uint32_t i = lim.vertex_field_offsets[v]; i < lim.vertex_field_offsets[v + 1]; ++i)
+      if (lim.vertex_fields[i] == f) {
+        const FieldPart& part = rig.fields[f].parts[lim.skin_part[f]];
+        return vertex_linear(rig.skins[lim.mesh], lin, v) * part.deltas[lim.vertex_slots[i]];
+      }
+    return glm::vec3(0.0f);
+  }
+};
+
+}  // namespace
+
+double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles) {
+  std::vector<float> edges;
+  edges.reserve(3 * triangles.size());
+  const size_t n = positions.size();
+  for (const glm::uvec3& t : triangles) {
+    if (t.x >= n || t.y >= n || t.z >= n) continue;
+    edges.push_back(glm::length(positions[t.y] - positions[t.x]));
+    edges.push_back(glm::length(positions[t.z] - positions[t.y]));
+    edges.push_back(glm::length(positions[t.x] - positions[t.z]));
+  }
+  if (edges.empty()) return 0.0;
+  std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
+  return kFoldMinEdgeShare * edges[edges.size() / 2];
+}
+
+bool fold_checked(const std::vector<glm::vec3>& p, const glm::uvec3& t, double min_edge) {
+  const size_t n = p.size();
+  if (t.x >= n || t.y >= n || t.z >= n) return false;
+  const glm::vec3 n0 = glm::cross(p[t.y] - p[t.x], p[t.z] - p[t.x]);
+  if (!(glm::dot(n0, n0) > 0.0f)) return false;
+  const double longest = std::max({glm::length(p[t.y] - p[t.x]), glm::length(p[t.z] - p[t.y]), glm::length(p[t.x] - p[t.z])});
+  return longest >= min_edge;
+}
+
+FoldLimiter make_fold_limiter(const Rig& rig) {
+  FoldLimiter lim;
+  lim.mesh = rig.skin_mesh;
+  const size_t nf = rig.fields.size();
+  lim.skin_part.assign(nf, -1);
+  lim.scale.assign(nf, 1.0f);
+  lim.mark.assign(nf, 0);
+  lim.limited.reserve(nf);
+  lim.step.reserve(nf);
+  if (lim.mesh < 0) return lim;
+  const std::vector<glm::vec3>& p0 = rig.neutral[lim.mesh];
+  const MeshSkin& sk = rig.skins[lim.mesh];
+  auto single = [&](std::uint32_t v) -> int {
+    if (sk.single_joint >= 0) return sk.single_joint;
+    const SkinInfluence& in = sk.influences[v];
+    return in.weight[0] == 1.0f ? in.joint[0] : -1;
+  };
+  const double min_edge = fold_min_edge(p0, rig.skin_triangles);
+  for (const glm::uvec3& t : rig.skin_triangles) {
+    if (!fold_checked(p0, t, min_edge)) continue;
+    const glm::vec3 n0 = glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]);
+    lim.triangles.push_back(t);
+    lim.neutral_normal.push_back(n0);
+    const int a = single(t.x), b = single(t.y), c = single(t.z);
+    lim.joint.push_back(static_cast<std::int8_t>(a >= 0 && a == b && a == c ? a : -1));
+  }
+  lim.folded.reserve(lim.triangles.size());
+  // Skin vertex -> (field, slot), CSR.
+  const size_t nv = p0.size();
+  lim.vertex_field_offsets.assign(nv + 1, 0);
+  for (size_t f = 0; f < nf; ++f) {
+    const auto& parts = rig.fields[f].parts;
+    for (size_t p = 0; p < parts.size(); ++p) {
+      if (parts[p].mesh != lim.mesh) continue;
+      lim.skin_part[f] = static_cast<int>(p);
+      for (std::uint32_t v : parts[p].vertices)
+        if (v < nv) ++lim.vertex_field_offsets[v + 1];
+      break;
+    }
+  }
+  for (size_t v = 0; v < nv; ++v) lim.vertex_field_offsets[v + 1] += lim.vertex_field_offsets[v];
+  lim.vertex_fields.resize(lim.vertex_field_offsets[nv]);
+  lim.vertex_slots.resize(lim.vertex_field_offsets[nv]);
+  std::vector<std::uint32_t> fill(lim.vertex_field_offsets.begin(), lim.vertex_field_offsets.end() - 1);
+  for (size_t f = 0; f < nf; ++f) {
+    if (lim.skin_part[f] < 0) continue;
+    const FieldPart& part = rig.fields[f].parts[lim.skin_part[f]];
+    for (size_t k = 0; k < part.vertices.size(); ++k) {
+      const std::uint32_t v = part.vertices[k];
+      if (v >= nv) continue;
+      lim.vertex_fields[fill[v]] = static_cast<std::uint32_t>(f);
+      lim.vertex_slots[fill[v]] = static_cast<std::uint32_t>(k);
+      ++fill[v];
+    }
+  }
+  return lim;
+}
+
+// Based on: the fold test of count_flipped_skinned (fba/fap_fidelity.h); the
+// blame of a field is the sign of d(N0'·N1)/dW at the folded triangle (W its
+// applied weight): it folds the triangle when W · d(N0'·N1)/dW < 0.
+FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPositions* positions) {
+  FoldReport report;
+  FoldLimiter& lim = *limiter;
+  if (lim.mesh < 0 || lim.triangles.empty()) return report;
+  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, *pose);
+  Frame fr{rig, lim, {}, {}};
+  for (int j = 0; j < kNumJoints; ++j) {
+    fr.lin[j] = glm::mat3(mats[j]);
+    fr.still[j] = fr.lin[j] == glm::mat3(1.0f);
+  }
+  std::vector<glm::vec3>& p = (*positions)[lim.mesh];
+  fr.find_folds(p, &lim.folded);
+  report.folded = static_cast<int>(lim.folded.size());
+  if (lim.folded.empty()) return report;
+
+  const float* w = pose->weights.data();
+  const size_t nw = std::min(pose->weights.size(), rig.fields.size());
+  for (int step = 0; step < kMaxSteps && !lim.folded.empty(); ++step) {
+    // Blame: the fields whose growth folds a folded triangle further.
+    lim.step.clear();
+    for (std::uint32_t t : lim.folded) {
+      const glm::uvec3 tri = lim.triangles[t];
+      const glm::vec3 n0 = fr.carried_normal(t);
+      const glm::vec3 e1 = p[tri.y] - p[tri.x], e2 = p[tri.z] - p[tri.x];
+      for (std::uint32_t u : {tri.x, tri.y, tri.z})
+        for (std::uint32_t i = lim.vertex_field_offsets[u]; i < lim.vertex_field_offsets[u + 1]; ++i) {
+          const std::uint32_t f = lim.vertex_fields[i];
+          if (f >= nw || (lim.mark[f] & 1)) continue;
+          const float applied = w[f] * lim.scale[f];
+          if (applied == 0.0f) continue;
+          const glm::vec3 da = fr.field_delta(f, tri.x), db = fr.field_delta(f, tri.y), dc = fr.field_delta(f, tri.z);
+          const glm::vec3 dn = glm::cross(db - da, e2) + glm::cross(e1, dc - da);
+          if (applied * glm::dot(n0, dn) < 0.0f) {
+            lim.mark[f] |= 1;
+            lim.step.push_back(f);
+          }
+        }
+    }
+    if (lim.step.empty()) break;  // the joints fold it, not the fields
+    // Scale the blamed fields back and update every mesh they move.
+    for (std::uint32_t f : lim.step) {
+      lim.mark[f] &= static_cast<std::uint8_t>(~1u);
+      const float next = step == kMaxSteps - 1 ? 0.0f : lim.scale[f] * kStep;
+      const float dw = w[f] * (next - lim.scale[f]);
+      lim.scale[f] = next;
+      if (!(lim.mark[f] & 2)) {
+        lim.mark[f] |= 2;
+        lim.limited.push_back(f);
+      }
+      for (const FieldPart& part : rig.fields[f].parts) {
+        const MeshSkin& sk = rig.skins[part.mesh];
+        std::vector<glm::vec3>& pm = (*positions)[part.mesh];
+        for (size_t k = 0; k < part.vertices.size(); ++k) {
+          const std::uint32_t v = part.vertices[k];
+          pm[v] += dw * (vertex_linear(sk, fr.lin, v) * part.deltas[k]);
+        }
+      }
+    }
+    fr.find_folds(p, &lim.folded);
+  }
+  report.remaining = static_cast<int>(lim.folded.size());
+  report.fields_limited = static_cast<int>(lim.limited.size());
+  for (std::uint32_t f : lim.limited) {
+    report.min_scale = std::min(report.min_scale, lim.scale[f]);
+    pose->weights[f] *= lim.scale[f];
+    lim.scale[f] = 1.0f;
+    lim.mark[f] = 0;
+  }
+  lim.limited.clear();
+  return report;
+}
+
+}  // namespace fba

@@ -1,0 +1,79 @@
+// Fold limiter: a frame's field weights never fold the skin.
+//
+// A FAP frame can ask for more than a face can show: lids closing past each
+// other at the eye corners, a lip corner pulled across a sliver triangle, a
+// brow pressed into a lid at the range extremes. Then a skin triangle's normal
+// turns by more than 90 degrees from its (skinned) neutral normal: the surface
+// folds. After evaluate(), limit_folds() finds the folded skin triangles and
+// scales back, step by step, the weights of the fields that fold them (those
+// whose growth turns the triangle's normal further away), until no triangle
+// folds or those fields are at 0. The frame then shows less than the FAPs ask
+// in that region only; the pose weights are changed, so every consumer of the
+// pose (the player, the glTF exporter) shows the same limited frame.
+//
+// Fold test (the one of fba/fap_fidelity.h count_flipped_skinned): triangle
+// (a, b, c) folds when dot(N0', N1) < 0, N1 = (b − a) × (c − a) of the posed
+// positions and N0' the neutral normal carried by the mean linear part of its
+// vertices' skinning. Folds caused by the joints alone (skin blending) are not
+// the fields' and are left (no field to scale). Triangles far below the mesh's
+// resolution (longest edge under kFoldMinEdgeShare of the median edge: Song
+// has 4, at its mouth corners, under 0.23 model units against a median of
+// 2.35) are not checked: their orientation is invisible and they would stop
+// whole muscles for nothing.
+//
+// Based on: issue 6 ("no triangle flips ... at every FAP's range extremes",
+// "real streams animate without a flipped triangle"); the limit is a
+// saturation, like a real face's: muscles cannot pull skin through itself.
+// Cost: one pass over the skin triangles per frame (no allocation); frames that
+// fold add an incremental update of the limited fields' vertices per step.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fba/rig.h"
+
+namespace fba {
+
+constexpr double kFoldMinEdgeShare = 0.1;
+
+// kFoldMinEdgeShare x the median edge length of the triangles (model units): a
+// triangle whose longest edge is shorter is not checked for folds. Allocates.
+double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles);
+
+// Whether the fold test applies to triangle t at rest (non-degenerate, longest edge >= min_edge).
+bool fold_checked(const std::vector<glm::vec3>& positions, const glm::uvec3& t, double min_edge);
+
+// Per-rig tables plus per-frame scratch. Build with make_fold_limiter(rig);
+// then use it only with that rig.
+struct FoldLimiter {
+  int mesh = -1;  // the skin mesh
+  std::vector<glm::uvec3> triangles;        // checked skin triangles (non-degenerate)
+  std::vector<glm::vec3> neutral_normal;    // (b − a) × (c − a) at rest, model units²
+  std::vector<std::int8_t> joint;           // per triangle: the joint all 3 vertices follow with weight 1, or -1
+  std::vector<std::uint32_t> vertex_field_offsets, vertex_fields;  // skin vertex -> fields with a delta there
+  std::vector<std::uint32_t> vertex_slot_offsets, vertex_slots;    // same order: index of the vertex in the field's skin part
+  std::vector<int> skin_part;               // per field: index of its part on the skin mesh, -1
+  // Scratch (sized once):
+  std::vector<float> scale;                 // per field: limit factor of this frame, 1 = untouched
+  std::vector<std::uint32_t> folded;        // folded triangles of the current pass
+  std::vector<std::uint32_t> limited;       // fields scaled this frame
+  std::vector<std::uint8_t> mark;           // per field: in `step` (1) / in `limited` (2)
+  std::vector<std::uint32_t> step;          // fields to scale in the current step
+};
+
+FoldLimiter make_fold_limiter(const Rig& rig);
+
+struct FoldReport {
+  int folded = 0;         // skin triangles folded before limiting
+  int remaining = 0;      // still folded after (joint-caused folds)
+  int fields_limited = 0; // fields whose weight was scaled back
+  float min_scale = 1.0f; // smallest factor applied to a field (1: none)
+};
+
+// Scales back the fields folding the skin in *pose / *positions (which must
+// come from evaluate(rig, *pose, positions)) and updates both consistently.
+// No allocation.
+FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPositions* positions);
+
+}  // namespace fba
