@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <glm/mat3x3.hpp>
 
@@ -28,9 +29,29 @@ namespace {
 constexpr double kJointRegularisation = 0.003;
 constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-conditioned systems)
 
+// Scratch of one group solve (fixed size, no allocation; ~150 KB, on the
+// stack of solve_fap_groups). Row-major: at[r][a] is row r of unknown a's
+// column (rows[0..nr) compacted), so the Gram matrix is built row by row.
+constexpr int kMaxUnknowns = kMaxFapGroup + kMaxGroupRows;
+struct Scratch {
+  std::array<std::array<double, kMaxUnknowns>, kMaxGroupRows> at;  // A, all n unknowns
+  std::array<double, kMaxUnknowns * kMaxUnknowns> m;  // normal matrix / Cholesky factor, stride k
+  std::array<std::uint8_t, kMaxUnknowns> nz;  // the active unknowns with A[r][.] != 0 / rows with l[.][i] != 0
+  std::array<std::uint8_t, kMaxUnknowns * kMaxUnknowns> col_nz;  // per column of L, its rows with l != 0
+};
+
+// Cost: A is sparse (on Song's lip group ~93% of the FAP and corrector
+// responses are exactly 0: a field moves only the FPs near it), so the normal
+// equations are built from each row's non-zero entries (Σ_r nnz_r² instead of
+// k²·nr) and the Cholesky factorisation is right-looking, skipping zero
+// multipliers. Every entry still receives the same products in the same order
+// as the dense left-looking form (ascending row, ascending elimination step):
+// skipping a zero product changes no bit, so the results are those of the
+// dense solve (up to the sign of zeros).
+// Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
+// (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
 void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
-                 std::array<double, kNumFaps>* eff, float* w, size_t nw) {
-  constexpr int kMaxUnknowns = kMaxFapGroup + kMaxGroupRows;
+                 std::array<double, kNumFaps>* eff, float* w, size_t nw, Scratch* s) {
   int nf = 0;
   std::array<int, kMaxFapGroup> fj{};  // group slots of the non-zero FAPs
   std::array<double, kMaxFapGroup> v{};
@@ -69,10 +90,13 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
     }
     frame[f] = l;
   }
+  std::array<int, kMaxGroupRows> trow{};  // the rows with a non-zero target, ascending
+  int nt = 0;
   for (int r = 0; r < nr; ++r) {
     t[r] = 0.0;
     for (int a = 0; a < nf; ++a)
       if (g.row[fj[a]] == rows[r]) t[r] += g.target[fj[a]] * v[a];
+    if (t[r] != 0.0) trow[nt++] = r;
   }
   // Unknowns: nf FAPs, then the correctors of the rows (on for the rows no
   // FAP targets; a targeted row's corrector stands in when its FAP drops out).
@@ -85,58 +109,91 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
   std::array<char, kMaxUnknowns> on{};
   for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
   for (int a = 0; a < n; ++a) on[a] = a < nf || !row_targeted[corr[a - nf]];
-  std::array<double, kMaxUnknowns * kMaxUnknowns> m;  // entries [0, n)² are set each pass
-  std::array<double, kMaxUnknowns> rhs{}, x{};
-  std::array<std::array<double, kMaxGroupRows>, kMaxUnknowns> cols;  // A's active columns (rows[0..nr))
-  auto column = [&](int a, std::array<double, kMaxGroupRows>* col) {
+  std::array<double, kMaxUnknowns> rhs{}, x{}, vals;
+  std::array<int, kMaxUnknowns + 1> col_start;
+  auto& at = s->at;
+  double* m = s->m.data();
+  auto column = [&](int a) {
     const float* resp = a < nf ? g.fap_response[side[a]][fj[a]].data() : g.corrector_response[corr[a - nf]].data();
     for (int r = 0; r < nr; r += 3) {
-      const glm::dvec3 d = frame[rows[r] / 3] * glm::dvec3(resp[rows[r]], resp[rows[r] + 1], resp[rows[r] + 2]);
-      for (int k = 0; k < 3; ++k) (*col)[r + k] = d[k];
+      const int q = rows[r];
+      if (resp[q] == 0.0f && resp[q + 1] == 0.0f && resp[q + 2] == 0.0f) {
+        for (int k = 0; k < 3; ++k) at[r + k][a] = 0.0;
+        continue;
+      }
+      const glm::dvec3 d = frame[q / 3] * glm::dvec3(resp[q], resp[q + 1], resp[q + 2]);
+      for (int k = 0; k < 3; ++k) at[r + k][a] = d[k];
     }
   };
-  for (int a = 0; a < n; ++a) column(a, &cols[a]);
+  for (int a = 0; a < n; ++a) column(a);
   for (int pass = 0; pass < 2 * nf + 1; ++pass) {
-    // Normal equations over the active unknowns, compacted to k x k.
+    // Normal equations over the active unknowns, compacted to k x k (lower
+    // triangle, stride k), from the non-zeros of each row; correctors first,
+    // FAPs last (a FAP's column spans several FPs: eliminated first it would
+    // fill in the correctors' block; last, the fill-in stays in the FAP block).
     std::array<int, kMaxUnknowns> act;
     int k = 0;
-    for (int a = 0; a < n; ++a)
+    for (int a = nf; a < n; ++a)
       if (on[a]) act[k++] = a;
-    for (int p = 0; p < k; ++p) {
-      const std::array<double, kMaxGroupRows>& cp = cols[act[p]];
-      double b = 0.0;
-      for (int r = 0; r < nr; ++r) b += cp[r] * t[r];
-      rhs[p] = b;
-      for (int q = 0; q <= p; ++q) {
-        const std::array<double, kMaxGroupRows>& cq = cols[act[q]];
-        double sum = 0.0;
-        for (int r = 0; r < nr; ++r) sum += cp[r] * cq[r];
-        m[p * kMaxUnknowns + q] = sum;
+    for (int a = 0; a < nf; ++a)
+      if (on[a]) act[k++] = a;
+    for (int p = 0; p < k; ++p) std::fill(m + p * k, m + p * k + p + 1, 0.0);
+    std::fill(rhs.begin(), rhs.begin() + k, 0.0);
+    std::uint8_t* nz = s->nz.data();
+    for (int r = 0; r < nr; ++r) {
+      const std::array<double, kMaxUnknowns>& ar = at[r];
+      int c = 0;
+      for (int p = 0; p < k; ++p) {
+        const double value = ar[act[p]];
+        if (value == 0.0) continue;
+        nz[c] = static_cast<std::uint8_t>(p);
+        vals[c++] = value;
       }
-      m[p * kMaxUnknowns + p] += kJointRegularisation;
-    }
-    // Cholesky (lower triangle in place), then the two triangular solves.
-    for (int p = 0; p < k; ++p)
-      for (int q = 0; q <= p; ++q) {
-        double sum = m[p * kMaxUnknowns + q];
-        for (int i = 0; i < q; ++i) sum -= m[p * kMaxUnknowns + i] * m[q * kMaxUnknowns + i];
-        if (p == q) {
-          if (!(sum > 0.0)) return;  // cannot happen with λ > 0; keep the values as given
-          m[p * kMaxUnknowns + p] = std::sqrt(sum);
-        } else {
-          m[p * kMaxUnknowns + q] = sum / m[q * kMaxUnknowns + q];
-        }
+      for (int i = 0; i < c; ++i) {
+        const double vp = vals[i];
+        double* mp = m + nz[i] * k;
+        for (int j = 0; j <= i; ++j) mp[nz[j]] += vp * vals[j];
       }
-    std::array<double, kMaxUnknowns> y;
-    for (int p = 0; p < k; ++p) {
-      double sum = rhs[p];
-      for (int i = 0; i < p; ++i) sum -= m[p * kMaxUnknowns + i] * y[i];
-      y[p] = sum / m[p * kMaxUnknowns + p];
+      if (t[r] != 0.0)
+        for (int i = 0; i < c; ++i) rhs[nz[i]] += vals[i] * t[r];
     }
+    for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
+    // Cholesky (lower triangle in place), right-looking, with the forward
+    // solve L·y = rhs folded in; each column's non-zeros are kept for the
+    // backward solve Lᵀ·x = y.
+    std::array<double, kMaxUnknowns>& y = rhs;
+    int nnz = 0;
+    for (int i = 0; i < k; ++i) {
+      const double d = m[i * k + i];
+      if (!(d > 0.0)) return;  // cannot happen with λ > 0; keep the values as given
+      const double lii = std::sqrt(d);
+      m[i * k + i] = lii;
+      y[i] /= lii;
+      col_start[i] = nnz;
+      int c = 0;
+      for (int p = i + 1; p < k; ++p) {
+        double& l = m[p * k + i];
+        if (l == 0.0) continue;
+        l /= lii;
+        nz[c] = static_cast<std::uint8_t>(p);
+        vals[c++] = l;
+        s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
+        y[p] -= l * y[i];
+      }
+      for (int a = 0; a < c; ++a) {
+        const double lpi = vals[a];
+        double* mp = m + nz[a] * k;
+        for (int b = 0; b <= a; ++b) mp[nz[b]] -= lpi * vals[b];
+      }
+    }
+    col_start[k] = nnz;
     for (int p = k - 1; p >= 0; --p) {
       double sum = y[p];
-      for (int i = p + 1; i < k; ++i) sum -= m[i * kMaxUnknowns + p] * y[i];
-      y[p] = sum / m[p * kMaxUnknowns + p];
+      for (int e = col_start[p]; e < col_start[p + 1]; ++e) {
+        const int i = s->col_nz[e];
+        sum -= m[i * k + p] * y[i];
+      }
+      y[p] = sum / m[p * k + p];
     }
     for (int a = 0; a < n; ++a) x[a] = 0.0;
     for (int p = 0; p < k; ++p) x[act[p]] = y[p];
@@ -149,7 +206,7 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
       if (!switched[a]) {
         switched[a] = 1;
         side[a] = 1 - side[a];
-        column(a, &cols[a]);
+        column(a);
       } else {
         on[a] = 0;
         x[a] = 0.0;
@@ -182,7 +239,8 @@ void solve_fap_groups(const Rig& rig, const Pose& pose, std::array<double, kNumF
                       std::size_t num_weights, JointSolveWorkspace*) {
   if (rig.fap_groups.empty()) return;
   const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
-  for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, eff, weights, num_weights);
+  Scratch s;  // uninitialised: every entry read is written first
+  for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, eff, weights, num_weights, &s);
 }
 
 }  // namespace fba
