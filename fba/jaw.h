@@ -10,10 +10,12 @@
 // loop nearest 2.3 walked to the vertices nearest the inner corners 2.4/2.5 (the
 // paper's 8.3/8.4 when those are missing).
 // Meshes without a mouth opening (no boundary loop near 2.3) use the mouth line
-// alone (JawDetection::contour_source says which).
+// alone (JawDetection::contour_source says which); faces loaded through
+// player::load_face have a closed mouth cut open first (fba/mouth_cut.h), so
+// they all get the walk.
 // Our additions: the sector is restricted to the front of the face (in front of
 // the pivot) and below the mouth line; weights fade smoothly (raised cosine) over
-// the last 15% of the sector angle and towards the lip corners (within 0.25·MW0
+// the last 15% of the sector angle and towards the lip corners (within 0.3·MW0
 // of 8.3/8.4, down to 0.5 at the corner), so corners do not tear when the jaw
 // opens.
 // Rotation: about the line through 10.8 parallel to X; positive angle opens (the

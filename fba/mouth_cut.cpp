@@ -10,6 +10,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "fba/fapu.h"
+#include "fba/influence_zone.h"
+
 namespace fba {
 namespace {
 
@@ -323,6 +326,53 @@ Status cut_along_path(Mesh* mesh, const MeshTopology& topo, const std::vector<st
   return Status::success();
 }
 
+namespace {
+
+// A closed mouth whose lips have vertices of their own (2.2 and 2.3 apart),
+// joined by triangles across the mouth (MediaPipe as shipped): those triangles,
+// with a vertex on each lip by the face regions' mouth line, are removed.
+// Based on: fba/influence_zone.h lip labels (the same rule as the sidecar's
+// cut_openings and the rig tests' open_mouth_and_eyes).
+Status remove_lip_bridges(Face* face, int mesh, const MeshTopology& topo, std::string* note) {
+  Fapu fapu;
+  FaceRegions regions;
+  if (Status s = compute_fapu(face->fp_lookup(), &fapu); !s) {
+    if (note) *note = "mouth closed in the mesh, not opened: " + s.message;
+    return Status::success();
+  }
+  if (Status s = compute_face_regions(*face, mesh, topo, fapu, &regions); !s) return s;
+  Mesh& m = face->meshes[mesh];
+  std::vector<glm::uvec3> kept;
+  kept.reserve(m.triangles.size());
+  for (const glm::uvec3& t : m.triangles) {
+    bool up = false, low = false;
+    for (int k = 0; k < 3; ++k) {
+      up = up || regions.label[t[k]] == Region::kUpperLip;
+      low = low || regions.label[t[k]] == Region::kLowerLip;
+    }
+    if (!(up && low)) kept.push_back(t);
+  }
+  const size_t removed = m.triangles.size() - kept.size();
+  if (removed == 0) {
+    if (note) *note = "mouth closed in the mesh, not opened: no triangle joins the lips";
+    return Status::success();
+  }
+  std::vector<glm::uvec3> original = std::move(m.triangles);
+  m.triangles = std::move(kept);
+  MeshTopology after;
+  if (Status s = build_topology(m, &after); !s) return s;
+  if (mouth_closed_in_mesh(*face, mesh, after)) {
+    m.triangles = std::move(original);
+    if (note) *note = "mouth closed in the mesh, not opened: removing the triangles between the lips leaves no mouth opening";
+    return Status::success();
+  }
+  if (note)
+    *note = "mouth closed in the mesh: removed " + std::to_string(removed) + " triangles between the lips (2.2 and 2.3 on their own vertices)";
+  return Status::success();
+}
+
+}  // namespace
+
 Status open_closed_mouth(Face* face, std::string* note) {
   if (note) note->clear();
   int mesh = -1;
@@ -335,6 +385,8 @@ Status open_closed_mouth(Face* face, std::string* note) {
   MeshTopology topo;
   if (Status s = build_topology(face->meshes[mesh], &topo); !s) return s;
   if (!mouth_closed_in_mesh(*face, mesh, topo)) return Status::success();
+  const auto v22 = fp_vertex(*face, mesh, topo, kUpperMid), v23 = fp_vertex(*face, mesh, topo, kLowerMid);
+  if (v22 && v23 && *v22 != *v23) return remove_lip_bridges(face, mesh, topo, note);
 
   std::vector<std::uint32_t> path;
   Status s = find_mouth_line(*face, mesh, topo, &path);

@@ -20,6 +20,11 @@
 //     boundary loop) between the corners.
 //  4. The lower-lip FPs (2.3, 2.8, 2.9, 8.2, 8.7, 8.8) on path vertices are
 //     moved to the lower side's vertices.
+// Steps 2-4 apply when 2.2 and 2.3 share a vertex (the lips are welded along
+// the mouth line). When they have vertices of their own, the lips are bridged
+// by triangles across the mouth (MediaPipe's canonical mesh): those triangles
+// (a vertex labelled upper lip and one lower lip by the face regions,
+// fba/influence_zone.h) are removed instead.
 //
 // Width of the opening: zero to the eye, but not bit-identical. MeshTopology
 // welds vertices with bit-identical positions (UV seams), which would close a
@@ -75,11 +80,12 @@ struct PathCut {
 Status cut_along_path(Mesh* mesh, const MeshTopology& topo, const std::vector<std::uint32_t>& path,
                       const glm::vec3& lower_offset, PathCut* out);
 
-// Steps 1-4 on the skin mesh that holds 2.2 (else the first kSkin mesh).
-// Nothing is done (note left empty) when the face has no skin mesh, lacks the
-// mouth FPs or its mouth is already open. Otherwise *note (optional) says what
-// was done: "mouth closed in the mesh: cut along N edges ...", or why the cut
-// was not made (the face is then unchanged). Errors: only kInvalidMesh from
+// Steps 1-4 (or the bridge removal) on the skin mesh that holds 2.2 (else the
+// first kSkin mesh). Nothing is done (note left empty) when the face has no
+// skin mesh, lacks the mouth FPs or its mouth is already open. Otherwise *note
+// (optional) says what was done: "mouth closed in the mesh: cut along N edges
+// ..." / "... removed N triangles between the lips ...", or why the mouth was
+// not opened (the face is then unchanged). Errors: only kInvalidMesh from
 // build_topology (a triangle index out of range).
 Status open_closed_mouth(Face* face, std::string* note);
 

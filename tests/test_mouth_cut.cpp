@@ -21,6 +21,7 @@
 #include "fba/rig.h"
 #include "player/face_io.h"
 #include "player/gltf_face.h"
+#include "tests/rig_test_faces.h"
 #include "tests/shared_data.h"
 
 namespace fba {
@@ -335,6 +336,28 @@ TEST(MouthCut, CgalHeadKeepsTheCutThroughGltfAndVariants) {
   ASSERT_TRUE(make_face_variants(h.face, 2, 7, ShapeChangeOptions{}, &variants).ok());
   ASSERT_EQ(variants.size(), 6u);
   for (const FaceVariant& v : variants) EXPECT_TRUE(mouth_is_open(v.face, &why)) << v.name << ": " << why;
+}
+
+// MediaPipe's canonical mesh as shipped (no sidecar): the lips have their own
+// vertices, bridged by triangles across the mouth; those are removed.
+TEST(MouthCut, BridgedMouthLosesItsBridges) {
+  FBA_REQUIRE_SHARED();
+  Face face;
+  ASSERT_TRUE(test::load_mediapipe(&face, /*open=*/false));
+  std::string why;
+  EXPECT_FALSE(mouth_is_open(face, &why));
+  const size_t n = face.meshes[0].triangles.size(), nv = face.meshes[0].positions.size();
+  std::string note;
+  ASSERT_TRUE(open_closed_mouth(&face, &note).ok());
+  std::printf("mediapipe closed: %s\n", note.c_str());
+  EXPECT_NE(note.find("removed"), std::string::npos) << note;
+  EXPECT_LT(face.meshes[0].triangles.size(), n);
+  EXPECT_GT(face.meshes[0].triangles.size(), n - 40);
+  EXPECT_EQ(face.meshes[0].positions.size(), nv);
+  EXPECT_TRUE(mouth_is_open(face, &why)) << why;
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig).ok());
+  EXPECT_EQ(rig.jaw.contour_source, ContourSource::kBoundaryWalk);
 }
 
 TEST(MouthCut, CgalHeadJawOpensWithoutFlipsAndLeavesTheUpperLip) {
