@@ -314,8 +314,24 @@ std::array<glm::mat4, kNumJoints> joint_matrices(const Rig& rig, const Pose& pos
 void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
   MeshPositions& o = *out;
   assert(o.size() == rig.neutral.size());
-  for (size_t m = 0; m < rig.neutral.size(); ++m) std::copy(rig.neutral[m].begin(), rig.neutral[m].end(), o[m].begin());
+  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
+  std::array<bool, kNumJoints> identity{};
+  for (int j = 0; j < kNumJoints; ++j) identity[j] = mats[j] == glm::mat4(1.0f);
   const size_t nf = std::min(rig.fields.size(), pose.weights.size());
+  // A rigid mesh (one joint) that no weighted field touches is written in one
+  // pass, neutral -> skinned, without the copy (eyes, teeth, hair). Meshes past
+  // the first 64 always take the copy path.
+  std::uint64_t touched = 0;
+  for (size_t i = 0; i < nf; ++i)
+    if (pose.weights[i] != 0.0f)
+      for (const FieldPart& part : rig.fields[i].parts)
+        if (part.mesh < 64) touched |= std::uint64_t{1} << part.mesh;
+  auto direct = [&](size_t m) {
+    const MeshSkin& sk = rig.skins[m];
+    return m < 64 && !(touched >> m & 1) && sk.single_joint >= 0 && !identity[sk.single_joint];
+  };
+  for (size_t m = 0; m < rig.neutral.size(); ++m)
+    if (!direct(m)) std::copy(rig.neutral[m].begin(), rig.neutral[m].end(), o[m].begin());
   for (size_t i = 0; i < nf; ++i) {
     const float w = pose.weights[i];
     if (w == 0.0f) continue;
@@ -327,31 +343,40 @@ void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
       for (size_t k = 0; k < n; ++k) dst[idx[k]] += w * delta[k];
     }
   }
-  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
-  std::array<bool, kNumJoints> identity{};
-  for (int j = 0; j < kNumJoints; ++j) identity[j] = mats[j] == glm::mat4(1.0f);
+  // M·(p, 1) on the xyz rows only, summed in glm's order for mat4·vec4
+  // ((c0·x + c1·y) + (c2·z + c3·1)), so results match it bit for bit.
+  struct Affine {
+    glm::vec3 c0, c1, c2, c3;
+    glm::vec3 operator()(const glm::vec3& p) const { return (c0 * p.x + c1 * p.y) + (c2 * p.z + c3); }
+  };
+  std::array<Affine, kNumJoints> aff;
+  for (int j = 0; j < kNumJoints; ++j)
+    aff[j] = {glm::vec3(mats[j][0]), glm::vec3(mats[j][1]), glm::vec3(mats[j][2]), glm::vec3(mats[j][3])};
   for (size_t m = 0; m < rig.neutral.size(); ++m) {
     const MeshSkin& sk = rig.skins[m];
-    std::vector<glm::vec3>& pos = o[m];
+    glm::vec3* pos = o[m].data();
+    const size_t nv = o[m].size();
     if (sk.single_joint >= 0) {
       if (identity[sk.single_joint]) continue;
-      const glm::mat4& M = mats[sk.single_joint];
-      for (glm::vec3& p : pos) p = glm::vec3(M * glm::vec4(p, 1.0f));
+      const Affine a = aff[sk.single_joint];
+      const glm::vec3* src = direct(m) ? rig.neutral[m].data() : pos;
+      for (size_t v = 0; v < nv; ++v) pos[v] = a(src[v]);
       continue;
     }
     // Blending identical matrices is not exact in float: skip meshes whose
     // joints all stand still, so a neutral pose gives the neutral mesh bit for bit.
     if (identity[kJointHead] && identity[kJointJaw] && identity[kJointEyeL] && identity[kJointEyeR]) continue;
-    for (size_t v = 0; v < pos.size(); ++v) {
-      const SkinInfluence& in = sk.influences[v];
-      const glm::vec4 p(pos[v], 1.0f);
+    const SkinInfluence* inf = sk.influences.data();
+    for (size_t v = 0; v < nv; ++v) {
+      const SkinInfluence& in = inf[v];
+      const glm::vec3 p = pos[v];
       if (in.weight[0] == 1.0f) {
-        if (!identity[in.joint[0]]) pos[v] = glm::vec3(mats[in.joint[0]] * p);
+        if (!identity[in.joint[0]]) pos[v] = aff[in.joint[0]](p);
         continue;
       }
       glm::vec3 acc(0.0f);
       for (int k = 0; k < 4; ++k)
-        if (in.weight[k] != 0.0f) acc += in.weight[k] * glm::vec3(mats[in.joint[k]] * p);
+        if (in.weight[k] != 0.0f) acc += in.weight[k] * aff[in.joint[k]](p);
       pos[v] = acc;
     }
   }
