@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -20,7 +21,7 @@ constexpr FpId kCornerL{2, 4}, kCornerLOuter{8, 3}, kCornerR{2, 5}, kCornerROute
 constexpr FpId kUpperMid{2, 2}, kLowerMid{2, 3};
 // Inner-lip FP pairs (upper, lower), from the left corner (+X) to the right one.
 constexpr std::pair<FpId, FpId> kInnerPairs[] = {{{2, 6}, {2, 8}}, {{2, 2}, {2, 3}}, {{2, 7}, {2, 9}}};
-constexpr double kDevWeight = 0.25, kRiseWeight = 4.0;  // path cost terms (find_mouth_line)
+constexpr double kDevScale = 0.02, kRiseWeight = 1.0;  // path cost terms (find_mouth_line)
 constexpr FpId kLowerLipFps[] = {{2, 3}, {2, 8}, {2, 9}, {8, 2}, {8, 7}, {8, 8}};
 
 // The canonical vertex of an FP on `mesh`: its own vertex, or the vertex nearest
@@ -61,6 +62,24 @@ double polyline_at(const std::vector<glm::dvec2>& pts, double x) {
   return pts.back().y;
 }
 
+// The FP mouth line y(x) in the front projection: the corners and the
+// midpoints of the inner-lip FP pairs (or the one FP of a pair), sorted by x.
+std::vector<glm::dvec2> fp_mouth_line(const Face& face, FpId cl, FpId cr) {
+  const glm::dvec3 pl = face.fp_position(cl), pr = face.fp_position(cr);
+  std::vector<glm::dvec2> line = {{pr.x, pr.y}, {pl.x, pl.y}};
+  for (auto [up, low] : kInnerPairs) {
+    if (face.has_fp(up) && face.has_fp(low)) {
+      const glm::dvec3 mid = 0.5 * (glm::dvec3(face.fp_position(up)) + glm::dvec3(face.fp_position(low)));
+      line.push_back({mid.x, mid.y});
+    } else if (face.has_fp(up) || face.has_fp(low)) {
+      const glm::dvec3 p = face.fp_position(face.has_fp(up) ? up : low);
+      line.push_back({p.x, p.y});
+    }
+  }
+  std::sort(line.begin(), line.end(), [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x; });
+  return line;
+}
+
 std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
@@ -87,12 +106,14 @@ bool mouth_closed_in_mesh(const Face& face, int mesh, const MeshTopology& topo) 
 }
 
 // Based on: Dijkstra's algorithm over the mesh edges, stretch by stretch
-// between the waypoints; edge cost = length · (1 + ¼ (d / (0.05 W))²) + 4 |Δy|,
-// d the vertical distance of the edge's midpoint from the FP mouth line, W the
-// mouth width, Δy the edge's rise. The rise term keeps the path on one row of
-// edges (a lip line) instead of zig-zagging between the rows of a structured
-// mesh (cgal-head near its corners: the zig-zag opened as a torn-looking lip
-// edge); the distance term keeps it near the FP line.
+// between the waypoints; edge cost = length · (1 + (d / (0.02 W))²) + |Δy|, d the
+// vertical distance of the edge's far vertex from the FP mouth line, W the
+// mouth width, Δy the edge's rise. The distance term keeps the path's vertices
+// near the FP line (what the face regions and the evaluation take for the lip
+// line); the rise term damps zig-zags between the rows of a structured mesh.
+// (Tried on cgal-head: a rise weight of 4 with a looser distance term gave a
+// straight row that dipped 0.1 MW0 below the FP line near the corners, so
+// upper-lip muscles moved what the FPs call lower lip.)
 Status find_mouth_line(const Face& face, int mesh, const MeshTopology& topo, std::vector<std::uint32_t>* path) {
   if (mesh < 0 || mesh >= static_cast<int>(face.meshes.size()))
     return Status::error(Errc::kInvalidArgument, "find_mouth_line: no such mesh");
@@ -105,22 +126,14 @@ Status find_mouth_line(const Face& face, int mesh, const MeshTopology& topo, std
   if (!(width > 0.0) || !(pl.x > pr.x))
     return Status::error(Errc::kInvalidMesh, "mouth line: the lip corners " + to_string(*cl) + " and " + to_string(*cr) +
                                                  " are not left (+X) and right of each other");
-  // The FP mouth line and the waypoints.
-  std::vector<glm::dvec2> line = {{pr.x, pr.y}, {pl.x, pl.y}};
+  // The FP mouth line and the waypoints (inner-lip FPs both lips share).
+  const std::vector<glm::dvec2> line = fp_mouth_line(face, *cl, *cr);
   std::vector<std::uint32_t> waypoints = {*fp_vertex(face, mesh, topo, *cl)};
   for (auto [up, low] : kInnerPairs) {
-    if (face.has_fp(up) && face.has_fp(low)) {
-      const glm::dvec3 mid = 0.5 * (glm::dvec3(face.fp_position(up)) + glm::dvec3(face.fp_position(low)));
-      line.push_back({mid.x, mid.y});
-      const auto a = fp_vertex(face, mesh, topo, up), b = fp_vertex(face, mesh, topo, low);
-      if (a && b && *a == *b) waypoints.push_back(*a);
-    } else if (face.has_fp(up) || face.has_fp(low)) {
-      const glm::dvec3 p = face.fp_position(face.has_fp(up) ? up : low);
-      line.push_back({p.x, p.y});
-    }
+    const auto a = fp_vertex(face, mesh, topo, up), b = fp_vertex(face, mesh, topo, low);
+    if (a && b && *a == *b) waypoints.push_back(*a);
   }
   waypoints.push_back(*fp_vertex(face, mesh, topo, *cr));
-  std::sort(line.begin(), line.end(), [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x; });
   waypoints.erase(std::unique(waypoints.begin(), waypoints.end()), waypoints.end());
   if (waypoints.size() < 2)
     return Status::error(Errc::kInvalidMesh, "mouth line: both lip corners are the same vertex");
@@ -128,7 +141,7 @@ Status find_mouth_line(const Face& face, int mesh, const MeshTopology& topo, std
   // Corridor: the front of the face around the mouth.
   const double z_min = std::min(pl.z, pr.z) - 0.25 * width;
   const double x_lo = pr.x - 0.05 * width, x_hi = pl.x + 0.05 * width;
-  const double band = 0.35 * width, dev_scale = 0.05 * width;
+  const double band = 0.35 * width, dev_scale = kDevScale * width;
   auto inside = [&](std::uint32_t c) {
     const glm::dvec3 p = m.positions[c];
     return p.z >= z_min && p.x >= x_lo && p.x <= x_hi && std::abs(p.y - polyline_at(line, p.x)) <= band;
@@ -156,9 +169,8 @@ Status find_mouth_line(const Face& face, int mesh, const MeshTopology& topo, std
         const std::uint32_t w = *it;
         if (w != to && (used[w] || !inside(w))) continue;
         const glm::dvec3 a = m.positions[u], b = m.positions[w];
-        const glm::dvec3 mid = 0.5 * (a + b);
-        const double dev = (mid.y - polyline_at(line, mid.x)) / dev_scale;
-        const double nd = d + glm::length(b - a) * (1.0 + kDevWeight * dev * dev) + kRiseWeight * std::abs(b.y - a.y);
+        const double dev = (b.y - polyline_at(line, b.x)) / dev_scale;
+        const double nd = d + glm::length(b - a) * (1.0 + dev * dev) + kRiseWeight * std::abs(b.y - a.y);
         if (nd < dist[w]) {
           dist[w] = nd;
           prev[w] = u;
@@ -371,6 +383,54 @@ Status remove_lip_bridges(Face* face, int mesh, const MeshTopology& topo, std::s
   return Status::success();
 }
 
+// Pulls the interior path vertices (and the vertices welded to them)
+// vertically to within `tolerance` of the FP mouth line; see the header.
+void pull_to_mouth_line(Mesh* mesh, const MeshTopology& topo, const std::vector<std::uint32_t>& path,
+                        const std::vector<glm::dvec2>& line, double tolerance, int* moved_out, double* max_move_out) {
+  int moved = 0;
+  double max_move = 0.0;
+  std::vector<std::int32_t> slot(topo.num_vertices, -1);  // canonical id -> index into path
+  for (size_t i = 1; i + 1 < path.size(); ++i) slot[path[i]] = static_cast<std::int32_t>(i);
+  std::vector<std::vector<std::uint32_t>> group(path.size());  // every vertex id of each path vertex
+  for (std::uint32_t v = 0; v < topo.num_vertices; ++v)
+    if (slot[topo.canon(v)] >= 0) group[static_cast<size_t>(slot[topo.canon(v)])].push_back(v);
+  for (size_t i = 1; i + 1 < path.size(); ++i) {
+    const std::uint32_t c = path[i];
+    const glm::vec3 p = mesh->positions[c];
+    const double at = polyline_at(line, p.x);
+    const double target = at + std::clamp(static_cast<double>(p.y) - at, -tolerance, tolerance);
+    if (target == static_cast<double>(p.y)) continue;
+    const std::uint32_t* f0 = topo.vertex_faces.data() + topo.vertex_face_offsets[c];
+    const std::uint32_t* f1 = topo.vertex_faces.data() + topo.vertex_face_offsets[c + 1];
+    auto normal = [&](std::uint32_t t) {
+      const glm::uvec3& tri = mesh->triangles[t];
+      return glm::cross(mesh->positions[tri.y] - mesh->positions[tri.x], mesh->positions[tri.z] - mesh->positions[tri.x]);
+    };
+    std::vector<glm::vec3> before;
+    for (const std::uint32_t* f = f0; f != f1; ++f) before.push_back(normal(*f));
+    // Move the whole welded group; halve the move while a triangle around it
+    // would turn by more than 45 degrees (never flip the neutral face).
+    double step = target - p.y;
+    for (int attempt = 0; attempt < 4 && step != 0.0; ++attempt, step *= 0.5) {
+      for (std::uint32_t v : group[i]) mesh->positions[v].y = static_cast<float>(p.y + step);
+      bool ok = true;
+      for (size_t k = 0; k < before.size() && ok; ++k) {
+        const glm::vec3 n = normal(f0[k]);
+        const float l0 = glm::length(before[k]), l1 = glm::length(n);
+        ok = l0 > 0.0f && l1 > 0.0f && glm::dot(before[k], n) >= 0.7071f * l0 * l1;
+      }
+      if (ok) {
+        ++moved;
+        max_move = std::max(max_move, std::abs(step));
+        break;
+      }
+      for (std::uint32_t v : group[i]) mesh->positions[v].y = p.y;
+    }
+  }
+  if (moved_out) *moved_out = moved;
+  if (max_move_out) *max_move_out = max_move;
+}
+
 }  // namespace
 
 Status open_closed_mouth(Face* face, std::string* note) {
@@ -392,9 +452,14 @@ Status open_closed_mouth(Face* face, std::string* note) {
   Status s = find_mouth_line(*face, mesh, topo, &path);
   const auto cl = first_of(*face, kCornerL, kCornerLOuter), cr = first_of(*face, kCornerR, kCornerROuter);
   PathCut cut;
+  int pulled = 0;
+  double pull_max = 0.0;
+  const double width = cl && cr ? glm::length(face->fp_position(*cl) - face->fp_position(*cr)) : 0.0;
   if (s) {
-    const double width = glm::length(face->fp_position(*cl) - face->fp_position(*cr));
-    s = cut_along_path(&face->meshes[mesh], topo, path, glm::vec3(0.0f, static_cast<float>(-kMouthCutGap * width), 0.0f), &cut);
+    Mesh trial = face->meshes[mesh];  // the face stays unchanged if the cut fails
+    pull_to_mouth_line(&trial, topo, path, fp_mouth_line(*face, *cl, *cr), kMouthLineTolerance * width, &pulled, &pull_max);
+    s = cut_along_path(&trial, topo, path, glm::vec3(0.0f, static_cast<float>(-kMouthCutGap * width), 0.0f), &cut);
+    if (s) face->meshes[mesh] = std::move(trial);
   }
   if (!s) {
     if (note) *note = "mouth closed in the mesh, not cut: " + s.message;
@@ -437,6 +502,12 @@ Status open_closed_mouth(Face* face, std::string* note) {
       for (const std::string& f : moved) *note += " " + f;
     }
     *note += ")";
+    if (pulled > 0) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "; %d mouth-line vertices pulled to within %.3g of the FP mouth line (at most %.3g model units)",
+                    pulled, kMouthLineTolerance * width, pull_max);
+      *note += buf;
+    }
   }
   return Status::success();
 }

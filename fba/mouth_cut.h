@@ -14,6 +14,13 @@
 //     edge path (Dijkstra) whose edge cost grows with the distance from the FP
 //     mouth line (the polyline through the corners and the midpoints of the
 //     inner-lip FP pairs), restricted to the front of the face around the mouth.
+//     Path vertices farther than kMouthLineTolerance × the mouth width from
+//     the FP mouth line are then pulled vertically to that distance (a move
+//     that would turn a triangle by more than 45° is halved, up to 3 times), so
+//     the mesh's lip line and the FP lip line, which the face regions and the
+//     evaluation use, agree (cgal-head: 14 vertices, at most 0.1 model units =
+//     0.03 MW0; a structured mesh has no edge row exactly on the FP line, and
+//     the zig-zag of the nearest path looked torn at the corners when opened).
 //  3. The cut (cut_along_path): every path vertex except the two corners is
 //     split; the triangles on the lower side of the path get the new vertices
 //     (copies carry normals and UVs), so the mesh gets a mouth opening (a
@@ -51,6 +58,10 @@ namespace fba {
 
 // Lower side offset, as a fraction of the mouth width (corner to corner).
 constexpr double kMouthCutGap = 1e-3;
+// Largest vertical distance of a cut vertex from the FP mouth line, fraction of
+// the mouth width (well inside the 0.02 MW0 either side of the FP line that the
+// muscle evaluation leaves unclaimed).
+constexpr double kMouthLineTolerance = 0.005;
 
 // True when the mouth of face.meshes[mesh] is closed in the mesh (step 1).
 // False when the face lacks the mouth FPs (2.2, 2.3, a corner per side).

@@ -203,6 +203,35 @@ TEST(MouthCut, GridWithoutSeamMovesNothingButTheLowerSide) {
   }
 }
 
+// A mouth-row vertex 0.1 (5% of the mouth width) above the FP mouth line is
+// pulled down to kMouthLineTolerance x the width above it; the others stay.
+TEST(MouthCut, MouthLineVerticesArePulledToTheFpLine) {
+  Grid g = make_grid();
+  Mesh& m0 = g.face.meshes[0];
+  const int bumped = g.index[8][kMid];
+  m0.positions[static_cast<size_t>(bumped)].y += 0.1f;
+  compute_normals(m0);
+  const Mesh before = m0;
+  std::string note;
+  ASSERT_TRUE(open_closed_mouth(&g.face, &note).ok());
+  std::printf("bumped grid: %s\n", note.c_str());
+  EXPECT_NE(note.find("1 mouth-line vertices pulled"), std::string::npos) << note;
+  const Mesh& m = g.face.meshes[0];
+  const float tol = static_cast<float>(kMouthLineTolerance * 2.0), gap = static_cast<float>(kMouthCutGap * 2.0);
+  EXPECT_FLOAT_EQ(m.positions[static_cast<size_t>(bumped)].y, tol);
+  int lower_copies = 0;
+  for (size_t v = before.positions.size(); v < m.positions.size(); ++v)
+    if (m.positions[v].x == before.positions[static_cast<size_t>(bumped)].x) {
+      EXPECT_FLOAT_EQ(m.positions[v].y, tol - gap);
+      ++lower_copies;
+    }
+  EXPECT_EQ(lower_copies, 1);
+  for (size_t v = 0; v < before.positions.size(); ++v)
+    if (static_cast<int>(v) != bumped) {
+      EXPECT_EQ(m.positions[v], before.positions[v]) << v;
+    }
+}
+
 TEST(MouthCut, OpenMouthsAndMissingPointsAreLeftAlone) {
   // A real opening: the quads between rows kMid and kMid + 1 removed between the
   // corners, the upper inner-lip FPs on the upper row, the lower ones on the lower row.
