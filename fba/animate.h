@@ -13,6 +13,7 @@ namespace fba {
 struct RigFrame {
   Pose pose;
   MeshPositions positions;  // per mesh, like Rig::neutral
+  JointSolveWorkspace solve;  // scratch of fap_to_pose's joint FAP solve (fba/fap_joint_solve.h)
   // Fold limiting (fba/fold_limiter.h), on by default: the pose's field weights
   // are scaled back where they would fold the skin. `fold` is what the last
   // animate() did.

@@ -29,17 +29,6 @@ namespace {
 constexpr double kJointRegularisation = 0.003;
 constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-conditioned systems)
 
-// Scratch of one group solve (fixed size, no allocation; ~150 KB, on the
-// stack of solve_fap_groups). Row-major: at[r][a] is row r of unknown a's
-// column (rows[0..nr) compacted), so the Gram matrix is built row by row.
-constexpr int kMaxUnknowns = kMaxFapGroup + kMaxGroupRows;
-struct Scratch {
-  std::array<std::array<double, kMaxUnknowns>, kMaxGroupRows> at;  // A, all n unknowns
-  std::array<double, kMaxUnknowns * kMaxUnknowns> m;  // normal matrix / Cholesky factor, stride k
-  std::array<std::uint8_t, kMaxUnknowns> nz;  // the active unknowns with A[r][.] != 0 / rows with l[.][i] != 0
-  std::array<std::uint8_t, kMaxUnknowns * kMaxUnknowns> col_nz;  // per column of L, its rows with l != 0
-};
-
 // Cost: A is sparse (on Song's lip group ~93% of the FAP and corrector
 // responses are exactly 0: a field moves only the FPs near it), so the normal
 // equations are built from each row's non-zero entries (Σ_r nnz_r² instead of
@@ -51,7 +40,7 @@ struct Scratch {
 // Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
 // (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
 void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
-                 std::array<double, kNumFaps>* eff, float* w, size_t nw, Scratch* s) {
+                 std::array<double, kNumFaps>* eff, float* w, size_t nw, JointSolveScratch* s) {
   int nf = 0;
   std::array<int, kMaxFapGroup> fj{};  // group slots of the non-zero FAPs
   std::array<double, kMaxFapGroup> v{};
@@ -106,11 +95,13 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
     if (g.corrector[rows[r]] >= 0) corr[nc++] = rows[r];
   const int n = nf + nc;
   std::array<int, kMaxFapGroup> side{}, switched{};
-  std::array<char, kMaxUnknowns> on{};
+  std::array<char, kMaxJointUnknowns> on{};
   for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
   for (int a = 0; a < n; ++a) on[a] = a < nf || !row_targeted[corr[a - nf]];
-  std::array<double, kMaxUnknowns> rhs{}, x{}, vals;
-  std::array<int, kMaxUnknowns + 1> col_start;
+  std::array<double, kMaxJointUnknowns> rhs{}, x{}, vals, bt;  // bt: Aᵀt by unknown
+  std::array<char, kMaxJointUnknowns> dirty{};  // column changed or came on since the last pass
+  auto& gram = s->gram;
+  std::array<int, kMaxJointUnknowns + 1> col_start;
   auto& at = s->at;
   double* m = s->m.data();
   auto column = [&](int a) {
@@ -128,40 +119,77 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
   for (int a = 0; a < n; ++a) column(a);
   for (int pass = 0; pass < 2 * nf + 1; ++pass) {
     // Normal equations over the active unknowns, compacted to k x k (lower
-    // triangle, stride k), from the non-zeros of each row; correctors first,
-    // FAPs last (a FAP's column spans several FPs: eliminated first it would
-    // fill in the correctors' block; last, the fill-in stays in the FAP block).
-    std::array<int, kMaxUnknowns> act;
+    // triangle, stride k); correctors first, FAPs last (a FAP's column spans
+    // several FPs: eliminated first it would fill in the correctors' block;
+    // last, the fill-in stays in the FAP block). AᵀA and Aᵀt live by unknown
+    // across passes: the first pass builds them from the non-zeros of each
+    // row, later passes redo only the unknowns whose column changed side or
+    // that came on.
+    std::array<int, kMaxJointUnknowns> act;
     int k = 0;
     for (int a = nf; a < n; ++a)
       if (on[a]) act[k++] = a;
+    const int kc = k;  // correctors
     for (int a = 0; a < nf; ++a)
       if (on[a]) act[k++] = a;
-    for (int p = 0; p < k; ++p) std::fill(m + p * k, m + p * k + p + 1, 0.0);
-    std::fill(rhs.begin(), rhs.begin() + k, 0.0);
     std::uint8_t* nz = s->nz.data();
-    for (int r = 0; r < nr; ++r) {
-      const std::array<double, kMaxUnknowns>& ar = at[r];
-      int c = 0;
+    if (pass == 0) {
       for (int p = 0; p < k; ++p) {
-        const double value = ar[act[p]];
-        if (value == 0.0) continue;
-        nz[c] = static_cast<std::uint8_t>(p);
-        vals[c++] = value;
+        for (int q = 0; q <= p; ++q) gram[act[p]][act[q]] = 0.0;
+        bt[act[p]] = 0.0;
       }
-      for (int i = 0; i < c; ++i) {
-        const double vp = vals[i];
-        double* mp = m + nz[i] * k;
-        for (int j = 0; j <= i; ++j) mp[nz[j]] += vp * vals[j];
+      for (int r = 0; r < nr; ++r) {
+        const std::array<double, kMaxJointUnknowns>& ar = at[r];
+        int c = 0;
+        for (int p = 0; p < k; ++p) {
+          const double value = ar[act[p]];
+          if (value == 0.0) continue;
+          nz[c] = static_cast<std::uint8_t>(act[p]);
+          vals[c++] = value;
+        }
+        for (int i = 0; i < c; ++i) {
+          const double vp = vals[i];
+          std::array<double, kMaxJointUnknowns>& gp = gram[nz[i]];
+          for (int j = 0; j <= i; ++j) gp[nz[j]] += vp * vals[j];
+        }
+        if (t[r] != 0.0)
+          for (int i = 0; i < c; ++i) bt[nz[i]] += vals[i] * t[r];
       }
-      if (t[r] != 0.0)
-        for (int i = 0; i < c; ++i) rhs[nz[i]] += vals[i] * t[r];
+      for (int p = 0; p < k; ++p)
+        for (int q = 0; q < p; ++q) gram[act[q]][act[p]] = gram[act[p]][act[q]];
+    } else {
+      for (int a = 0; a < n; ++a) {
+        if (!dirty[a] || !on[a]) continue;
+        dirty[a] = 0;
+        // Row a against every active unknown, rows ascending (as the first pass sums them).
+        std::array<double, kMaxJointUnknowns>& ga = gram[a];
+        for (int q = 0; q < k; ++q) ga[act[q]] = 0.0;
+        double b = 0.0;
+        for (int r = 0; r < nr; ++r) {
+          const std::array<double, kMaxJointUnknowns>& ar = at[r];
+          const double va = ar[a];
+          if (va == 0.0) continue;
+          for (int q = 0; q < k; ++q) {
+            const double vq = ar[act[q]];
+            if (vq != 0.0) ga[act[q]] += va * vq;
+          }
+          if (t[r] != 0.0) b += va * t[r];
+        }
+        bt[a] = b;
+        for (int q = 0; q < k; ++q) gram[act[q]][a] = ga[act[q]];
+      }
+    }
+    for (int p = 0; p < k; ++p) {
+      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+      double* mp = m + p * k;
+      for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
+      rhs[p] = bt[act[p]];
     }
     for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
     // Cholesky (lower triangle in place), right-looking, with the forward
     // solve L·y = rhs folded in; each column's non-zeros are kept for the
     // backward solve Lᵀ·x = y.
-    std::array<double, kMaxUnknowns>& y = rhs;
+    std::array<double, kMaxJointUnknowns>& y = rhs;
     int nnz = 0;
     for (int i = 0; i < k; ++i) {
       const double d = m[i * k + i];
@@ -180,10 +208,22 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
         s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
         y[p] -= l * y[i];
       }
-      for (int a = 0; a < c; ++a) {
-        const double lpi = vals[a];
-        double* mp = m + nz[a] * k;
-        for (int b = 0; b <= a; ++b) mp[nz[b]] -= lpi * vals[b];
+      if (i < kc) {
+        for (int a = 0; a < c; ++a) {
+          const double lpi = vals[a];
+          double* mp = m + nz[a] * k;
+          for (int b = 0; b <= a; ++b) mp[nz[b]] -= lpi * vals[b];
+        }
+      } else {
+        // The FAP block is dense after fill-in: column i into vals by row
+        // (zeros included; subtracting 0 changes no entry), contiguous updates.
+        for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
+        for (int p = i + 1; p < k; ++p) {
+          const double lpi = vals[p];
+          if (lpi == 0.0) continue;
+          double* mp = m + p * k;
+          for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
+        }
       }
     }
     col_start[k] = nnz;
@@ -207,11 +247,12 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
         switched[a] = 1;
         side[a] = 1 - side[a];
         column(a);
+        dirty[a] = 1;
       } else {
         on[a] = 0;
         x[a] = 0.0;
         for (int c = 0; c < nc; ++c)
-          if (corr[c] == g.row[fj[a]]) on[nf + c] = 1;
+          if (corr[c] == g.row[fj[a]] && !on[nf + c]) on[nf + c] = dirty[nf + c] = 1;
       }
     }
     if (!changed) break;
@@ -233,13 +274,21 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
 
 }  // namespace
 
-JointSolveWorkspace make_joint_solve_workspace(const Rig&) { return JointSolveWorkspace{}; }
+JointSolveWorkspace make_joint_solve_workspace(const Rig& rig) {
+  JointSolveWorkspace w;
+  if (!rig.fap_groups.empty()) w.scratch.resize(1);
+  return w;
+}
 
 void solve_fap_groups(const Rig& rig, const Pose& pose, std::array<double, kNumFaps>* eff, float* weights,
-                      std::size_t num_weights, JointSolveWorkspace*) {
+                      std::size_t num_weights, JointSolveWorkspace* workspace) {
   if (rig.fap_groups.empty()) return;
   const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
-  Scratch s;  // uninitialised: every entry read is written first
+  if (workspace && !workspace->scratch.empty()) {
+    for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, eff, weights, num_weights, &workspace->scratch[0]);
+    return;
+  }
+  JointSolveScratch s;  // uninitialised: every entry read is written first
   for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, eff, weights, num_weights, &s);
 }
 

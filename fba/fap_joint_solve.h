@@ -13,22 +13,42 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "fba/rig.h"
 
 namespace fba {
 
-// Caller-owned state of the group solves (one per animation; not shared
-// between threads). nullptr where a workspace is asked for means "none".
-struct JointSolveWorkspace {};
+constexpr int kMaxJointUnknowns = kMaxFapGroup + kMaxGroupRows;  // FAPs + correctors of one group
 
-// A workspace sized for the rig's groups (allocates once).
+// Scratch of one group solve (internal to fap_joint_solve.cpp; fixed size,
+// ~240 KB). Row-major A (at[r][a]: row r of unknown a's column), AᵀA by
+// unknown (kept across the active-set passes), the compacted normal matrix /
+// Cholesky factor and the non-zero index lists.
+struct JointSolveScratch {
+  std::array<std::array<double, kMaxJointUnknowns>, kMaxGroupRows> at;
+  std::array<std::array<double, kMaxJointUnknowns>, kMaxJointUnknowns> gram;
+  std::array<double, kMaxJointUnknowns * kMaxJointUnknowns> m;
+  std::array<std::uint8_t, kMaxJointUnknowns> nz;
+  std::array<std::uint8_t, kMaxJointUnknowns * kMaxJointUnknowns> col_nz;
+};
+
+// Caller-owned state of the group solves: the scratch on the heap (one per
+// animation; not shared between threads). Without one (nullptr, or a
+// default-constructed workspace) the scratch lives on the solver's stack.
+struct JointSolveWorkspace {
+  std::vector<JointSolveScratch> scratch;  // 1 when the rig has groups
+};
+
+// A workspace for the rig (allocates once).
 JointSolveWorkspace make_joint_solve_workspace(const Rig& rig);
 
 // Solves every group of rig.fap_groups for the current pose's joint transforms:
 // rewrites (*eff)[n-1] (FAPU counts) of the FAPs of every group with two or
 // more non-zero values, and adds the corrector deformer weights to
-// weights[0, num_weights). No allocation. workspace may be nullptr.
+// weights[0, num_weights). No allocation. workspace may be nullptr (then
+// ~240 KB of stack).
 void solve_fap_groups(const Rig& rig, const Pose& pose, std::array<double, kNumFaps>* eff, float* weights,
                       std::size_t num_weights, JointSolveWorkspace* workspace);
 
