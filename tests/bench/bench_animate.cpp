@@ -1,10 +1,14 @@
 // FAP frame -> positions, end to end, on Song (issue 6 target: >= 10 000
 // frames/s, single thread): FapState::apply (held FAPs, left/right
-// interpolation) + fill + FAP 1/2 expansion + animate (fap_to_pose + evaluate).
-// Frames come from the real Xface joy.fap (samples/streams) and the decoded
-// angry_0 stream (all FAP groups incl. head and eyes), cycled.
+// interpolation) + fill + FAP 1/2 expansion + animate (fap_to_pose, evaluate,
+// fold limiter). Frames come from the real Xface joy.fap (samples/streams),
+// the decoded angry_0 stream (all FAP groups incl. head and eyes) and the
+// decoded 4500-frame headmotion_long stream, cycled. The BM_Stage_* cases
+// time the stages of animate() alone on the angry_0 frames with viseme and
+// expression (values, poses and positions precomputed per frame).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "codec/fap_text.h"
@@ -73,6 +77,110 @@ void BM_AnimateSong_Angry0(benchmark::State& state) {
 void BM_AnimateSong_Angry0_WithVisemeAndExpression(benchmark::State& state) {
   run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", true);
 }
+void BM_AnimateSong_HeadmotionLong(benchmark::State& state) {
+  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/headmotion_long.fap", false);
+}
+
+// Stages of animate() on the angry_0 frames with viseme and expression.
+struct Stages {
+  fba::Rig rig;
+  std::vector<fba::FapValues> values;  // per frame, after FapState and FAP 1/2 expansion
+  std::vector<fba::Pose> poses;        // fap_to_pose of each (before the fold limiter)
+  std::string error;
+};
+
+const Stages& stages() {
+  static Stages st;
+  static bool done = false;
+  if (done) return st;
+  done = true;
+  fba::Face face;
+  if (fba::Status s = fba::eval::load_sample_face(FBA_SOURCE_DIR, "song", &face); !s) {
+    st.error = s.message;
+    return st;
+  }
+  if (fba::Status s = fba::build_rig(face, fba::RigOptions{}, &st.rig); !s) {
+    st.error = s.message;
+    return st;
+  }
+  std::vector<fba::FapFrame> frames = load_frames(std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap");
+  if (frames.empty()) st.error = "no frames in angry_0.fap";
+  fba::FapState fap_state;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    frames[i].mask[0] = frames[i].mask[1] = true;
+    frames[i].viseme = fba::Viseme{static_cast<int>(i % 15), static_cast<int>((i + 3) % 15), static_cast<int>(i % 64), 0};
+    frames[i].expression = fba::Expression{static_cast<int>(i % 7), 40, 1, 20, 0, 0};
+    fba::FapValues v;
+    fap_state.apply(frames[i]);
+    fap_state.fill(&v);
+    fba::add_high_level_faps(fba::default_high_level_table(), &v);
+    st.values.push_back(v);
+    st.poses.push_back(fba::make_pose(st.rig));
+    fba::fap_to_pose(st.rig, v, &st.poses.back());
+  }
+  return st;
+}
+
+void BM_Stage_FapToPose(benchmark::State& state) {
+  const Stages& st = stages();
+  if (!st.error.empty()) {
+    state.SkipWithError(st.error.c_str());
+    return;
+  }
+  fba::Pose pose = fba::make_pose(st.rig);
+  size_t k = 0;
+  for (auto _ : state) {
+    fba::fap_to_pose(st.rig, st.values[k], &pose);
+    benchmark::DoNotOptimize(pose.weights.data());
+    if (++k == st.values.size()) k = 0;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_Stage_Evaluate(benchmark::State& state) {
+  const Stages& st = stages();
+  if (!st.error.empty()) {
+    state.SkipWithError(st.error.c_str());
+    return;
+  }
+  fba::MeshPositions positions = fba::make_positions(st.rig);
+  size_t k = 0;
+  for (auto _ : state) {
+    fba::evaluate(st.rig, st.poses[k], &positions);
+    benchmark::DoNotOptimize(positions[st.rig.skin_mesh].data());
+    if (++k == st.poses.size()) k = 0;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+// The fold limiter after evaluate (the copy of pose and positions it starts
+// from is timed too; BM_Stage_Copy gives that copy alone).
+void stage_fold(benchmark::State& state, bool limit) {
+  const Stages& st = stages();
+  if (!st.error.empty()) {
+    state.SkipWithError(st.error.c_str());
+    return;
+  }
+  std::vector<fba::MeshPositions> evaluated;
+  for (const fba::Pose& p : st.poses) {
+    evaluated.push_back(fba::make_positions(st.rig));
+    fba::evaluate(st.rig, p, &evaluated.back());
+  }
+  fba::RigFrame frame = fba::make_frame(st.rig);
+  size_t k = 0, folded = 0;
+  for (auto _ : state) {
+    frame.pose.weights = st.poses[k].weights;  // same size: no allocation
+    frame.pose.joints = st.poses[k].joints;
+    for (size_t m = 0; m < frame.positions.size(); ++m)
+      std::copy(evaluated[k][m].begin(), evaluated[k][m].end(), frame.positions[m].begin());
+    if (limit) folded += static_cast<size_t>(fba::limit_folds(st.rig, &frame.limiter, &frame.pose, &frame.positions).folded);
+    benchmark::DoNotOptimize(frame.positions[st.rig.skin_mesh].data());
+    if (++k == st.poses.size()) k = 0;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  if (limit) state.counters["folded/frame"] = static_cast<double>(folded) / static_cast<double>(state.iterations());
+}
+void BM_Stage_FoldLimit(benchmark::State& state) { stage_fold(state, true); }
+void BM_Stage_Copy(benchmark::State& state) { stage_fold(state, false); }
+
 // The FAP-state part alone (apply + fill + FAP 1/2 expansion): what this
 // layer adds to the rig's evaluation.
 void BM_FapStateAndHighLevel(benchmark::State& state) {
@@ -102,6 +210,11 @@ BENCHMARK(BM_FapStateAndHighLevel);
 BENCHMARK(BM_AnimateSong_XfaceJoy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_Angry0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_Angry0_WithVisemeAndExpression)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimateSong_HeadmotionLong)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Stage_FapToPose)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Stage_Evaluate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Stage_FoldLimit)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Stage_Copy)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 // Rig benchmarks: build time on Song, evaluation per frame with every field and
-// joint active, on Song and on a subdivided Song of about 50 000 vertices.
+// joint active, on Song, on a 50 000-vertex Song (subdivided, then decimated
+// to 50 000 skin vertices) and on a 188k-vertex Song (3 subdivisions).
 // Reports frames/s and ns per influenced vertex (field entries + skinned vertices).
 // Run: build-rig/tests/bench/bench_rig   (Song from samples/faces/song.glb, else ../shared)
 #include <cstdio>
@@ -30,18 +31,34 @@ const Face* song() {
   return ok ? &face : nullptr;
 }
 
-const Face* big_song() {
+// Song subdivided (1-to-4) `levels` times: 2942 -> 11.7k -> 47k -> 188k skin vertices.
+Face subdivided_song(int levels) {
+  Face cur = *song();
+  for (int i = 0; i < levels; ++i) {
+    Face next;
+    if (!subdivide_skin(cur, &next).ok()) break;
+    cur = std::move(next);
+  }
+  return cur;
+}
+
+// The 50 000-vertex Song: subdivided past 50 000 (188k), then
+// decimated back to 50 000 skin vertices (FPs carried by both).
+const Face* song_50k() {
   static Face face;
   static bool done = false;
   if (!done) {
     done = true;
-    Face cur = *song();
-    while (skin_vertex_count(cur) < 50000) {
-      Face next;
-      if (!subdivide_skin(cur, &next).ok()) break;
-      cur = std::move(next);
-    }
-    face = std::move(cur);
+    if (!decimate_skin(subdivided_song(3), 50000, &face).ok()) face = subdivided_song(2);
+  }
+  return &face;
+}
+const Face* song_188k() {
+  static Face face;
+  static bool done = false;
+  if (!done) {
+    done = true;
+    face = subdivided_song(3);
   }
   return &face;
 }
@@ -91,7 +108,8 @@ void run_evaluate(benchmark::State& state, const Face* face) {
 }
 
 void BM_EvaluateSong(benchmark::State& state) { run_evaluate(state, song()); }
-void BM_EvaluateSong50k(benchmark::State& state) { run_evaluate(state, song() ? big_song() : nullptr); }
+void BM_EvaluateSong50k(benchmark::State& state) { run_evaluate(state, song() ? song_50k() : nullptr); }
+void BM_EvaluateSong188k(benchmark::State& state) { run_evaluate(state, song() ? song_188k() : nullptr); }
 
 void BM_AnimateSong(benchmark::State& state) {
   const Face* face = song();
@@ -128,6 +146,7 @@ void BM_BuildRigSong(benchmark::State& state) {
 
 BENCHMARK(BM_EvaluateSong)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateSong50k)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateSong188k)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BuildRigSong)->Unit(benchmark::kMillisecond);
 
