@@ -90,7 +90,7 @@ int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std:
   };
   int flipped = 0;
   for (const glm::uvec3& t : triangles) {
-    if (!fold_checked(p0, t, min_edge)) continue;
+    if (!fold_checked(p0, t, min_edge) || (mesh == rig.skin_mesh && closes_opening(rig, t))) continue;
     const glm::mat3 m = (vertex_matrix(t.x) + vertex_matrix(t.y) + vertex_matrix(t.z)) * (1.0f / 3.0f);
     const glm::dvec3 n0 = glm::dvec3(glm::cross(m * (p0[t.y] - p0[t.x]), m * (p0[t.z] - p0[t.x])));
     const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);

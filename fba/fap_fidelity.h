@@ -100,7 +100,8 @@ Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeC
 // from the neutral normal carried by the triangle's skinning (the mean of its
 // vertices' blended joint matrices): rigid head, jaw and eye rotations are not
 // flips, folds made by fields or by skin-weight blending are. Only triangles
-// passing fold_checked(neutral, t, min_edge) count (fba/fold_limiter.h; pass
+// passing fold_checked(neutral, t, min_edge) and, on the skin, not
+// closes_opening(rig, t) count (fba/fold_limiter.h; pass
 // fold_min_edge(rig.neutral[mesh], triangles), computed once).
 int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
                           const std::vector<glm::uvec3>& triangles, double min_edge);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
 namespace fba {
@@ -81,6 +82,16 @@ double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<
   return kFoldMinEdgeShare * edges[edges.size() / 2];
 }
 
+bool closes_opening(const Rig& rig, const glm::uvec3& t) {
+  const std::vector<Region>& label = rig.regions.label;
+  if (t.x >= label.size() || t.y >= label.size() || t.z >= label.size()) return false;
+  bool has[7] = {};
+  for (int k = 0; k < 3; ++k) has[static_cast<int>(label[t[k]])] = true;
+  auto both = [&](Region a, Region b) { return has[static_cast<int>(a)] && has[static_cast<int>(b)]; };
+  return both(Region::kUpperLip, Region::kLowerLip) || both(Region::kUpperLidL, Region::kLowerLidL) ||
+         both(Region::kUpperLidR, Region::kLowerLidR);
+}
+
 bool fold_checked(const std::vector<glm::vec3>& p, const glm::uvec3& t, double min_edge) {
   const size_t n = p.size();
   if (t.x >= n || t.y >= n || t.z >= n) return false;
@@ -109,7 +120,7 @@ FoldLimiter make_fold_limiter(const Rig& rig) {
   };
   const double min_edge = fold_min_edge(p0, rig.skin_triangles);
   for (const glm::uvec3& t : rig.skin_triangles) {
-    if (!fold_checked(p0, t, min_edge)) continue;
+    if (!fold_checked(p0, t, min_edge) || closes_opening(rig, t)) continue;
     const glm::vec3 n0 = glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]);
     lim.triangles.push_back(t);
     lim.neutral_normal.push_back(n0);
@@ -211,7 +222,6 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
     }
     fr.find_folds(p, &lim.folded);
   }
-  report.remaining = static_cast<int>(lim.folded.size());
   report.fields_limited = static_cast<int>(lim.limited.size());
   for (std::uint32_t f : lim.limited) {
     report.min_scale = std::min(report.min_scale, lim.scale[f]);
@@ -220,6 +230,23 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
     lim.mark[f] = 0;
   }
   lim.limited.clear();
+  // What the fields cannot undo, the jaw's skin blending folds (a jaw shifted
+  // or thrust far past the upper lip): scale the jaw's motion back likewise.
+  const JointPose jaw = pose->joints[kJointJaw];
+  const bool jaw_moves = jaw.translation != glm::vec3(0.0f) || jaw.rotation != glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  for (int step = 0; step < kMaxSteps && !lim.folded.empty() && jaw_moves; ++step) {
+    report.jaw_scale = step == kMaxSteps - 1 ? 0.0f : report.jaw_scale * kStep;
+    pose->joints[kJointJaw].rotation = glm::slerp(glm::quat(1.0f, 0.0f, 0.0f, 0.0f), jaw.rotation, report.jaw_scale);
+    pose->joints[kJointJaw].translation = jaw.translation * report.jaw_scale;
+    evaluate(rig, *pose, positions);
+    const std::array<glm::mat4, kNumJoints> m2 = joint_matrices(rig, *pose);
+    for (int j = 0; j < kNumJoints; ++j) {
+      fr.lin[j] = glm::mat3(m2[j]);
+      fr.still[j] = fr.lin[j] == glm::mat3(1.0f);
+    }
+    fr.find_folds(p, &lim.folded);
+  }
+  report.remaining = static_cast<int>(lim.folded.size());
   return report;
 }
 

@@ -14,12 +14,14 @@
 // Fold test (the one of fba/fap_fidelity.h count_flipped_skinned): triangle
 // (a, b, c) folds when dot(N0', N1) < 0, N1 = (b − a) × (c − a) of the posed
 // positions and N0' the neutral normal carried by the mean linear part of its
-// vertices' skinning. Folds caused by the joints alone (skin blending) are not
-// the fields' and are left (no field to scale). Triangles far below the mesh's
+// vertices' skinning. Folds the fields cannot undo come from the jaw's skin
+// blending (a jaw shifted or thrust far past the upper lip): then the jaw's
+// rotation and translation are scaled back the same way. Triangles far below the mesh's
 // resolution (longest edge under kFoldMinEdgeShare of the median edge: Song
 // has 4, at its mouth corners, under 0.23 model units against a median of
 // 2.35) are not checked: their orientation is invisible and they would stop
-// whole muscles for nothing.
+// whole muscles for nothing; nor are triangles that close an opening
+// (closes_opening below).
 //
 // Based on: issue 6 ("no triangle flips ... at every FAP's range extremes",
 // "real streams animate without a flipped triangle"); the limit is a
@@ -40,6 +42,12 @@ constexpr double kFoldMinEdgeShare = 0.1;
 // kFoldMinEdgeShare x the median edge length of the triangles (model units): a
 // triangle whose longest edge is shorter is not checked for folds. Allocates.
 double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles);
+
+// Whether skin triangle t joins the upper and the lower lip, or the upper and
+// the lower lid of one eye (Rig::regions): it closes an opening of the mesh
+// (Song's lip strip, MediaPipe's closed eyes) and must stretch and turn when
+// the opening opens, so it is not fold-checked either.
+bool closes_opening(const Rig& rig, const glm::uvec3& t);
 
 // Whether the fold test applies to triangle t at rest (non-degenerate, longest edge >= min_edge).
 bool fold_checked(const std::vector<glm::vec3>& positions, const glm::uvec3& t, double min_edge);
@@ -69,6 +77,7 @@ struct FoldReport {
   int remaining = 0;      // still folded after (joint-caused folds)
   int fields_limited = 0; // fields whose weight was scaled back
   float min_scale = 1.0f; // smallest factor applied to a field (1: none)
+  float jaw_scale = 1.0f; // factor applied to the jaw's rotation and translation (1: none)
 };
 
 // Scales back the fields folding the skin in *pose / *positions (which must

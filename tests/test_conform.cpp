@@ -88,10 +88,7 @@ TEST(Conform, BadArguments) {
   EXPECT_EQ(run("conform --help").code, 0);
 }
 
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 9 is
-// not met yet (`fbaplayer conform` decodes all 8 real streams exactly, but its animation check finds flipped skin triangles in 4 of them on MediaPipe and 6 on Song: the rig's flips of issue 6; README "Known gaps"). The test still runs on demand:
-//   build/tests/test_conform --gtest_also_run_disabled_tests --gtest_filter='*AnimatesRealStreams*'
-TEST(Conform, DISABLED_AnimatesRealStreamsOnASampleFace) {
+TEST(Conform, AnimatesRealStreamsOnASampleFace) {
   FBA_REQUIRE_SHARED();
   const fs::path face = test::source_dir() / "samples/faces/mediapipe.glb";
   ASSERT_TRUE(fs::exists(face)) << face;

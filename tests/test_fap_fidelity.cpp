@@ -82,7 +82,10 @@ TEST_P(FapFidelity, DISABLED_EveryFapMovesItsFeaturePointFoldFree) {
 }
 
 // DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
-// not met yet (the rig folds skin triangles at the standard's full default ranges on all three faces: Song 78, MediaPipe 63, cgal-head 69 (FAP, sign) pairs; README "Known gaps"). The test still runs on demand:
+// met on the skin (the fold limiter, fba/fold_limiter.h, scales back fields and
+// the jaw), not yet on the tongue mesh at the tongue FAPs' extremes (Song: FAP 43
+// +-1080, 45 -1080, 47 tongue_roll; the limiter checks skin triangles only;
+// README "Known gaps"). Run on demand:
 //   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*RangeExtremes*'
 TEST_P(FapFidelity, DISABLED_RangeExtremesNeitherFlipNorExplode) {
   FBA_REQUIRE_SAMPLE_FACES();

@@ -159,22 +159,8 @@ TEST(FapMapping, MusclesAloneByVariant) {
   }
 }
 
-// A triangle with a vertex on each side of the mouth or an eye: it closes an
-// opening of a closed mesh (MediaPipe as shipped, cgal-head) and must stretch
-// (or fold) when the opening opens; not counted.
-bool closes_opening(const Rig& rig, const glm::uvec3& t) {
-  bool up = false, low = false, ul = false, ll = false, ur = false, lr = false;
-  for (int k = 0; k < 3; ++k) {
-    const Region r = rig.regions.label[t[k]];
-    up |= r == Region::kUpperLip;
-    low |= r == Region::kLowerLip;
-    ul |= r == Region::kUpperLidL;
-    ll |= r == Region::kLowerLidL;
-    ur |= r == Region::kUpperLidR;
-    lr |= r == Region::kLowerLidR;
-  }
-  return (up && low) || (ul && ll) || (ur && lr);
-}
+// closes_opening (fba/fold_limiter.h): a triangle closing an opening of the mesh
+// must stretch (or fold) when the opening opens; not counted.
 
 bool flipped(const glm::vec3& a0, const glm::vec3& b0, const glm::vec3& c0, const glm::vec3& a1, const glm::vec3& b1,
              const glm::vec3& c1) {

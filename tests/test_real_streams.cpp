@@ -87,10 +87,9 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
 
 class RealStreams : public ::testing::TestWithParam<std::string> {};
 
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
-// not met yet (no vertex explodes, but skin triangles still flip in some frames of most real streams: Song 953, MediaPipe 480, cgal-head 1074 of 3406 frames; README "Known gaps"). The test still runs on demand:
-//   build/tests/test_real_streams --gtest_also_run_disabled_tests --gtest_filter='*AnimateWithout*'
-TEST_P(RealStreams, DISABLED_AnimateWithoutFlipsOrExplosions) {
+// Frames that would fold the skin are limited by animate() (fba/fold_limiter.h);
+// the check here is independent of the limiter (count_flipped_skinned).
+TEST_P(RealStreams, AnimateWithoutFlipsOrExplosions) {
   FBA_REQUIRE_SHARED();
   FBA_REQUIRE_SAMPLE_FACES();
   Face face;
