@@ -3,7 +3,8 @@
 // interpolation) + fill + FAP 1/2 expansion + animate (fap_to_pose, evaluate,
 // fold limiter). Frames come from the real Xface joy.fap (samples/streams),
 // the decoded angry_0 stream (all FAP groups incl. head and eyes) and the
-// decoded 4500-frame headmotion_long stream, cycled. The BM_Stage_* cases
+// decoded 4500-frame headmotion_long stream, cycled; *_NoFoldLimit: the same
+// with RigFrame::limit_folds off. The BM_Stage_* cases
 // time the stages of animate() alone on the angry_0 frames with viseme and
 // expression (values, poses and positions precomputed per frame).
 #include <benchmark/benchmark.h>
@@ -28,7 +29,7 @@ std::vector<fba::FapFrame> load_frames(const std::string& path) {
   return frames;
 }
 
-void run(benchmark::State& state, const std::string& stream, bool with_viseme) {
+void run(benchmark::State& state, const std::string& stream, bool with_viseme, bool limit_folds = true) {
   fba::Face face;
   if (fba::Status s = fba::eval::load_sample_face(FBA_SOURCE_DIR, "song", &face); !s) {
     state.SkipWithError(s.message.c_str());
@@ -53,6 +54,7 @@ void run(benchmark::State& state, const std::string& stream, bool with_viseme) {
   fba::FapState fap_state;
   fba::FapValues values;
   fba::RigFrame frame = fba::make_frame(rig);
+  frame.limit_folds = limit_folds;
   size_t k = 0;
   for (auto _ : state) {
     fap_state.apply(frames[k]);
@@ -76,6 +78,16 @@ void BM_AnimateSong_Angry0(benchmark::State& state) {
 }
 void BM_AnimateSong_Angry0_WithVisemeAndExpression(benchmark::State& state) {
   run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", true);
+}
+// The same without the fold limiter (RigFrame::limit_folds = false): fap_to_pose + evaluate.
+void BM_AnimateSong_XfaceJoy_NoFoldLimit(benchmark::State& state) {
+  run(state, std::string(FBA_SOURCE_DIR) + "/samples/streams/joy.fap", false, false);
+}
+void BM_AnimateSong_Angry0_NoFoldLimit(benchmark::State& state) {
+  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", false, false);
+}
+void BM_AnimateSong_Angry0_WithVisemeAndExpression_NoFoldLimit(benchmark::State& state) {
+  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", true, false);
 }
 void BM_AnimateSong_HeadmotionLong(benchmark::State& state) {
   run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/headmotion_long.fap", false);
@@ -211,6 +223,9 @@ BENCHMARK(BM_AnimateSong_XfaceJoy)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_Angry0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_Angry0_WithVisemeAndExpression)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong_HeadmotionLong)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimateSong_XfaceJoy_NoFoldLimit)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimateSong_Angry0_NoFoldLimit)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimateSong_Angry0_WithVisemeAndExpression_NoFoldLimit)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stage_FapToPose)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stage_Evaluate)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Stage_FoldLimit)->Unit(benchmark::kMicrosecond);
