@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <queue>
+#include <utility>
+#include <cstdio>
+#include <cstdlib>
 
 #include <glm/geometric.hpp>
 
@@ -32,6 +36,14 @@ Polyline make_polyline(std::vector<glm::dvec3> pts) {
   return l;
 }
 
+// Half-width of the band about the lip line between the inner and outer lip
+// corners that belongs to both lips (fraction of MW0).
+constexpr double kCommissureBand = 0.01;
+
+// The upper lid reaches at most this share of the way from the lid line to the
+// brow's middle FP (4.3/4.4).
+constexpr double kLidBrowShare = 0.7;
+
 struct EyeFrame {
   bool valid = false;
   double x_min = 0, x_max = 0;  // band in x
@@ -41,7 +53,7 @@ struct EyeFrame {
 };
 
 EyeFrame make_eye(const Face& face, FpId outer, FpId inner, FpId upper, FpId lower, FpId lower_outer,
-                  FpId brow_mid, const Fapu& fapu) {
+                  FpId upper_fold, FpId brow_mid, const Fapu& fapu) {
   EyeFrame e;
   if (!face.has_fp(outer) || !face.has_fp(inner)) return e;
   const glm::dvec3 po = face.fp_position(outer), pi = face.fp_position(inner);
@@ -69,6 +81,17 @@ EyeFrame make_eye(const Face& face, FpId outer, FpId inner, FpId upper, FpId low
     e.up = half_open + 0.4 * (face.fp_position(brow_mid).y - y_mid - half_open);
   else
     e.up = 2.0 * half_open;
+  // The upper lid reaches at least to its fold FP (3.13/3.14, "center of upper
+  // outer eyelid"), with a margin of a tenth of that height (the recognition
+  // harness's lid polygon has that FP as its top vertex).
+  // Placed FPs can put the fold on the brow: the lid stops at kLidBrowShare of
+  // the way up to the brow's middle FP.
+  if (face.has_fp(upper_fold)) {
+    const glm::dvec3 f = face.fp_position(upper_fold);
+    double h = f.y - e.line.at(f.x);
+    if (face.has_fp(brow_mid)) h = std::min(h, kLidBrowShare * (face.fp_position(brow_mid).y - e.line.at(f.x)));
+    e.up = std::max(e.up, 1.1 * h);
+  }
   if (face.has_fp(lower_outer) && face.fp_position(lower_outer).y < y_mid - half_open_low)
     e.down = 1.1 * (y_mid - face.fp_position(lower_outer).y);
   else
@@ -220,10 +243,25 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
                                                  : face.fp_position(k22).y + fapu.mns0;
     const double y_bottom = face.has_fp({2, 1}) ? face.fp_position({2, 1}).y
                                                    : face.fp_position(k23).y - 1.5 * fapu.mns0;
+    // Between the inner and the outer lip corners (the commissure) the line runs
+    // on to the outer corners 8.3/8.4; there a band of kCommissureBand·MW0 about
+    // the line is left to both lips (where they join, both lips' muscles move it).
+    Polyline outer_line = line;
+    for (FpId c : {FpId{8, 3}, FpId{8, 4}})
+      if (face.has_fp(c)) {
+        const glm::dvec3 q = face.fp_position(c);
+        if (q.x > outer_line.pts.back().x) outer_line.pts.push_back({q.x, q.y});
+        if (q.x < outer_line.pts.front().x) outer_line.pts.insert(outer_line.pts.begin(), glm::dvec2(q.x, q.y));
+      }
+    const double band = kCommissureBand * fapu.mw0;
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const glm::dvec3 p = mesh.positions[v];
       if (p.x <= x_min || p.x >= x_max || p.z < z_min || p.y > y_top || p.y < y_bottom) continue;
-      if (p.x <= x_in_min || p.x >= x_in_max) continue;  // commissure: both lips
+      if (p.x <= x_in_min || p.x >= x_in_max) {
+        const double dy = p.y - outer_line.at(p.x);
+        if (std::abs(dy) > band) r.label[v] = dy > 0 ? Region::kUpperLip : Region::kLowerLip;
+        continue;
+      }
       r.label[v] = p.y >= line.at(p.x) ? Region::kUpperLip : Region::kLowerLip;
     }
     // The loop's own chains, and the lip FPs, are always on their own side.
@@ -245,19 +283,19 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
 
   // Eyes (left = +X: outer 3.7, inner 3.11, lids 3.1/3.3, lower fold 3.9, brow 4.3).
   struct EyeSpec {
-    FpId outer, inner, upper, lower, lower_outer, brow;
+    FpId outer, inner, upper, lower, lower_outer, upper_fold, brow;
     Region up_label, low_label;
     bool* has;
     int* loop;
   };
   const EyeSpec eyes[2] = {
-      {{3, 7}, {3, 11}, {3, 1}, {3, 3}, {3, 9}, {4, 3}, Region::kUpperLidL, Region::kLowerLidL, &r.has_eye_l,
+      {{3, 7}, {3, 11}, {3, 1}, {3, 3}, {3, 9}, {3, 13}, {4, 3}, Region::kUpperLidL, Region::kLowerLidL, &r.has_eye_l,
        &r.eye_loop_l},
-      {{3, 12}, {3, 8}, {3, 2}, {3, 4}, {3, 10}, {4, 4}, Region::kUpperLidR, Region::kLowerLidR, &r.has_eye_r,
+      {{3, 12}, {3, 8}, {3, 2}, {3, 4}, {3, 10}, {3, 14}, {4, 4}, Region::kUpperLidR, Region::kLowerLidR, &r.has_eye_r,
        &r.eye_loop_r},
   };
   for (const EyeSpec& s : eyes) {
-    const EyeFrame e = make_eye(face, s.outer, s.inner, s.upper, s.lower, s.lower_outer, s.brow, fapu);
+    const EyeFrame e = make_eye(face, s.outer, s.inner, s.upper, s.lower, s.lower_outer, s.upper_fold, s.brow, fapu);
     if (!e.valid) continue;
     *s.has = true;
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -278,10 +316,12 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
 }
 
 bool region_allowed(ZoneCut cut, Side side, Region r) {
+  // Only the orbicularis oculi moves an eyelid: every other muscle that reaches
+  // one would open or close the eye.
   switch (cut) {
-    case ZoneCut::kNone: return true;
-    case ZoneCut::kAboveMouth: return r != Region::kLowerLip;
-    case ZoneCut::kBelowMouth: return r != Region::kUpperLip;
+    case ZoneCut::kNone: return !is_lid(r);
+    case ZoneCut::kAboveMouth: return r != Region::kLowerLip && !is_lid(r);
+    case ZoneCut::kBelowMouth: return r != Region::kUpperLip && !is_lid(r);
     case ZoneCut::kAboveEyes: return !is_lid(r);
     case ZoneCut::kBelowEyes: return !is_lid(r) && r != Region::kUpperLip && r != Region::kLowerLip;
     case ZoneCut::kEyelids:
@@ -382,6 +422,214 @@ void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_
     cur.swap(next);
   }
   for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = cur[slot[topo.canon(vertices[i])]];
+}
+
+// Based on: Dijkstra's shortest paths over the mesh edges (multi-source, from
+// the cut vertices) and a raised-cosine ramp of the field over `width`.
+void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas) {
+  if (vertices.empty() || cut.empty() || !(width > 0.0)) return;
+  const std::uint32_t n = topo.num_vertices;
+  std::vector<char> in_zone_c(n, 0);
+  for (std::uint32_t v : vertices) in_zone_c[topo.canon(v)] = 1;
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::uint32_t v : cut) {
+    const std::uint32_t c = topo.canon(v);
+    if (in_zone_c[c] || g[c] == 0.0) continue;
+    g[c] = 0.0;
+    queue.push({0.0, c});
+  }
+  while (!queue.empty()) {
+    const auto [d, c] = queue.top();
+    queue.pop();
+    if (d > g[c] || d >= width) continue;
+    for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
+      if (!in_zone_c[*nb]) continue;
+      const double nd = d + glm::length(glm::dvec3(skin.positions[*nb]) - glm::dvec3(skin.positions[c]));
+      if (nd < g[*nb]) {
+        g[*nb] = nd;
+        queue.push({nd, *nb});
+      }
+    }
+  }
+  constexpr double kPi = 3.14159265358979323846;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const double t = std::min(g[topo.canon(vertices[i])] / width, 1.0);
+    (*deltas)[i] *= static_cast<float>(0.5 * (1.0 - std::cos(kPi * t)));
+  }
+}
+
+namespace {
+// Whether the triangle (neutral corners p0..p2, deltas d0..d2) folds at some
+// weight in (0, k_max]: n(k) = (e1 + k·f1) × (e2 + k·f2), so
+// n0 · n(k) = A + B·k + C·k² with A = |n0|² > 0; it folds where that turns negative.
+bool folds_within(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& d0,
+                  const glm::dvec3& d1, const glm::dvec3& d2, double k_max) {
+  const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0, f1 = d1 - d0, f2 = d2 - d0;
+  const glm::dvec3 n0 = glm::cross(e1, e2);
+  const double A = glm::dot(n0, n0);
+  if (!(A > 0.0)) return false;
+  const double B = glm::dot(n0, glm::cross(e1, f2) + glm::cross(f1, e2));
+  const double C = glm::dot(n0, glm::cross(f1, f2));
+  auto f = [&](double k) { return A + k * (B + k * C); };
+  if (f(k_max) < 0.0) return true;
+  if (C > 0.0) {
+    const double k_min = -B / (2.0 * C);
+    if (k_min > 0.0 && k_min < k_max && f(k_min) < 0.0) return true;
+  }
+  return false;
+}
+}  // namespace
+
+// Based on: the fold condition of a linearly moved triangle (its normal is
+// quadratic in the weight) and Laplacian (Jacobi) smoothing of the displacement
+// restricted to the folding triangles, so the field keeps its shape elsewhere.
+int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
+                      const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,
+                      double full_displacement, double margin, int max_iterations,
+                      std::vector<glm::vec3>* deltas) {
+  if (vertices.empty() || !(full_displacement > 0.0)) return 0;
+  const std::uint32_t n = topo.num_vertices;
+  std::vector<int> slot(n, -1);
+  std::vector<std::uint32_t> canon_ids;
+  for (std::uint32_t v : vertices) {
+    const std::uint32_t c = topo.canon(v);
+    if (slot[c] < 0) {
+      slot[c] = static_cast<int>(canon_ids.size());
+      canon_ids.push_back(c);
+    }
+  }
+  const size_t ns = canon_ids.size();
+  std::vector<glm::dvec3> cur(ns, glm::dvec3(0.0));
+  for (size_t i = 0; i < vertices.size(); ++i) cur[slot[topo.canon(vertices[i])]] = glm::dvec3((*deltas)[i]);
+  auto delta_of = [&](std::uint32_t v) {
+    const int s = slot[topo.canon(v)];
+    return s < 0 ? glm::dvec3(0.0) : cur[s];
+  };
+  auto max_delta = [&] {
+    double m = 0.0;
+    for (const glm::dvec3& d : cur) m = std::max(m, glm::length(d));
+    return m;
+  };
+  double max_d = max_delta();
+  if (!(max_d > 0.0)) return 0;
+  double k_max = margin * full_displacement / max_d;
+  auto folds = [&](std::uint32_t t) {
+    const glm::uvec3& tr = triangles[t];
+    return folds_within(glm::dvec3(neutral[tr.x]), glm::dvec3(neutral[tr.y]), glm::dvec3(neutral[tr.z]),
+                        delta_of(tr.x), delta_of(tr.y), delta_of(tr.z), k_max);
+  };
+  // Active set: the folding triangles. A pass smooths their vertices and 1-rings,
+  // then re-tests only the triangles around the smoothed vertices (or all of the
+  // zone's triangles when k_max grew: a weaker peak lets every triangle go further).
+  std::vector<char> tri_seen(triangles.size(), 0);
+  std::vector<std::uint32_t> zone_tris;
+  for (std::uint32_t c : canon_ids)
+    for (std::uint32_t k = topo.vertex_face_offsets[c]; k < topo.vertex_face_offsets[c + 1]; ++k) {
+      const std::uint32_t t = topo.vertex_faces[k];
+      if (t < triangles.size() && !tri_seen[t]) {
+        tri_seen[t] = 1;
+        zone_tris.push_back(t);
+      }
+    }
+  std::fill(tri_seen.begin(), tri_seen.end(), 0);
+  std::vector<std::uint32_t> bad, candidates;
+  for (std::uint32_t t : zone_tris)
+    if (folds(t)) bad.push_back(t);
+  // The smoothing region: the vertices (and 1-rings) of every triangle that
+  // folded so far, dilated by one ring whenever kStall passes bring no fewer
+  // folds (a patch whose harmonic fill still folds needs a wider patch).
+  constexpr int kStall = 6;
+  constexpr int kMaxDilations = 4;
+  // The relaxation must not wipe out the muscle: it stops before the peak
+  // falls below kMinPeak of its start.
+  constexpr double kMinPeak = 0.6;
+  const double start_peak = max_d;
+  std::vector<glm::dvec3> saved;
+  int dilations = 0;
+  std::vector<char> in_region(ns, 0);
+  std::vector<std::uint32_t> region;
+  auto add = [&](int s) {
+    if (s >= 0 && !in_region[s]) {
+      in_region[s] = 1;
+      region.push_back(static_cast<std::uint32_t>(s));
+    }
+  };
+  std::vector<glm::dvec3> next(ns);
+  double k_checked = k_max;
+  size_t best = bad.size();
+  int stall = 0;
+  for (int it = 0; it < max_iterations && !bad.empty(); ++it) {
+    for (std::uint32_t t : bad)
+      for (std::uint32_t v : {triangles[t].x, triangles[t].y, triangles[t].z}) {
+        add(slot[topo.canon(v)]);
+        for (const std::uint32_t* nb = topo.neighbours_begin(v); nb != topo.neighbours_end(v); ++nb) add(slot[*nb]);
+      }
+    if (stall >= kStall && dilations < kMaxDilations) {
+      stall = 0;
+      ++dilations;
+      const size_t count = region.size();
+      for (size_t i = 0; i < count; ++i) {
+        const std::uint32_t c = canon_ids[region[i]];
+        for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) add(slot[*nb]);
+      }
+    }
+    for (std::uint32_t k : region) {
+      const std::uint32_t c = canon_ids[k];
+      const std::uint32_t deg = topo.degree(c);
+      next[k] = cur[k];
+      if (deg == 0) continue;
+      glm::dvec3 sum(0.0);
+      for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb)
+        if (slot[*nb] >= 0) sum += cur[slot[*nb]];
+      next[k] = 0.5 * cur[k] + 0.5 * sum / static_cast<double>(deg);
+    }
+    saved.assign(cur.begin(), cur.end());
+    for (std::uint32_t k : region) cur[k] = next[k];
+    max_d = max_delta();
+    if (!(max_d > kMinPeak * start_peak)) {
+      cur.swap(saved);
+      max_d = max_delta();
+      k_max = margin * full_displacement / max_d;
+      break;
+    }
+    k_max = margin * full_displacement / max_d;
+    bad.clear();
+    if (k_max > 1.002 * k_checked) {
+      k_checked = k_max;
+      for (std::uint32_t t : zone_tris)
+        if (folds(t)) bad.push_back(t);
+    } else {
+      candidates.clear();
+      for (std::uint32_t k : region) {
+        const std::uint32_t c = canon_ids[k];
+        for (std::uint32_t j = topo.vertex_face_offsets[c]; j < topo.vertex_face_offsets[c + 1]; ++j) {
+          const std::uint32_t t = topo.vertex_faces[j];
+          if (t < triangles.size() && !tri_seen[t]) {
+            tri_seen[t] = 1;
+            candidates.push_back(t);
+          }
+        }
+      }
+      for (std::uint32_t t : candidates) {
+        tri_seen[t] = 0;
+        if (folds(t)) bad.push_back(t);
+      }
+    }
+    if (bad.size() < best) {
+      best = bad.size();
+      stall = 0;
+    } else {
+      ++stall;
+    }
+  }
+  // A last full check (k_max may have drifted below the last full check's).
+  int left = 0;
+  for (std::uint32_t t : zone_tris) left += folds(t) ? 1 : 0;
+  for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = glm::vec3(cur[slot[topo.canon(vertices[i])]]);
+  return left;
 }
 
 std::vector<std::uint32_t> paper_zone(const Mesh& skin, const LinearMuscle& m) {

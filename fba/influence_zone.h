@@ -20,6 +20,11 @@
 //     IP, or for a sphincter to its ring) by mesh edges whose two ends both pass.
 //     Mesh connectivity thus removes islands (inner mouth, the other side of an
 //     opening) that distance alone keeps.
+//  3. Field shaping (build_rig): the field fades to 0 towards the vertices the
+//     cut removed (fade_field_at_cuts: raised cosine over a geodesic band as wide
+//     as twice what those vertices would move), its zone edge is smoothed
+//     (smooth_field_edges), and triangles that would still fold at full
+//     contraction are relaxed (relax_field_folds).
 #pragma once
 
 #include <cstdint>
@@ -85,6 +90,30 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
 // as 0). Openings have no edges, so lips and lids at an opening keep their motion.
 void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
                         std::vector<glm::vec3>* deltas, int iterations = 3);
+
+// Fades a field towards its cuts: `cut` are the vertices the muscle's geometry
+// reaches but its zone leaves out (a forbidden region, an unconnected island).
+// Every zone vertex's delta is scaled by m = ½(1 − cos(π·min(g/width, 1))),
+// g = the shortest path along mesh edges (model units) from the nearest cut
+// vertex, so the skin stretches over `width` instead of shearing one ring of
+// triangles. Vertices no path from a cut reaches keep their delta.
+void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas);
+
+// Relaxes a field (deltas of `vertices`, a zone) until no skin triangle folds
+// at weights up to `max_weight`: a triangle folds at weight k when its normal
+// turns by more than 90° (n0 · n(k) < 0, n(k) the normal of the triangle moved
+// by k·delta). While some triangle folds at k <= max_weight, the vertices of the
+// folding triangles take one Jacobi step d(v) <- ½ d(v) + ½ mean of the
+// neighbours' d (outside the zone: 0), at most `max_iterations` times.
+// `max_weight` is re-derived each pass as full_displacement / max |delta| (the
+// weight whose largest displacement is `full_displacement`, model units) times
+// `margin`. Returns the number of folding triangles left (0: fold-free).
+// Vertices outside the zone never gain a delta; zero-area triangles are ignored.
+int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
+                      const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,
+                      double full_displacement, double margin, int max_iterations,
+                      std::vector<glm::vec3>* deltas);
 
 // The paper's conditions only (no region cut, no connectivity): for comparison
 // and for the evaluation harness.

@@ -15,8 +15,15 @@ constexpr double kHalfPi = 1.57079632679489661923;
 // past the insertion (the prototype's value), and Rf >= 1.1 |RP - AP| keeps RP
 // inside the zone (the reference point exists to delimit the moved part of the
 // mesh, §4.2); the cone half-angle is the angle under which RP is seen from AP,
-// so the cone just contains RP, clamped to [20°, 60°] so that collinear key
-// points still give a usable cone and none becomes a half-space.
+// so the cone just contains RP, clamped to [35°, 60°] so that none becomes a
+// half-space and the skin does not fold at the cone's edge. Derivation of the
+// lower bound: in spherical coordinates about AP the field k·a·r pulls radially,
+// so its gradient has the shear h = k·r·|da/dβ|/d (radial change across the
+// cone) besides radial and angular compression; a triangle whose normal lies at
+// 45° between the radial and the angular direction folds once h exceeds about
+// 2 − (compression). With full contraction k·max|D| = ¼L, r/d <= π/(2L) and
+// |da/dβ| <= π/(2α): h <= ¼·(π/2)²/α = 0.62/α, which stays near 1 for α >= 35°
+// (at 20° it is 1.8, and the prototype's narrow cones folded the skin).
 LinearMuscle make_linear_muscle(const glm::dvec3& attachment, const glm::dvec3& insertion,
                                 const glm::dvec3& reference) {
   LinearMuscle m;
@@ -49,16 +56,18 @@ bool in_zone(const LinearMuscle& m, const glm::dvec3& p) {
   return cos_beta >= std::cos(m.alpha);
 }
 
-// Based on: Bouzid et al. eq. 1 with the corrected radial term (header), and
-// Waters 1987's unit pull direction towards v1.
+// Based on: Waters 1987's published angular falloff a = cos(β/α · π/2) and
+// unit pull direction towards v1, with Bouzid et al.'s radial term corrected
+// (header). The paper's a = (cos β − cos α)/(1 − cos α) has slope cot(α/2) ≈ 2/α
+// at the cone's edge; Waters' cosine has at most π/(2α), 20% less shear there.
 glm::dvec3 displacement(const LinearMuscle& m, const glm::dvec3& p) {
   if (!in_zone(m, p)) return glm::dvec3(0.0);
   const glm::dvec3 d = p - m.attachment;
   const double dist = glm::length(d);
   const glm::dvec3 fibre = m.insertion - m.attachment;
   const double cos_beta = glm::dot(d, fibre) / (dist * glm::length(fibre));
-  const double cos_alpha = std::cos(m.alpha);
-  const double a = (cos_beta - cos_alpha) / (1.0 - cos_alpha);
+  const double beta = std::acos(std::clamp(cos_beta, -1.0, 1.0));
+  const double a = std::cos(std::min(beta / m.alpha, 1.0) * kHalfPi);
   double r;
   if (dist < m.rs)
     r = std::cos((1.0 - dist / m.rs) * kHalfPi);

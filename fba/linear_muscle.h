@@ -3,8 +3,10 @@
 //
 // Based on: Waters 1987 (vector muscle: cone of influence from the attachment
 // v1 = AP towards the insertion IP, angular falloff a, radial falloff r, pull
-// towards v1); Bouzid et al. §4.1 eq. 1 (a = (cos β − cos α)/(1 − cos α), the
-// smooth variant we use) with the radial term corrected to
+// towards v1; we use Waters' published angular falloff a = cos(β/α · π/2), which
+// shears the skin less at the cone's edge than the paper's
+// a = (cos β − cos α)/(1 − cos α)); Bouzid et al. §4.1 eq. 1 with the radial
+// term corrected to
 //   r = cos((1 − d/Rs)·π/2) for d < Rs,  r = cos((d − Rs)/(Rf − Rs)·π/2) for Rs ≤ d ≤ Rf
 // (d = |p − AP|; the paper prints (1 − d)/Rs), so r = 0 at AP, 1 at d = Rs, 0 at Rf.
 // The pull direction is the unit vector towards AP (Waters' published form).
@@ -14,7 +16,8 @@
 //   Rs = L                      (full effect at the insertion point)
 //   Rf = max(1.35·L, 1.1·D)     (the zone reaches past IP and at least to RP: the
 //                                cheek muscles' AP lies far off the face)
-//   α  = clamp(∠(IP − AP, RP − AP), 20°, 60°)   (the cone just contains RP)
+//   α  = clamp(∠(IP − AP, RP − AP), 35°, 60°)   (the cone just contains RP; at
+//                                least 35° so its edge does not fold the skin)
 // Units: model units; angles in radians.
 #pragma once
 
@@ -31,7 +34,7 @@ struct LinearMuscle {
   double alpha = 0.0;          // cone half-angle, radians, in (0, π/2)
 };
 
-constexpr double kMinConeAngleRad = 20.0 * 3.14159265358979323846 / 180.0;
+constexpr double kMinConeAngleRad = 35.0 * 3.14159265358979323846 / 180.0;
 constexpr double kMaxConeAngleRad = 60.0 * 3.14159265358979323846 / 180.0;
 
 // Applies the parameter rule above. Degenerate key points (AP == IP) give a

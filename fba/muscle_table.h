@@ -83,7 +83,8 @@ enum class MuscleVariant : std::uint8_t {
 };
 
 // Which part of the face a muscle may move: the zone is cut with the mouth and
-// eye openings (fba/influence_zone.h) according to this.
+// eye openings (fba/influence_zone.h) according to this. No cut but kEyelids
+// lets a muscle move an eyelid.
 enum class ZoneCut : std::uint8_t {
   kNone,          // no cut (risorius at the lip corner, orbicularis oris)
   kAboveMouth,    // never the lower lip (levator labii, zygomatici, nasalis)

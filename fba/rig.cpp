@@ -131,7 +131,16 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   const FpLookup lookup = face.fp_lookup();
   const auto& table = muscle_table(options.variant);
 
-  // Muscles.
+  // Muscles. Full contraction: a muscle shortens by up to a quarter of its
+  // length (a sphincter closes by a quarter of its semi-minor axis), the
+  // recognition criterion (tests/eval/muscle_recognition.h). A linear field is
+  // faded towards its cuts (fade_field_at_cuts), its zone edges smoothed, and
+  // every field relaxed until no triangle folds up to kFoldMargin times full
+  // contraction (relax_field_folds).
+  constexpr double kFullContraction = 0.25;
+  constexpr double kFoldMargin = 1.25;
+  constexpr double kFadeWidth = 2.0;
+  constexpr int kFoldIterations = 400;
   for (int mi = 0; mi < kNumMuscles; ++mi) {
     const MuscleDef& def = table[mi];
     glm::dvec3 k[3];
@@ -163,7 +172,30 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
         part.deltas.push_back(glm::vec3(d));
       }
       if (part.vertices.empty()) rig.notes.push_back(std::string(def.name) + ": empty zone");
+      {
+        // The cut: vertices of the paper's zone that the muscle's zone leaves out.
+        // The fade is kFadeWidth times as wide as the largest of them would move
+        // at full contraction: a raised-cosine ramp of width W has slope at most
+        // π/(2W), so skin pulled towards the cut compresses by at most π/4 < 1
+        // and cannot fold.
+        std::vector<char> in(skin.positions.size(), 0);
+        for (std::uint32_t v : part.vertices) in[rig.skin_topology.canon(v)] = 1;
+        std::vector<std::uint32_t> cut;
+        double cut_max = 0.0, zone_max = 0.0;
+        for (const glm::vec3& d : part.deltas) zone_max = std::max(zone_max, static_cast<double>(glm::length(d)));
+        for (std::uint32_t v : inst.paper_zone)
+          if (!in[rig.skin_topology.canon(v)]) {
+            cut.push_back(v);
+            cut_max = std::max(cut_max, glm::length(displacement(inst.linear, glm::dvec3(skin.positions[v]))));
+          }
+        if (zone_max > 0.0 && cut_max > 0.0) {
+          const double width = kFadeWidth * kFullContraction * glm::length(k[1] - k[0]) * cut_max / zone_max;
+          fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, width, &part.deltas);
+        }
+      }
       smooth_field_edges(rig.skin_topology, part.vertices, &part.deltas);
+      relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
+                        kFullContraction * glm::length(k[1] - k[0]), kFoldMargin, kFoldIterations, &part.deltas);
       f.parts.push_back(std::move(part));
       inst.field = static_cast<int>(rig.fields.size());
       add_field(&rig, std::move(f));
@@ -199,6 +231,8 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
         }
         if (part.vertices.empty()) rig.notes.push_back(f.name + ": empty zone");
         smooth_field_edges(rig.skin_topology, part.vertices, &part.deltas);
+        relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, kFullContraction * sm.b,
+                          kFoldMargin, kFoldIterations, &part.deltas);
         f.parts.push_back(std::move(part));
         inst.field = static_cast<int>(rig.fields.size());
         add_field(&rig, std::move(f));

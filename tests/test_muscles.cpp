@@ -10,7 +10,10 @@
 #include <glm/geometric.hpp>
 
 #include "fba/animate.h"
+#include "fba/face_variants.h"
+#include "fba/influence_zone.h"
 #include "fba/linear_muscle.h"
+#include "fba/mesh_topology.h"
 #include "fba/muscle_table.h"
 #include "fba/rig.h"
 #include "fba/sphincter_muscle.h"
@@ -97,11 +100,11 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
 }
 
 TEST(LinearMuscle, WatersFieldShape) {
-  // AP at the origin, IP at (1,0,0), RP seen from AP at atan(0.5) ~ 26.6 degrees.
-  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.5, 0});
+  // AP at the origin, IP at (1,0,0), RP seen from AP at 45 degrees.
+  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {0.7, 0.7, 0});
   EXPECT_DOUBLE_EQ(m.rs, 1.0);
   EXPECT_NEAR(m.rf, 1.35, 1e-12);
-  EXPECT_NEAR(m.alpha, std::atan(0.5), 1e-12);
+  EXPECT_NEAR(m.alpha, std::atan(1.0), 1e-12);
   // Nearly collinear key points: the cone opens to the minimum angle.
   EXPECT_NEAR(make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.01, 0}).alpha, kMinConeAngleRad, 1e-12);
   // Full pull (unit) towards AP at the insertion point.
@@ -111,16 +114,89 @@ TEST(LinearMuscle, WatersFieldShape) {
   // Zero at AP, at Rf, and outside the cone; continuous through Rs.
   EXPECT_EQ(glm::length(displacement(m, {0, 0, 0})), 0.0);
   EXPECT_NEAR(glm::length(displacement(m, {1.35 - 1e-9, 0, 0})), 0.0, 1e-6);
-  EXPECT_EQ(glm::length(displacement(m, {1, 0.7, 0})), 0.0);
+  EXPECT_EQ(glm::length(displacement(m, {1, 1.1, 0})), 0.0);
   EXPECT_NEAR(glm::length(displacement(m, {1 - 1e-7, 0, 0})), glm::length(displacement(m, {1 + 1e-7, 0, 0})), 1e-5);
   // r rises towards Rs (the corrected formula; the printed one would fall).
   EXPECT_LT(glm::length(displacement(m, {0.3, 0, 0})), glm::length(displacement(m, {0.7, 0, 0})));
-  // a falls off towards the cone's edge.
-  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {1, 0.4, 0})));
-  EXPECT_FALSE(in_zone(m, {1, 0.51, 0}));
+  // a falls off towards the cone's edge as Waters' cos(β/α·π/2): at β = α/2
+  // (22.5°) and |p − AP| = Rs, a·r = cos(π/4); zero at the edge.
+  const double half = std::atan(1.0) / 2;
+  EXPECT_NEAR(glm::length(displacement(m, {std::cos(half), std::sin(half), 0})), std::cos(std::atan(1.0)), 1e-12);
+  EXPECT_NEAR(glm::length(displacement(m, {std::cos(0.785), std::sin(0.785), 0})), 0.0, 1e-3);
+  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {1, 0.8, 0})));
+  EXPECT_FALSE(in_zone(m, {1, 1.02, 0}));
   // Degenerate key points influence nothing.
   const LinearMuscle d = make_linear_muscle({1, 1, 1}, {1, 1, 1}, {2, 2, 2});
   EXPECT_FALSE(in_zone(d, {1, 1, 1.5}));
+}
+
+// An n x n grid of unit squares in the z = 0 plane (vertex (i, j) = index j·n + i).
+Mesh grid_mesh(int n) {
+  Mesh m;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) m.positions.emplace_back(static_cast<float>(i), static_cast<float>(j), 0.0f);
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const unsigned a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      m.triangles.push_back({a, b, d});
+      m.triangles.push_back({a, d, c});
+    }
+  return m;
+}
+
+TEST(FieldShaping, FadeRampsTheFieldOverTheBandFromTheCut) {
+  const int n = 12;
+  const Mesh m = grid_mesh(n);
+  MeshTopology topo;
+  ASSERT_TRUE(build_topology(m, &topo));
+  std::vector<std::uint32_t> zone, cut;
+  std::vector<glm::vec3> deltas;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t v = j * n + i;
+      if (i >= 5) {
+        zone.push_back(v);
+        deltas.emplace_back(1.0f, 0.0f, 0.0f);
+      } else if (i == 4) {
+        cut.push_back(v);
+      }
+    }
+  fade_field_at_cuts(m, topo, zone, cut, 3.0, &deltas);
+  for (size_t k = 0; k < zone.size(); ++k) {
+    const double g = m.positions[zone[k]].x - 4.0;  // path length from the cut column
+    const double expect = g >= 3.0 ? 1.0 : 0.5 * (1.0 - std::cos(3.14159265358979 * g / 3.0));
+    EXPECT_NEAR(deltas[k].x, expect, 1e-6) << "vertex " << zone[k];
+  }
+}
+
+TEST(FieldShaping, RelaxationRemovesFoldsAndKeepsTheZone) {
+  // A step: the right half moves left by up to 1.5 over a fixed left half, so the
+  // column of triangles between them folds; relaxed, nothing folds at weight 1.
+  const int n = 16;
+  const Mesh m = grid_mesh(n);
+  MeshTopology topo;
+  ASSERT_TRUE(build_topology(m, &topo));
+  std::vector<std::uint32_t> zone;
+  std::vector<glm::vec3> deltas;
+  for (int j = 0; j < n; ++j)
+    for (int i = 8; i < n; ++i) {
+      zone.push_back(j * n + i);
+      deltas.emplace_back(-1.5f, 0.0f, 0.0f);
+    }
+  auto moved = [&](double w) {
+    std::vector<glm::vec3> p = m.positions;
+    for (size_t k = 0; k < zone.size(); ++k) p[zone[k]] += static_cast<float>(w) * deltas[k];
+    return count_flipped_triangles(m.positions, p, m.triangles);
+  };
+  ASSERT_GT(moved(1.0), 0);
+  const int left = relax_field_folds(topo, m.triangles, m.positions, zone, 1.5, 1.0, 400, &deltas);
+  EXPECT_EQ(left, 0);
+  EXPECT_EQ(moved(1.5 / 1.5), 0);
+  double peak = 0;
+  for (const glm::vec3& d : deltas) peak = std::max(peak, static_cast<double>(glm::length(d)));
+  EXPECT_GT(peak, 0.6 * 1.5);  // the field is shaped, not wiped out
+  // Full contraction is re-derived from the relaxed peak: no fold there either.
+  EXPECT_EQ(moved(1.5 / peak), 0);
 }
 
 TEST(SphincterMuscle, SqueezesTowardsTheEpicentre) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 
@@ -84,6 +85,8 @@ FpRegion make_region(const Face& face, std::initializer_list<FpId> ring) {
 
 // Width of the shared band along the lip and lid lines, fraction of MW0 / the eye-corner span.
 constexpr double kBand = 0.02;
+// Highest share of the lid-line-to-brow height the upper lid may reach.
+constexpr double kLidBrowShare = 0.7;
 
 enum RegionId { kUpperLip, kLowerLip, kUpperLidL, kLowerLidL, kUpperLidR, kLowerLidR, kNumRegions };
 const char* kRegionNames[kNumRegions] = {"upper lip", "lower lip", "upper lid L", "lower lid L", "upper lid R", "lower lid R"};
@@ -93,8 +96,20 @@ std::array<FpRegion, kNumRegions> face_regions(const Face& f) {
   r[kUpperLip] = make_region(f, {{8, 4}, {8, 6}, {8, 1}, {8, 5}, {8, 3}, {2, 4}, {2, 6}, {2, 2}, {2, 7}, {2, 5}});
   r[kLowerLip] = make_region(f, {{8, 3}, {8, 7}, {8, 2}, {8, 8}, {8, 4}, {2, 5}, {2, 9}, {2, 3}, {2, 8}, {2, 4}});
   r[kUpperLidL] = make_region(f, {{3, 7}, {3, 13}, {3, 11}, {3, 1}});
-  r[kLowerLidL] = make_region(f, {{3, 7}, {3, 3}, {3, 11}, {3, 9}});
   r[kUpperLidR] = make_region(f, {{3, 12}, {3, 14}, {3, 8}, {3, 2}});
+  // The upper lid ends below the eyebrow: its fold FP (3.13/3.14, polygon vertex
+  // 1) is lowered to at most kLidBrowShare of the way from the lid line
+  // (½(3.1 + 3.3)) up to the brow's middle FP (4.3/4.4). Placed FPs can put the
+  // fold on the brow (cgal-head: 3.13 and 4.3 are one vertex), which would make
+  // every brow muscle "move the upper lid" at its own insertion point.
+  for (auto [g, lid_up, lid_low, brow] : {std::tuple<int, FpId, FpId, FpId>{kUpperLidL, {3, 1}, {3, 3}, {4, 3}},
+                                           {kUpperLidR, {3, 2}, {3, 4}, {4, 4}}}) {
+    if (!r[g].valid || !f.has_fp(brow)) continue;
+    const double y_line = 0.5 * (f.fp_position(lid_up).y + f.fp_position(lid_low).y);
+    const double y_cap = y_line + kLidBrowShare * (f.fp_position(brow).y - y_line);
+    r[g].polygon[1].y = std::min(r[g].polygon[1].y, y_cap);
+  }
+  r[kLowerLidL] = make_region(f, {{3, 7}, {3, 3}, {3, 11}, {3, 9}});
   r[kLowerLidR] = make_region(f, {{3, 12}, {3, 4}, {3, 8}, {3, 10}});
   const auto lip_line = fp_line(f, {{{8, 4}}, {{2, 5}}, {{2, 7}, {2, 9}}, {{2, 2}, {2, 3}}, {{2, 6}, {2, 8}}, {{2, 4}}, {{8, 3}}});
   const auto lid_l = fp_line(f, {{{3, 7}}, {{3, 1}, {3, 3}}, {{3, 11}}});
