@@ -31,35 +31,47 @@ struct Frame {
   std::array<glm::mat3, kNumJoints> lin;
   std::array<bool, kNumJoints> still;
 
-  // The neutral normal as the skinning carries it (count_flipped_skinned's N0').
-  glm::vec3 carried_normal(std::uint32_t t) const {
-    const int j = lim.joint[t];
-    if (j >= 0) return still[j] ? lim.neutral_normal[t] : lin[j] * lim.neutral_normal[t];
-    const MeshSkin& sk = rig.skins[lim.mesh];
-    const glm::uvec3 tri = lim.triangles[t];
-    const glm::mat3 m = (vertex_linear(sk, lin, tri.x) + vertex_linear(sk, lin, tri.y) + vertex_linear(sk, lin, tri.z)) *
-                        (1.0f / 3.0f);
-    const std::vector<glm::vec3>& p0 = rig.neutral[lim.mesh];
-    return glm::cross(m * (p0[tri.y] - p0[tri.x]), m * (p0[tri.z] - p0[tri.x]));
-  }
-
-  void find_folds(const std::vector<glm::vec3>& p, std::vector<std::uint32_t>* out) const {
-    out->clear();
-    const std::uint32_t n = static_cast<std::uint32_t>(lim.triangles.size());
-    for (std::uint32_t t = 0; t < n; ++t) {
-      const glm::uvec3 tri = lim.triangles[t];
-      const glm::vec3 a = p[tri.x];
-      const glm::vec3 n1 = glm::cross(p[tri.y] - a, p[tri.z] - a);
-      if (glm::dot(carried_normal(t), n1) < 0.0f) out->push_back(t);
+  void set_joints(const Pose& pose) {
+    const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
+    for (int j = 0; j < kNumJoints; ++j) {
+      lin[j] = glm::mat3(mats[j]);
+      still[j] = lin[j] == glm::mat3(1.0f);
     }
   }
 
-  // Displacement of skin vertex v per unit weight of field f (posed frame), 0 when f does not list v.
-  glm::vec3 field_delta(std::uint32_t f, std::uint32_t v) const {
-    for (std::uint32_t i = lim.vertex_field_offsets[v]; i < lim.vertex_field_offsets[v + 1]; ++i)
-      if (lim.vertex_fields[i] == f) {
-        const FieldPart& part = rig.fields[f].parts[lim.skin_part[f]];
-        return vertex_linear(rig.skins[lim.mesh], lin, v) * part.deltas[lim.vertex_slots[i]];
+  // The neutral normal as the skinning carries it (count_flipped_skinned's N0').
+  glm::vec3 carried_normal(const FoldMesh& fm, std::uint32_t t) const {
+    const int j = fm.joint[t];
+    if (j >= 0) return still[j] ? fm.neutral_normal[t] : lin[j] * fm.neutral_normal[t];
+    const MeshSkin& sk = rig.skins[fm.mesh];
+    const glm::uvec3 tri = fm.triangles[t];
+    const glm::mat3 m = (vertex_linear(sk, lin, tri.x) + vertex_linear(sk, lin, tri.y) + vertex_linear(sk, lin, tri.z)) *
+                        (1.0f / 3.0f);
+    const std::vector<glm::vec3>& p0 = rig.neutral[fm.mesh];
+    return glm::cross(m * (p0[tri.y] - p0[tri.x]), m * (p0[tri.z] - p0[tri.x]));
+  }
+
+  void find_folds(const MeshPositions& pos, std::vector<FoldedTriangle>* out) const {
+    out->clear();
+    for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot) {
+      const FoldMesh& fm = lim.meshes[slot];
+      const std::vector<glm::vec3>& p = pos[fm.mesh];
+      const std::uint32_t n = static_cast<std::uint32_t>(fm.triangles.size());
+      for (std::uint32_t t = 0; t < n; ++t) {
+        const glm::uvec3 tri = fm.triangles[t];
+        const glm::vec3 a = p[tri.x];
+        const glm::vec3 n1 = glm::cross(p[tri.y] - a, p[tri.z] - a);
+        if (glm::dot(carried_normal(fm, t), n1) < 0.0f) out->push_back({slot, t});
+      }
+    }
+  }
+
+  // Displacement of vertex v of fm's mesh per unit weight of field f (posed frame), 0 when f does not list v.
+  glm::vec3 field_delta(const FoldMesh& fm, std::uint32_t f, std::uint32_t v) const {
+    for (std::uint32_t i = fm.vertex_field_offsets[v]; i < fm.vertex_field_offsets[v + 1]; ++i)
+      if (fm.vertex_fields[i] == f) {
+        const FieldPart& part = rig.fields[f].parts[fm.part[f]];
+        return vertex_linear(rig.skins[fm.mesh], lin, v) * part.deltas[fm.vertex_slots[i]];
       }
     return glm::vec3(0.0f);
   }
@@ -101,61 +113,84 @@ bool fold_checked(const std::vector<glm::vec3>& p, const glm::uvec3& t, double m
   return longest >= min_edge;
 }
 
-FoldLimiter make_fold_limiter(const Rig& rig) {
-  FoldLimiter lim;
-  lim.mesh = rig.skin_mesh;
+namespace {
+
+FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
+  FoldMesh fm;
+  fm.mesh = mesh;
   const size_t nf = rig.fields.size();
-  lim.skin_part.assign(nf, -1);
-  lim.scale.assign(nf, 1.0f);
-  lim.mark.assign(nf, 0);
-  lim.limited.reserve(nf);
-  lim.step.reserve(nf);
-  if (lim.mesh < 0) return lim;
-  const std::vector<glm::vec3>& p0 = rig.neutral[lim.mesh];
-  const MeshSkin& sk = rig.skins[lim.mesh];
+  fm.part.assign(nf, -1);
+  const std::vector<glm::vec3>& p0 = rig.neutral[mesh];
+  const MeshSkin& sk = rig.skins[mesh];
   auto single = [&](std::uint32_t v) -> int {
     if (sk.single_joint >= 0) return sk.single_joint;
     const SkinInfluence& in = sk.influences[v];
     return in.weight[0] == 1.0f ? in.joint[0] : -1;
   };
-  const double min_edge = fold_min_edge(p0, rig.skin_triangles);
-  for (const glm::uvec3& t : rig.skin_triangles) {
-    if (!fold_checked(p0, t, min_edge) || closes_opening(rig, t)) continue;
-    const glm::vec3 n0 = glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]);
-    lim.triangles.push_back(t);
-    lim.neutral_normal.push_back(n0);
+  const std::vector<glm::uvec3>& tris = rig.triangles[mesh];
+  const double min_edge = fold_min_edge(p0, tris);
+  for (const glm::uvec3& t : tris) {
+    if (!fold_checked(p0, t, min_edge) || (mesh == rig.skin_mesh && closes_opening(rig, t))) continue;
+    fm.triangles.push_back(t);
+    fm.neutral_normal.push_back(glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]));
     const int a = single(t.x), b = single(t.y), c = single(t.z);
-    lim.joint.push_back(static_cast<std::int8_t>(a >= 0 && a == b && a == c ? a : -1));
+    fm.joint.push_back(static_cast<std::int8_t>(a >= 0 && a == b && a == c ? a : -1));
   }
-  lim.folded.reserve(lim.triangles.size());
-  // Skin vertex -> (field, slot), CSR.
+  // Vertex -> (field, slot), CSR.
   const size_t nv = p0.size();
-  lim.vertex_field_offsets.assign(nv + 1, 0);
+  fm.vertex_field_offsets.assign(nv + 1, 0);
   for (size_t f = 0; f < nf; ++f) {
     const auto& parts = rig.fields[f].parts;
     for (size_t p = 0; p < parts.size(); ++p) {
-      if (parts[p].mesh != lim.mesh) continue;
-      lim.skin_part[f] = static_cast<int>(p);
+      if (parts[p].mesh != mesh) continue;
+      fm.part[f] = static_cast<int>(p);
       for (std::uint32_t v : parts[p].vertices)
-        if (v < nv) ++lim.vertex_field_offsets[v + 1];
+        if (v < nv) ++fm.vertex_field_offsets[v + 1];
       break;
     }
   }
-  for (size_t v = 0; v < nv; ++v) lim.vertex_field_offsets[v + 1] += lim.vertex_field_offsets[v];
-  lim.vertex_fields.resize(lim.vertex_field_offsets[nv]);
-  lim.vertex_slots.resize(lim.vertex_field_offsets[nv]);
-  std::vector<std::uint32_t> fill(lim.vertex_field_offsets.begin(), lim.vertex_field_offsets.end() - 1);
+  for (size_t v = 0; v < nv; ++v) fm.vertex_field_offsets[v + 1] += fm.vertex_field_offsets[v];
+  fm.vertex_fields.resize(fm.vertex_field_offsets[nv]);
+  fm.vertex_slots.resize(fm.vertex_field_offsets[nv]);
+  std::vector<std::uint32_t> fill(fm.vertex_field_offsets.begin(), fm.vertex_field_offsets.end() - 1);
   for (size_t f = 0; f < nf; ++f) {
-    if (lim.skin_part[f] < 0) continue;
-    const FieldPart& part = rig.fields[f].parts[lim.skin_part[f]];
+    if (fm.part[f] < 0) continue;
+    const FieldPart& part = rig.fields[f].parts[fm.part[f]];
     for (size_t k = 0; k < part.vertices.size(); ++k) {
       const std::uint32_t v = part.vertices[k];
       if (v >= nv) continue;
-      lim.vertex_fields[fill[v]] = static_cast<std::uint32_t>(f);
-      lim.vertex_slots[fill[v]] = static_cast<std::uint32_t>(k);
+      fm.vertex_fields[fill[v]] = static_cast<std::uint32_t>(f);
+      fm.vertex_slots[fill[v]] = static_cast<std::uint32_t>(k);
       ++fill[v];
     }
   }
+  return fm;
+}
+
+}  // namespace
+
+FoldLimiter make_fold_limiter(const Rig& rig) {
+  FoldLimiter lim;
+  const size_t nf = rig.fields.size();
+  lim.scale.assign(nf, 1.0f);
+  lim.mark.assign(nf, 0);
+  lim.limited.reserve(nf);
+  lim.step.reserve(nf);
+  if (rig.triangles.size() != rig.neutral.size()) return lim;
+  // The skin first, then every other mesh some field moves.
+  std::vector<char> moved(rig.neutral.size(), 0);
+  for (const DisplacementField& f : rig.fields)
+    for (const FieldPart& p : f.parts)
+      if (p.mesh >= 0 && static_cast<size_t>(p.mesh) < moved.size()) moved[p.mesh] = 1;
+  if (rig.skin_mesh >= 0) moved[rig.skin_mesh] = 2;
+  size_t total = 0;
+  for (int pass : {2, 1})
+    for (size_t m = 0; m < moved.size(); ++m)
+      if (moved[m] == pass) {
+        lim.meshes.push_back(make_fold_mesh(rig, static_cast<int>(m)));
+        total += lim.meshes.back().triangles.size();
+      }
+  lim.folded.reserve(total);
   return lim;
 }
 
@@ -165,15 +200,10 @@ FoldLimiter make_fold_limiter(const Rig& rig) {
 FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPositions* positions) {
   FoldReport report;
   FoldLimiter& lim = *limiter;
-  if (lim.mesh < 0 || lim.triangles.empty()) return report;
-  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, *pose);
+  if (lim.meshes.empty()) return report;
   Frame fr{rig, lim, {}, {}};
-  for (int j = 0; j < kNumJoints; ++j) {
-    fr.lin[j] = glm::mat3(mats[j]);
-    fr.still[j] = fr.lin[j] == glm::mat3(1.0f);
-  }
-  std::vector<glm::vec3>& p = (*positions)[lim.mesh];
-  fr.find_folds(p, &lim.folded);
+  fr.set_joints(*pose);
+  fr.find_folds(*positions, &lim.folded);
   report.folded = static_cast<int>(lim.folded.size());
   if (lim.folded.empty()) return report;
 
@@ -182,17 +212,20 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
   for (int step = 0; step < kMaxSteps && !lim.folded.empty(); ++step) {
     // Blame: the fields whose growth folds a folded triangle further.
     lim.step.clear();
-    for (std::uint32_t t : lim.folded) {
-      const glm::uvec3 tri = lim.triangles[t];
-      const glm::vec3 n0 = fr.carried_normal(t);
+    for (const FoldedTriangle& ft : lim.folded) {
+      const FoldMesh& fm = lim.meshes[ft.slot];
+      const std::vector<glm::vec3>& p = (*positions)[fm.mesh];
+      const glm::uvec3 tri = fm.triangles[ft.triangle];
+      const glm::vec3 n0 = fr.carried_normal(fm, ft.triangle);
       const glm::vec3 e1 = p[tri.y] - p[tri.x], e2 = p[tri.z] - p[tri.x];
       for (std::uint32_t u : {tri.x, tri.y, tri.z})
-        for (std::uint32_t i = lim.vertex_field_offsets[u]; i < lim.vertex_field_offsets[u + 1]; ++i) {
-          const std::uint32_t f = lim.vertex_fields[i];
+        for (std::uint32_t i = fm.vertex_field_offsets[u]; i < fm.vertex_field_offsets[u + 1]; ++i) {
+          const std::uint32_t f = fm.vertex_fields[i];
           if (f >= nw || (lim.mark[f] & 1)) continue;
           const float applied = w[f] * lim.scale[f];
           if (applied == 0.0f) continue;
-          const glm::vec3 da = fr.field_delta(f, tri.x), db = fr.field_delta(f, tri.y), dc = fr.field_delta(f, tri.z);
+          const glm::vec3 da = fr.field_delta(fm, f, tri.x), db = fr.field_delta(fm, f, tri.y),
+                          dc = fr.field_delta(fm, f, tri.z);
           const glm::vec3 dn = glm::cross(db - da, e2) + glm::cross(e1, dc - da);
           if (applied * glm::dot(n0, dn) < 0.0f) {
             lim.mark[f] |= 1;
@@ -220,7 +253,7 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         }
       }
     }
-    fr.find_folds(p, &lim.folded);
+    fr.find_folds(*positions, &lim.folded);
   }
   report.fields_limited = static_cast<int>(lim.limited.size());
   for (std::uint32_t f : lim.limited) {
@@ -239,12 +272,8 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
     pose->joints[kJointJaw].rotation = glm::slerp(glm::quat(1.0f, 0.0f, 0.0f, 0.0f), jaw.rotation, report.jaw_scale);
     pose->joints[kJointJaw].translation = jaw.translation * report.jaw_scale;
     evaluate(rig, *pose, positions);
-    const std::array<glm::mat4, kNumJoints> m2 = joint_matrices(rig, *pose);
-    for (int j = 0; j < kNumJoints; ++j) {
-      fr.lin[j] = glm::mat3(m2[j]);
-      fr.still[j] = fr.lin[j] == glm::mat3(1.0f);
-    }
-    fr.find_folds(p, &lim.folded);
+    fr.set_joints(*pose);
+    fr.find_folds(*positions, &lim.folded);
   }
   report.remaining = static_cast<int>(lim.folded.size());
   return report;

@@ -52,19 +52,30 @@ bool closes_opening(const Rig& rig, const glm::uvec3& t);
 // Whether the fold test applies to triangle t at rest (non-degenerate, longest edge >= min_edge).
 bool fold_checked(const std::vector<glm::vec3>& positions, const glm::uvec3& t, double min_edge);
 
+// The checked triangles of one mesh that fields move (the skin, the tongue,
+// meshes that follow the skin), with its vertex -> field table.
+struct FoldMesh {
+  int mesh = -1;
+  std::vector<glm::uvec3> triangles;        // checked triangles (fold_checked, not closes_opening)
+  std::vector<glm::vec3> neutral_normal;    // (b − a) × (c − a) at rest, model units²
+  std::vector<std::int8_t> joint;           // per triangle: the joint all 3 vertices follow with weight 1, or -1
+  std::vector<std::uint32_t> vertex_field_offsets, vertex_fields;  // vertex -> fields with a delta there (CSR)
+  std::vector<std::uint32_t> vertex_slots;  // same order: index of the vertex in the field's part on this mesh
+  std::vector<int> part;                    // per field: index of its part on this mesh, -1
+};
+
+struct FoldedTriangle {
+  std::uint32_t slot = 0;      // index into FoldLimiter::meshes
+  std::uint32_t triangle = 0;  // index into that FoldMesh's triangles
+};
+
 // Per-rig tables plus per-frame scratch. Build with make_fold_limiter(rig);
 // then use it only with that rig.
 struct FoldLimiter {
-  int mesh = -1;  // the skin mesh
-  std::vector<glm::uvec3> triangles;        // checked skin triangles (non-degenerate)
-  std::vector<glm::vec3> neutral_normal;    // (b − a) × (c − a) at rest, model units²
-  std::vector<std::int8_t> joint;           // per triangle: the joint all 3 vertices follow with weight 1, or -1
-  std::vector<std::uint32_t> vertex_field_offsets, vertex_fields;  // skin vertex -> fields with a delta there
-  std::vector<std::uint32_t> vertex_slot_offsets, vertex_slots;    // same order: index of the vertex in the field's skin part
-  std::vector<int> skin_part;               // per field: index of its part on the skin mesh, -1
+  std::vector<FoldMesh> meshes;             // the skin first
   // Scratch (sized once):
   std::vector<float> scale;                 // per field: limit factor of this frame, 1 = untouched
-  std::vector<std::uint32_t> folded;        // folded triangles of the current pass
+  std::vector<FoldedTriangle> folded;       // folded triangles of the current pass (after limit_folds: those left)
   std::vector<std::uint32_t> limited;       // fields scaled this frame
   std::vector<std::uint8_t> mark;           // per field: in `step` (1) / in `limited` (2)
   std::vector<std::uint32_t> step;          // fields to scale in the current step
@@ -73,7 +84,7 @@ struct FoldLimiter {
 FoldLimiter make_fold_limiter(const Rig& rig);
 
 struct FoldReport {
-  int folded = 0;         // skin triangles folded before limiting
+  int folded = 0;         // triangles (skin, tongue, ...) folded before limiting
   int remaining = 0;      // still folded after (joint-caused folds)
   int fields_limited = 0; // fields whose weight was scaled back
   float min_scale = 1.0f; // smallest factor applied to a field (1: none)

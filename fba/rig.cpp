@@ -104,7 +104,7 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   if (Status s = compute_fapu(face.fp_lookup(), &rig.fapu); !s) return s;
   const Mesh& skin = face.meshes[rig.skin_mesh];
   if (Status s = build_topology(skin, &rig.skin_topology); !s) return s;
-  rig.skin_triangles = skin.triangles;
+  for (const Mesh& m : face.meshes) rig.triangles.push_back(m.triangles);
   if (Status s = compute_face_regions(face, rig.skin_mesh, rig.skin_topology, rig.fapu, &rig.regions); !s) return s;
   if (!rig.regions.has_mouth) rig.notes.push_back("no inner-lip FPs: zones are not cut at the mouth");
   if (rig.regions.mouth_loop < 0 && rig.regions.has_mouth)

@@ -164,7 +164,7 @@ struct Rig {
   // What the build found (read-only, for drawing and checks):
   std::vector<MuscleInstance> muscles;  // one per muscle field (oculi: two halves each)
   MeshTopology skin_topology;
-  std::vector<glm::uvec3> skin_triangles;  // copy of Face::meshes[skin_mesh].triangles (fold limiter, checks)
+  std::vector<std::vector<glm::uvec3>> triangles;  // per mesh, copy of Face::meshes[m].triangles (fold limiter, checks)
   FaceRegions regions;                  // labels of the skin vertices, opening loops
   JawDetection jaw;
   std::vector<int> fp_vertex;           // per fp_dense_index: vertex of the FP on its mesh, -1

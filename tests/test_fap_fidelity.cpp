@@ -81,13 +81,11 @@ TEST_P(FapFidelity, DISABLED_EveryFapMovesItsFeaturePointFoldFree) {
   expect_fidelity(GetParam(), true);
 }
 
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
-// met on the skin (the fold limiter, fba/fold_limiter.h, scales back fields and
-// the jaw), not yet on the tongue mesh at the tongue FAPs' extremes (Song: FAP 43
-// +-1080, 45 -1080, 47 tongue_roll; the limiter checks skin triangles only;
-// README "Known gaps"). Run on demand:
-//   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*RangeExtremes*'
-TEST_P(FapFidelity, DISABLED_RangeExtremesNeitherFlipNorExplode) {
+// Issue 6: at every FAP's range extremes no triangle flips (the fold limiter,
+// fba/fold_limiter.h, scales back fields and the jaw where they would fold the
+// skin or the tongue; this check is count_flipped_skinned, independent of it)
+// and no vertex moves more than 2 x the largest target displacement.
+TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
   FBA_REQUIRE_SAMPLE_FACES();
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
