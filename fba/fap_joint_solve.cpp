@@ -33,10 +33,14 @@ constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-condit
 // responses are exactly 0: a field moves only the FPs near it), so the normal
 // equations are built from each row's non-zero entries (Σ_r nnz_r² instead of
 // k²·nr) and the Cholesky factorisation is right-looking, skipping zero
-// multipliers. Every entry still receives the same products in the same order
-// as the dense left-looking form (ascending row, ascending elimination step):
-// skipping a zero product changes no bit, so the results are those of the
-// dense solve (up to the sign of zeros).
+// multipliers (skipping a zero product changes no bit). The correctors are
+// eliminated before the FAPs (less fill-in; the only change of rounding
+// against the dense solve in FAP-then-corrector order: measured within 1e-9
+// FAPU counts on every stream and sample face). The normal equations are kept
+// across the active-set passes; a pass redoes only the columns that changed.
+// Measured (callgrind, Song, the 204 frames of angry_0 with and without
+// visemes and expressions): 54M instructions against 231M for the dense
+// per-pass solve.
 // Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
 // (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
 void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
