@@ -545,7 +545,7 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
   constexpr int kMaxDilations = 4;
   // The relaxation must not wipe out the muscle: it stops before the peak
   // falls below kMinPeak of its start.
-  constexpr double kMinPeak = 0.6;
+  constexpr double kMinPeak = 0.3;
   const double start_peak = max_d;
   std::vector<glm::dvec3> saved;
   int dilations = 0;

@@ -108,7 +108,10 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
 // neighbours' d (outside the zone: 0), at most `max_iterations` times.
 // `max_weight` is re-derived each pass as full_displacement / max |delta| (the
 // weight whose largest displacement is `full_displacement`, model units) times
-// `margin`. Returns the number of folding triangles left (0: fold-free).
+// `margin`. The patch smoothed is the folding triangles' vertices and 1-rings,
+// grown by a ring (at most 4 times) when 6 passes bring no fewer folds; it
+// stops before the peak falls below 30% of its start (the field is shaped, not
+// wiped out). Returns the number of folding triangles left (0: fold-free).
 // Vertices outside the zone never gain a delta; zero-area triangles are ignored.
 int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
                       const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,

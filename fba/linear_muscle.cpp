@@ -15,15 +15,17 @@ constexpr double kHalfPi = 1.57079632679489661923;
 // past the insertion (the prototype's value), and Rf >= 1.1 |RP - AP| keeps RP
 // inside the zone (the reference point exists to delimit the moved part of the
 // mesh, §4.2); the cone half-angle is the angle under which RP is seen from AP,
-// so the cone just contains RP, clamped to [35°, 60°] so that none becomes a
-// half-space and the skin does not fold at the cone's edge. Derivation of the
-// lower bound: in spherical coordinates about AP the field k·a·r pulls radially,
-// so its gradient has the shear h = k·r·|da/dβ|/d (radial change across the
-// cone) besides radial and angular compression; a triangle whose normal lies at
-// 45° between the radial and the angular direction folds once h exceeds about
+// so the cone contains RP, clamped to [60°, 75°]. Derivation of the lower
+// bound: in spherical coordinates about AP the field k·a·r pulls radially, so
+// its gradient has the shear h = k·r·|da/dβ|/d (radial change across the cone)
+// besides radial and angular compression; a triangle whose normal lies at 45°
+// between the radial and the angular direction folds once h exceeds about
 // 2 − (compression). With full contraction k·max|D| = ¼L, r/d <= π/(2L) and
-// |da/dβ| <= π/(2α): h <= ¼·(π/2)²/α = 0.62/α, which stays near 1 for α >= 35°
-// (at 20° it is 1.8, and the prototype's narrow cones folded the skin).
+// |da/dβ| <= π/(2α): h <= ¼·(π/2)²/α = 0.62/α, 1.8 at the old 20° (the
+// prototype's narrow cones folded the skin), 1.0 at 35°, 0.59 at 60°. The
+// measured recognition (README) improves up to 60° because the meshes do not
+// resolve the field: a cone a few edges wide leaves too few vertices for the
+// skin to stretch over; 75° keeps every zone in front of AP.
 LinearMuscle make_linear_muscle(const glm::dvec3& attachment, const glm::dvec3& insertion,
                                 const glm::dvec3& reference) {
   LinearMuscle m;

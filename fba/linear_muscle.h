@@ -16,8 +16,8 @@
 //   Rs = L                      (full effect at the insertion point)
 //   Rf = max(1.35·L, 1.1·D)     (the zone reaches past IP and at least to RP: the
 //                                cheek muscles' AP lies far off the face)
-//   α  = clamp(∠(IP − AP, RP − AP), 35°, 60°)   (the cone just contains RP; at
-//                                least 35° so its edge does not fold the skin)
+//   α  = clamp(∠(IP − AP, RP − AP), 60°, 75°)   (the cone contains RP; at least
+//                                60° so the skin does not fold, see linear_muscle.cpp)
 // Units: model units; angles in radians.
 #pragma once
 
@@ -34,8 +34,8 @@ struct LinearMuscle {
   double alpha = 0.0;          // cone half-angle, radians, in (0, π/2)
 };
 
-constexpr double kMinConeAngleRad = 35.0 * 3.14159265358979323846 / 180.0;
-constexpr double kMaxConeAngleRad = 60.0 * 3.14159265358979323846 / 180.0;
+constexpr double kMinConeAngleRad = 60.0 * 3.14159265358979323846 / 180.0;
+constexpr double kMaxConeAngleRad = 75.0 * 3.14159265358979323846 / 180.0;
 
 // Applies the parameter rule above. Degenerate key points (AP == IP) give a
 // muscle with rs = rf = 0 that influences nothing (check rs > 0).

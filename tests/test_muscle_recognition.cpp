@@ -66,7 +66,10 @@ const Tables& tables() {
 }
 
 // DISABLED_ (a known failure, not a loosened check): this criterion of issue 5 is
-// not met yet (recognition is below 100% for several muscles, e.g. levator labii 0%, frontalis major/outer and corrugator 0% in the two larger vertex classes, mostly from flipped triangles at full contraction; README "Known gaps"). The test still runs on demand:
+// not met yet: 86% of the muscle x variant cells pass (recognition_full); the
+// rest are flipped triangles at full contraction, mostly levator labii,
+// mentalis, depressor anguli oris, nasalis and zygomaticus minor on the >4000
+// and 1000-4000 variants (README "Known gaps"). The test still runs on demand:
 //   build/tests/test_muscle_recognition --gtest_also_run_disabled_tests --gtest_filter='*CorrectedTable*'
 TEST(MuscleRecognition, DISABLED_CorrectedTableRecognisesEveryMuscleInEveryClass) {
   FBA_REQUIRE_SAMPLE_FACES();

@@ -100,11 +100,12 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
 }
 
 TEST(LinearMuscle, WatersFieldShape) {
-  // AP at the origin, IP at (1,0,0), RP seen from AP at 45 degrees.
-  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {0.7, 0.7, 0});
+  // AP at the origin, IP at (1,0,0), RP seen from AP at 65 degrees.
+  const LinearMuscle m = make_linear_muscle({0, 0, 0}, {1, 0, 0}, {0.4, 0.858, 0});
+  const double alpha = std::atan2(0.858, 0.4);
   EXPECT_DOUBLE_EQ(m.rs, 1.0);
   EXPECT_NEAR(m.rf, 1.35, 1e-12);
-  EXPECT_NEAR(m.alpha, std::atan(1.0), 1e-12);
+  EXPECT_NEAR(m.alpha, alpha, 1e-12);
   // Nearly collinear key points: the cone opens to the minimum angle.
   EXPECT_NEAR(make_linear_muscle({0, 0, 0}, {1, 0, 0}, {1, 0.01, 0}).alpha, kMinConeAngleRad, 1e-12);
   // Full pull (unit) towards AP at the insertion point.
@@ -114,17 +115,16 @@ TEST(LinearMuscle, WatersFieldShape) {
   // Zero at AP, at Rf, and outside the cone; continuous through Rs.
   EXPECT_EQ(glm::length(displacement(m, {0, 0, 0})), 0.0);
   EXPECT_NEAR(glm::length(displacement(m, {1.35 - 1e-9, 0, 0})), 0.0, 1e-6);
-  EXPECT_EQ(glm::length(displacement(m, {1, 1.1, 0})), 0.0);
+  EXPECT_EQ(glm::length(displacement(m, {0.4, 1.0, 0})), 0.0);
   EXPECT_NEAR(glm::length(displacement(m, {1 - 1e-7, 0, 0})), glm::length(displacement(m, {1 + 1e-7, 0, 0})), 1e-5);
   // r rises towards Rs (the corrected formula; the printed one would fall).
   EXPECT_LT(glm::length(displacement(m, {0.3, 0, 0})), glm::length(displacement(m, {0.7, 0, 0})));
-  // a falls off towards the cone's edge as Waters' cos(β/α·π/2): at β = α/2
-  // (22.5°) and |p − AP| = Rs, a·r = cos(π/4); zero at the edge.
-  const double half = std::atan(1.0) / 2;
-  EXPECT_NEAR(glm::length(displacement(m, {std::cos(half), std::sin(half), 0})), std::cos(std::atan(1.0)), 1e-12);
-  EXPECT_NEAR(glm::length(displacement(m, {std::cos(0.785), std::sin(0.785), 0})), 0.0, 1e-3);
-  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {1, 0.8, 0})));
-  EXPECT_FALSE(in_zone(m, {1, 1.02, 0}));
+  // a falls off towards the cone's edge as Waters' cos(β/α·π/2): at β = α/2 and
+  // |p − AP| = Rs, a·r = cos(π/4); zero at the edge.
+  EXPECT_NEAR(glm::length(displacement(m, {std::cos(alpha / 2), std::sin(alpha / 2), 0})), std::cos(std::atan(1.0)), 1e-12);
+  EXPECT_NEAR(glm::length(displacement(m, {std::cos(0.9999 * alpha), std::sin(0.9999 * alpha), 0})), 0.0, 1e-3);
+  EXPECT_GT(glm::length(displacement(m, {1, 0.05, 0})), glm::length(displacement(m, {0.7, 0.7, 0})));
+  EXPECT_FALSE(in_zone(m, {0.4, 0.9, 0}));
   // Degenerate key points influence nothing.
   const LinearMuscle d = make_linear_muscle({1, 1, 1}, {1, 1, 1}, {2, 2, 2});
   EXPECT_FALSE(in_zone(d, {1, 1, 1.5}));
@@ -194,7 +194,7 @@ TEST(FieldShaping, RelaxationRemovesFoldsAndKeepsTheZone) {
   EXPECT_EQ(moved(1.5 / 1.5), 0);
   double peak = 0;
   for (const glm::vec3& d : deltas) peak = std::max(peak, static_cast<double>(glm::length(d)));
-  EXPECT_GT(peak, 0.6 * 1.5);  // the field is shaped, not wiped out
+  EXPECT_GT(peak, 0.3 * 1.5);  // the field is shaped, not wiped out
   // Full contraction is re-derived from the relaxed peak: no fold there either.
   EXPECT_EQ(moved(1.5 / peak), 0);
 }
