@@ -111,7 +111,7 @@ void BM_EvaluateSong(benchmark::State& state) { run_evaluate(state, song()); }
 void BM_EvaluateSong50k(benchmark::State& state) { run_evaluate(state, song() ? song_50k() : nullptr); }
 void BM_EvaluateSong188k(benchmark::State& state) { run_evaluate(state, song() ? song_188k() : nullptr); }
 
-void BM_AnimateSong(benchmark::State& state) {
+void animate_song(benchmark::State& state, bool limit_folds) {
   const Face* face = song();
   if (!face) {
     state.SkipWithError("Song face not found");
@@ -125,12 +125,17 @@ void BM_AnimateSong(benchmark::State& state) {
   FapValues values;
   for (int n = 3; n <= kNumFaps; ++n) values.set(n, 0.1 * fap_info(n).i_max);
   RigFrame frame = make_frame(rig);
+  frame.limit_folds = limit_folds;
   for (auto _ : state) {
     animate(rig, values, &frame);
     benchmark::DoNotOptimize(frame.positions[rig.skin_mesh].data());
   }
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+// Every FAP 3..68 at a tenth of its default I range, with and without the fold limiter.
+void BM_AnimateSong(benchmark::State& state) { animate_song(state, true); }
+void BM_AnimateSong_NoFoldLimit(benchmark::State& state) { animate_song(state, false); }
 
 void BM_BuildRigSong(benchmark::State& state) {
   const Face* face = song();
@@ -148,6 +153,7 @@ BENCHMARK(BM_EvaluateSong)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateSong50k)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateSong188k)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AnimateSong)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnimateSong_NoFoldLimit)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BuildRigSong)->Unit(benchmark::kMillisecond);
 
 }  // namespace
