@@ -31,24 +31,43 @@ struct Frame {
   std::array<glm::mat3, kNumJoints> lin;
   std::array<bool, kNumJoints> still;
 
+  std::array<std::array<bool, kNumJoints>, kNumJoints> same;  // lin[a] == lin[b]
+
   void set_joints(const Pose& pose) {
     const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
     for (int j = 0; j < kNumJoints; ++j) {
       lin[j] = glm::mat3(mats[j]);
       still[j] = lin[j] == glm::mat3(1.0f);
     }
+    for (int a = 0; a < kNumJoints; ++a)
+      for (int b = 0; b < kNumJoints; ++b) same[a][b] = lin[a] == lin[b];
   }
 
   // The neutral normal as the skinning carries it (count_flipped_skinned's N0').
   glm::vec3 carried_normal(const FoldMesh& fm, std::uint32_t t) const {
     const int j = fm.joint[t];
     if (j >= 0) return still[j] ? fm.neutral_normal[t] : lin[j] * fm.neutral_normal[t];
+    const int j0 = fm.blend_j0[t];
+    if (j0 >= 0) {
+      const int j1 = fm.blend_j1[t];
+      if (same[j0][j1]) return still[j0] ? fm.neutral_normal[t] : lin[j0] * fm.neutral_normal[t];
+      // cross(M a, M b) = cof(M) (a × b), cof(M) = [c1 × c2, c2 × c0, c0 × c1] for M = [c0 c1 c2].
+      const glm::mat3 m = lin[j0] + fm.blend_w[t] * (lin[j1] - lin[j0]);
+      const glm::vec3 n = fm.neutral_normal[t];
+      return n.x * glm::cross(m[1], m[2]) + n.y * glm::cross(m[2], m[0]) + n.z * glm::cross(m[0], m[1]);
+    }
     const MeshSkin& sk = rig.skins[fm.mesh];
     const glm::uvec3 tri = fm.triangles[t];
     const glm::mat3 m = (vertex_linear(sk, lin, tri.x) + vertex_linear(sk, lin, tri.y) + vertex_linear(sk, lin, tri.z)) *
                         (1.0f / 3.0f);
     const std::vector<glm::vec3>& p0 = rig.neutral[fm.mesh];
     return glm::cross(m * (p0[tri.y] - p0[tri.x]), m * (p0[tri.z] - p0[tri.x]));
+  }
+
+  bool folds(const FoldMesh& fm, const std::vector<glm::vec3>& p, std::uint32_t t) const {
+    const glm::uvec3 tri = fm.triangles[t];
+    const glm::vec3 a = p[tri.x];
+    return glm::dot(carried_normal(fm, t), glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f;
   }
 
   void find_folds(const MeshPositions& pos, std::vector<FoldedTriangle>* out) const {
@@ -122,22 +141,68 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
   fm.part.assign(nf, -1);
   const std::vector<glm::vec3>& p0 = rig.neutral[mesh];
   const MeshSkin& sk = rig.skins[mesh];
-  auto single = [&](std::uint32_t v) -> int {
+  auto single = [&](std::uint32_t v) -> int {  // the joint carrying v alone, or -1
     if (sk.single_joint >= 0) return sk.single_joint;
     const SkinInfluence& in = sk.influences[v];
-    return in.weight[0] == 1.0f ? in.joint[0] : -1;
+    for (int k = 0; k < 4; ++k)
+      if (in.weight[k] == 1.0f) return in.joint[k];
+    return -1;
   };
   const std::vector<glm::uvec3>& tris = rig.triangles[mesh];
   const double min_edge = fold_min_edge(p0, tris);
+  std::vector<char> field_vertex(p0.size(), 0);
+  for (const DisplacementField& f : rig.fields)
+    for (const FieldPart& part : f.parts)
+      if (part.mesh == mesh)
+        for (std::uint32_t v : part.vertices)
+          if (v < field_vertex.size()) field_vertex[v] = 1;
   for (const glm::uvec3& t : tris) {
     if (!fold_checked(p0, t, min_edge) || (mesh == rig.skin_mesh && closes_opening(rig, t))) continue;
+    const int a0 = single(t.x);
+    const bool rigid = a0 >= 0 && a0 == single(t.y) && a0 == single(t.z);
+    if (rigid && !field_vertex[t.x] && !field_vertex[t.y] && !field_vertex[t.z]) continue;  // cannot fold
     fm.triangles.push_back(t);
     fm.neutral_normal.push_back(glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]));
     const int a = single(t.x), b = single(t.y), c = single(t.z);
-    fm.joint.push_back(static_cast<std::int8_t>(a >= 0 && a == b && a == c ? a : -1));
+    const bool one = a >= 0 && a == b && a == c;
+    fm.joint.push_back(static_cast<std::int8_t>(one ? a : -1));
+    // Mean weight per joint over the three vertices; two joints at most -> the blend path.
+    std::array<float, kNumJoints> mean{};
+    for (int k = 0; k < 3; ++k) {
+      if (sk.single_joint >= 0) {
+        mean[sk.single_joint] += 1.0f / 3.0f;
+        continue;
+      }
+      const SkinInfluence& in = sk.influences[t[k]];
+      for (int q = 0; q < 4; ++q)
+        if (in.weight[q] != 0.0f) mean[in.joint[q]] += in.weight[q] / 3.0f;
+    }
+    int j0 = -1, j1 = -1, used = 0;
+    for (int q = 0; q < kNumJoints; ++q)
+      if (mean[q] != 0.0f) {
+        (j0 < 0 ? j0 : j1) = q;
+        ++used;
+      }
+    if (one || used > 2 || j0 < 0) j0 = j1 = -1;
+    if (j0 >= 0 && j1 < 0) j1 = j0;
+    fm.blend_j0.push_back(static_cast<std::int8_t>(j0));
+    fm.blend_j1.push_back(static_cast<std::int8_t>(j1));
+    fm.blend_w.push_back(j1 >= 0 && j1 != j0 ? mean[j1] / (mean[j0] + mean[j1]) : 0.0f);
   }
-  // Vertex -> (field, slot), CSR.
+  // Vertex -> checked triangles, CSR.
   const size_t nv = p0.size();
+  fm.vertex_triangle_offsets.assign(nv + 1, 0);
+  for (const glm::uvec3& t : fm.triangles)
+    for (int k = 0; k < 3; ++k) ++fm.vertex_triangle_offsets[t[k] + 1];
+  for (size_t v = 0; v < nv; ++v) fm.vertex_triangle_offsets[v + 1] += fm.vertex_triangle_offsets[v];
+  fm.vertex_triangles.resize(fm.vertex_triangle_offsets[nv]);
+  {
+    std::vector<std::uint32_t> at(fm.vertex_triangle_offsets.begin(), fm.vertex_triangle_offsets.end() - 1);
+    for (std::uint32_t i = 0; i < fm.triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) fm.vertex_triangles[at[fm.triangles[i][k]]++] = i;
+  }
+  fm.affected.assign(fm.triangles.size(), 0);
+  // Vertex -> (field, slot), CSR.
   fm.vertex_field_offsets.assign(nv + 1, 0);
   for (size_t f = 0; f < nf; ++f) {
     const auto& parts = rig.fields[f].parts;
@@ -191,6 +256,7 @@ FoldLimiter make_fold_limiter(const Rig& rig) {
         total += lim.meshes.back().triangles.size();
       }
   lim.folded.reserve(total);
+  lim.recheck.reserve(total);
   return lim;
 }
 
@@ -201,7 +267,7 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
   FoldReport report;
   FoldLimiter& lim = *limiter;
   if (lim.meshes.empty()) return report;
-  Frame fr{rig, lim, {}, {}};
+  Frame fr{rig, lim, {}, {}, {}};  // lim.meshes' scratch is written through `limiter` only
   fr.set_joints(*pose);
   fr.find_folds(*positions, &lim.folded);
   report.folded = static_cast<int>(lim.folded.size());
@@ -253,7 +319,29 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         }
       }
     }
-    fr.find_folds(*positions, &lim.folded);
+    // Re-check only the triangles the scaled fields move; the others keep their state.
+    lim.recheck.clear();
+    for (std::uint32_t f : lim.step)
+      for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot) {
+        FoldMesh& fm = lim.meshes[slot];
+        if (fm.part[f] < 0) continue;
+        for (std::uint32_t v : rig.fields[f].parts[fm.part[f]].vertices)
+          for (std::uint32_t i = fm.vertex_triangle_offsets[v]; i < fm.vertex_triangle_offsets[v + 1]; ++i) {
+            const std::uint32_t t = fm.vertex_triangles[i];
+            if (fm.affected[t]) continue;
+            fm.affected[t] = 1;
+            lim.recheck.push_back({slot, t});
+          }
+      }
+    size_t kept = 0;
+    for (const FoldedTriangle& ft : lim.folded)
+      if (!lim.meshes[ft.slot].affected[ft.triangle]) lim.folded[kept++] = ft;
+    lim.folded.resize(kept);
+    for (const FoldedTriangle& ft : lim.recheck) {
+      FoldMesh& fm = lim.meshes[ft.slot];
+      fm.affected[ft.triangle] = 0;
+      if (fr.folds(fm, (*positions)[fm.mesh], ft.triangle)) lim.folded.push_back(ft);
+    }
   }
   report.fields_limited = static_cast<int>(lim.limited.size());
   for (std::uint32_t f : lim.limited) {

@@ -26,8 +26,11 @@
 // Based on: issue 6 ("no triangle flips ... at every FAP's range extremes",
 // "real streams animate without a flipped triangle"); the limit is a
 // saturation, like a real face's: muscles cannot pull skin through itself.
-// Cost: one pass over the skin triangles per frame (no allocation); frames that
-// fold add an incremental update of the limited fields' vertices per step.
+// Cost: one pass per frame over the triangles a field or the jaw blend can
+// fold (a triangle every vertex of which no field moves and one joint carries
+// rigidly cannot fold: not checked); frames that fold add, per step, an
+// incremental update of the limited fields' vertices and a re-check of their
+// triangles. No allocation.
 #pragma once
 
 #include <cstdint>
@@ -59,9 +62,16 @@ struct FoldMesh {
   std::vector<glm::uvec3> triangles;        // checked triangles (fold_checked, not closes_opening)
   std::vector<glm::vec3> neutral_normal;    // (b − a) × (c − a) at rest, model units²
   std::vector<std::int8_t> joint;           // per triangle: the joint all 3 vertices follow with weight 1, or -1
+  // Blended triangles (joint -1) with two joints in all: j0, j1 and the mean
+  // weight of j1 over the 3 vertices (the mean skinning matrix is then
+  // (1 − w)·M_j0 + w·M_j1); blend_j0 = -1 for more joints (general path).
+  std::vector<std::int8_t> blend_j0, blend_j1;
+  std::vector<float> blend_w;
   std::vector<std::uint32_t> vertex_field_offsets, vertex_fields;  // vertex -> fields with a delta there (CSR)
   std::vector<std::uint32_t> vertex_slots;  // same order: index of the vertex in the field's part on this mesh
   std::vector<int> part;                    // per field: index of its part on this mesh, -1
+  std::vector<std::uint32_t> vertex_triangle_offsets, vertex_triangles;  // vertex -> checked triangles (CSR)
+  std::vector<std::uint8_t> affected;       // scratch per triangle: re-checked in this step
 };
 
 struct FoldedTriangle {
@@ -79,6 +89,7 @@ struct FoldLimiter {
   std::vector<std::uint32_t> limited;       // fields scaled this frame
   std::vector<std::uint8_t> mark;           // per field: in `step` (1) / in `limited` (2)
   std::vector<std::uint32_t> step;          // fields to scale in the current step
+  std::vector<FoldedTriangle> recheck;      // triangles the current step's fields move
 };
 
 FoldLimiter make_fold_limiter(const Rig& rig);
