@@ -345,11 +345,12 @@ namespace {
 // with a vertex on each lip by the face regions' mouth line, are removed.
 // Based on: fba/influence_zone.h lip labels (the same rule as the sidecar's
 // cut_openings and the rig tests' open_mouth_and_eyes).
-Status remove_lip_bridges(Face* face, int mesh, const MeshTopology& topo, std::string* note) {
+Status remove_lip_bridges(Face* face, int mesh, const MeshTopology& topo, bool closed, std::string* note) {
+  const char* what = closed ? "mouth closed in the mesh" : "lips bridged in front of the mouth opening";
   Fapu fapu;
   FaceRegions regions;
   if (Status s = compute_fapu(face->fp_lookup(), &fapu); !s) {
-    if (note) *note = "mouth closed in the mesh, not opened: " + s.message;
+    if (note && closed) *note = std::string(what) + ", not opened: " + s.message;
     return Status::success();
   }
   if (Status s = compute_face_regions(*face, mesh, topo, fapu, &regions); !s) return s;
@@ -366,7 +367,7 @@ Status remove_lip_bridges(Face* face, int mesh, const MeshTopology& topo, std::s
   }
   const size_t removed = m.triangles.size() - kept.size();
   if (removed == 0) {
-    if (note) *note = "mouth closed in the mesh, not opened: no triangle joins the lips";
+    if (note && closed) *note = "mouth closed in the mesh, not opened: no triangle joins the lips";
     return Status::success();
   }
   std::vector<glm::uvec3> original = std::move(m.triangles);
@@ -375,11 +376,11 @@ Status remove_lip_bridges(Face* face, int mesh, const MeshTopology& topo, std::s
   if (Status s = build_topology(m, &after); !s) return s;
   if (mouth_closed_in_mesh(*face, mesh, after)) {
     m.triangles = std::move(original);
-    if (note) *note = "mouth closed in the mesh, not opened: removing the triangles between the lips leaves no mouth opening";
+    if (note && closed) *note = std::string(what) + ", not opened: removing the triangles between the lips leaves no mouth opening";
     return Status::success();
   }
   if (note)
-    *note = "mouth closed in the mesh: removed " + std::to_string(removed) + " triangles between the lips (2.2 and 2.3 on their own vertices)";
+    *note = std::string(what) + ": removed " + std::to_string(removed) + " triangles between the lips (2.2 and 2.3 on their own vertices)";
   return Status::success();
 }
 
@@ -444,9 +445,13 @@ Status open_closed_mouth(Face* face, std::string* note) {
   if (mesh < 0) return Status::success();
   MeshTopology topo;
   if (Status s = build_topology(face->meshes[mesh], &topo); !s) return s;
-  if (!mouth_closed_in_mesh(*face, mesh, topo)) return Status::success();
+  const bool closed = mouth_closed_in_mesh(*face, mesh, topo);
   const auto v22 = fp_vertex(*face, mesh, topo, kUpperMid), v23 = fp_vertex(*face, mesh, topo, kLowerMid);
-  if (v22 && v23 && *v22 != *v23) return remove_lip_bridges(face, mesh, topo, note);
+  // Lips on their own vertices but bridged by triangles: in front of an opening
+  // deeper in the mouth (Song's lip strip) or closing the mouth (MediaPipe).
+  // The bridge hangs like a curtain across the opened mouth: remove it.
+  if (v22 && v23 && *v22 != *v23) return remove_lip_bridges(face, mesh, topo, closed, note);
+  if (!closed) return Status::success();
 
   std::vector<std::uint32_t> path;
   Status s = find_mouth_line(*face, mesh, topo, &path);

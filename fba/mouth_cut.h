@@ -31,7 +31,9 @@
 // the mouth line). When they have vertices of their own, the lips are bridged
 // by triangles across the mouth (MediaPipe's canonical mesh): those triangles
 // (a vertex labelled upper lip and one lower lip by the face regions,
-// fba/influence_zone.h) are removed instead.
+// fba/influence_zone.h) are removed instead. Such bridges are removed from an
+// open mouth too: Song has a strip of 24 triangles joining its lips in front of
+// the opening deeper in its mouth, which hung like fangs across the opened mouth.
 //
 // Width of the opening: zero to the eye, but not bit-identical. MeshTopology
 // welds vertices with bit-identical positions (UV seams), which would close a
