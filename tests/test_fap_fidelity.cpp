@@ -103,7 +103,10 @@ TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
 // FAPs acting together (the default expressions and visemes): every FP still
 // moves by what its own FAPs ask (10%), the lips riding on the jaw.
 // DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
-// not met yet (with the joint calibration, FP rows off by more than 10% over the expressions and visemes are Song 6/354, MediaPipe 27/358, cgal-head 79/364 (sadness targets that conflict in sign; cgal-head lip FPs on shared vertices); README "Known gaps"). The test still runs on demand:
+// not met yet: FP rows off by more than 10% over the expressions and visemes, as
+// the player shows them (fold limiter on), are Song 24/354, MediaPipe 55/358,
+// cgal-head 42/364 (sadness targets that conflict in sign, anger's lids; README
+// "Known gaps"). The test still runs on demand:
 //   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*CombinedFaps*'
 TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
   FBA_REQUIRE_SAMPLE_FACES();
