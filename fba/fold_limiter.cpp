@@ -1,6 +1,7 @@
 #include "fba/fold_limiter.h"
 
 #include <algorithm>
+#include <limits>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -31,7 +32,7 @@ struct Frame {
   std::array<glm::mat3, kNumJoints> lin;
   std::array<bool, kNumJoints> still;
 
-  std::array<std::array<bool, kNumJoints>, kNumJoints> same;  // lin[a] == lin[b]
+  std::array<std::array<bool, kNumJoints>, kNumJoints> same;  // M_a == M_b (whole transforms)
 
   void set_joints(const Pose& pose) {
     const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
@@ -39,8 +40,10 @@ struct Frame {
       lin[j] = glm::mat3(mats[j]);
       still[j] = lin[j] == glm::mat3(1.0f);
     }
+    // Whole transforms: a jaw shifted without turning has head's linear part but
+    // still deforms the triangles blended between them.
     for (int a = 0; a < kNumJoints; ++a)
-      for (int b = 0; b < kNumJoints; ++b) same[a][b] = lin[a] == lin[b];
+      for (int b = 0; b < kNumJoints; ++b) same[a][b] = mats[a] == mats[b];
   }
 
   // The neutral normal as the skinning carries it (count_flipped_skinned's N0').
@@ -70,17 +73,38 @@ struct Frame {
     return glm::dot(carried_normal(fm, t), glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f;
   }
 
-  void find_folds(const MeshPositions& pos, std::vector<FoldedTriangle>* out) const {
-    out->clear();
-    for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot) {
-      const FoldMesh& fm = lim.meshes[slot];
-      const std::vector<glm::vec3>& p = pos[fm.mesh];
-      const std::uint32_t n = static_cast<std::uint32_t>(fm.triangles.size());
-      for (std::uint32_t t = 0; t < n; ++t) {
-        const glm::uvec3 tri = fm.triangles[t];
-        const glm::vec3 a = p[tri.x];
-        const glm::vec3 n1 = glm::cross(p[tri.y] - a, p[tri.z] - a);
-        if (glm::dot(carried_normal(fm, t), n1) < 0.0f) out->push_back({slot, t});
+  // Every folded triangle, skipping the cells that cannot fold (kFoldFreeBound;
+  // cells with blended triangles whose joints differ are always checked).
+  void find_folds(const MeshPositions& pos, const std::vector<float>& weights, std::vector<float>* cell_sum_of,
+                  std::uint32_t slot, std::vector<FoldedTriangle>* out) const {
+    const FoldMesh& fm = lim.meshes[slot];
+    std::vector<float>& sum = *cell_sum_of;
+    std::fill(sum.begin(), sum.end(), 0.0f);
+    const size_t nf = std::min(weights.size(), fm.field_cell_offsets.size() - 1);
+    for (size_t f = 0; f < nf; ++f) {
+      const float w = std::abs(weights[f]);
+      if (w == 0.0f) continue;
+      for (std::uint32_t i = fm.field_cell_offsets[f]; i < fm.field_cell_offsets[f + 1]; ++i)
+        sum[fm.field_cells[i]] += w * fm.field_cell_q[i];
+    }
+    std::array<bool, 1 << kNumJoints> mask_still{};
+    for (int mask = 0; mask < (1 << kNumJoints); ++mask) {
+      int first = -1;
+      bool ok = true;
+      for (int j = 0; j < kNumJoints; ++j)
+        if (mask & (1 << j)) {
+          if (first < 0) first = j;
+          else ok = ok && same[first][j];
+        }
+      mask_still[mask] = ok;
+    }
+    const std::vector<glm::vec3>& p = pos[fm.mesh];
+    const size_t cells = fm.cell_offsets.size() - 1;
+    for (size_t c = 0; c < cells; ++c) {
+      if (sum[c] < kFoldFreeBound && mask_still[fm.cell_blend_joints[c]]) continue;
+      for (std::uint32_t i = fm.cell_offsets[c]; i < fm.cell_offsets[c + 1]; ++i) {
+        const std::uint32_t t = fm.cell_triangles[i];
+        if (folds(fm, p, t)) out->push_back({slot, t});
       }
     }
   }
@@ -133,6 +157,98 @@ bool fold_checked(const std::vector<glm::vec3>& p, const glm::uvec3& t, double m
 }
 
 namespace {
+
+// The cells of a fold mesh and every field's bound per cell (FoldMesh comment).
+void build_cells(const Rig& rig, FoldMesh* out) {
+  FoldMesh& fm = *out;
+  const std::vector<glm::vec3>& p0 = rig.neutral[fm.mesh];
+  const size_t nt = fm.triangles.size(), nf = rig.fields.size();
+  constexpr int kGrid = 8;
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  std::vector<glm::vec3> centroid(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const glm::uvec3 tri = fm.triangles[t];
+    centroid[t] = (p0[tri.x] + p0[tri.y] + p0[tri.z]) / 3.0f;
+    lo = glm::min(lo, centroid[t]);
+    hi = glm::max(hi, centroid[t]);
+  }
+  const glm::vec3 extent = glm::max(hi - lo, glm::vec3(1e-20f));
+  std::vector<int> raw_cell(nt);
+  std::vector<int> compact(kGrid * kGrid * kGrid, -1);
+  int cells = 0;
+  for (size_t t = 0; t < nt; ++t) {
+    const glm::ivec3 g = glm::clamp(glm::ivec3((centroid[t] - lo) / extent * float(kGrid)), 0, kGrid - 1);
+    const int r = (g.z * kGrid + g.y) * kGrid + g.x;
+    if (compact[r] < 0) compact[r] = cells++;
+    raw_cell[t] = compact[r];
+  }
+  fm.cell_offsets.assign(cells + 1, 0);
+  fm.cell_blend_joints.assign(cells, 0);
+  for (size_t t = 0; t < nt; ++t) ++fm.cell_offsets[raw_cell[t] + 1];
+  for (int c = 0; c < cells; ++c) fm.cell_offsets[c + 1] += fm.cell_offsets[c];
+  fm.cell_triangles.resize(nt);
+  {
+    std::vector<std::uint32_t> at(fm.cell_offsets.begin(), fm.cell_offsets.end() - 1);
+    for (size_t t = 0; t < nt; ++t) fm.cell_triangles[at[raw_cell[t]]++] = static_cast<std::uint32_t>(t);
+  }
+  const MeshSkin& sk = rig.skins[fm.mesh];
+  for (size_t t = 0; t < nt; ++t) {
+    if (fm.joint[t] >= 0) continue;
+    std::uint8_t bits = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = fm.triangles[t][k];
+      if (sk.single_joint >= 0) {
+        bits |= static_cast<std::uint8_t>(1u << sk.single_joint);
+        continue;
+      }
+      const SkinInfluence& in = sk.influences[v];
+      for (int q = 0; q < 4; ++q)
+        if (in.weight[q] != 0.0f) bits |= static_cast<std::uint8_t>(1u << in.joint[q]);
+    }
+    fm.cell_blend_joints[raw_cell[t]] |= bits;
+  }
+  // Per field: q of each triangle it moves, the largest per cell.
+  std::vector<float> height(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const glm::uvec3 tri = fm.triangles[t];
+    const float longest = std::max({glm::length(p0[tri.y] - p0[tri.x]), glm::length(p0[tri.z] - p0[tri.y]),
+                                    glm::length(p0[tri.x] - p0[tri.z])});
+    height[t] = glm::length(fm.neutral_normal[t]) / longest;
+  }
+  std::vector<glm::vec3> dense(p0.size(), glm::vec3(0.0f));
+  std::vector<std::uint32_t> stamp(nt, 0);
+  std::vector<float> cell_q(cells, 0.0f);
+  std::vector<std::uint32_t> touched;
+  fm.field_cell_offsets.assign(nf + 1, 0);
+  for (size_t f = 0; f < nf; ++f) {
+    fm.field_cell_offsets[f + 1] = fm.field_cell_offsets[f];
+    if (fm.part[f] < 0) continue;
+    const FieldPart& part = rig.fields[f].parts[fm.part[f]];
+    for (size_t k = 0; k < part.vertices.size(); ++k) dense[part.vertices[k]] = part.deltas[k];
+    touched.clear();
+    for (std::uint32_t v : part.vertices)
+      for (std::uint32_t i = fm.vertex_triangle_offsets[v]; i < fm.vertex_triangle_offsets[v + 1]; ++i) {
+        const std::uint32_t t = fm.vertex_triangles[i];
+        if (stamp[t] == f + 1) continue;
+        stamp[t] = static_cast<std::uint32_t>(f + 1);
+        const glm::uvec3 tri = fm.triangles[t];
+        const float q = std::max(glm::length(dense[tri.y] - dense[tri.x]), glm::length(dense[tri.z] - dense[tri.x])) /
+                        height[t];
+        const int c = raw_cell[t];
+        if (cell_q[c] == 0.0f) touched.push_back(static_cast<std::uint32_t>(c));
+        // Rounding margin: q is a bound, keep it from rounding down to 0.
+        cell_q[c] = std::max(cell_q[c], q * 1.001f + 1e-12f);
+      }
+    for (std::uint32_t c : touched) {
+      fm.field_cells.push_back(c);
+      fm.field_cell_q.push_back(cell_q[c]);
+      cell_q[c] = 0.0f;
+    }
+    fm.field_cell_offsets[f + 1] = static_cast<std::uint32_t>(fm.field_cells.size());
+    for (std::uint32_t v : part.vertices) dense[v] = glm::vec3(0.0f);
+  }
+  fm.cell_sum.assign(cells, 0.0f);
+}
 
 FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
   FoldMesh fm;
@@ -229,6 +345,7 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
       ++fill[v];
     }
   }
+  build_cells(rig, &fm);
   return fm;
 }
 
@@ -263,13 +380,21 @@ FoldLimiter make_fold_limiter(const Rig& rig) {
 // Based on: the fold test of count_flipped_skinned (fba/fap_fidelity.h); the
 // blame of a field is the sign of d(N0'·N1)/dW at the folded triangle (W its
 // applied weight): it folds the triangle when W · d(N0'·N1)/dW < 0.
+namespace {
+void find_all_folds(const Frame& fr, FoldLimiter& lim, const MeshPositions& pos, const std::vector<float>& weights) {
+  lim.folded.clear();
+  for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot)
+    fr.find_folds(pos, weights, &lim.meshes[slot].cell_sum, slot, &lim.folded);
+}
+}  // namespace
+
 FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPositions* positions) {
   FoldReport report;
   FoldLimiter& lim = *limiter;
   if (lim.meshes.empty()) return report;
   Frame fr{rig, lim, {}, {}, {}};  // lim.meshes' scratch is written through `limiter` only
   fr.set_joints(*pose);
-  fr.find_folds(*positions, &lim.folded);
+  find_all_folds(fr, lim, *positions, pose->weights);
   report.folded = static_cast<int>(lim.folded.size());
   if (lim.folded.empty()) return report;
 
@@ -361,7 +486,7 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
     pose->joints[kJointJaw].translation = jaw.translation * report.jaw_scale;
     evaluate(rig, *pose, positions);
     fr.set_joints(*pose);
-    fr.find_folds(*positions, &lim.folded);
+    find_all_folds(fr, lim, *positions, pose->weights);
   }
   report.remaining = static_cast<int>(lim.folded.size());
   return report;

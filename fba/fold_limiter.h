@@ -72,12 +72,27 @@ struct FoldMesh {
   std::vector<int> part;                    // per field: index of its part on this mesh, -1
   std::vector<std::uint32_t> vertex_triangle_offsets, vertex_triangles;  // vertex -> checked triangles (CSR)
   std::vector<std::uint8_t> affected;       // scratch per triangle: re-checked in this step
+  // Cells: the triangles grouped by an 8x8x8 grid over their centroids. Per
+  // field, the cells it touches and its largest relative deformation there,
+  // q = max(|Δ1|, |Δ2|) / h per unit weight (Δ the change of the triangle's two
+  // edges from its first vertex, h = |N0| / longest edge). A cell whose
+  // Σ |w_f|·q_f stays under kFoldFreeBound cannot fold (limit_folds' header).
+  std::vector<std::uint32_t> cell_offsets, cell_triangles;  // cell -> triangles (CSR)
+  std::vector<std::uint8_t> cell_blend_joints;              // per cell: bit j set when a blended triangle uses joint j
+  std::vector<std::uint32_t> field_cell_offsets, field_cells;  // field -> cells (CSR, size fields + 1)
+  std::vector<float> field_cell_q;
+  std::vector<float> cell_sum;              // scratch per cell
 };
 
 struct FoldedTriangle {
   std::uint32_t slot = 0;      // index into FoldLimiter::meshes
   std::uint32_t triangle = 0;  // index into that FoldMesh's triangles
 };
+
+// A triangle moved by fields whose weights w_f give Σ |w_f|·q_f < √2 − 1 cannot
+// fold: N·N0 ≥ |N0|²(1 − 2Q − Q²) > 0 (Q that sum, by the triangle inequality
+// on the edge changes), and a rigid joint keeps the sign. Used with margin.
+constexpr float kFoldFreeBound = 0.35f;
 
 // Per-rig tables plus per-frame scratch. Build with make_fold_limiter(rig);
 // then use it only with that rig.

@@ -294,18 +294,22 @@ Status cut_along_path(Mesh* mesh, const MeshTopology& topo, const std::vector<st
   PathCut cut;
   cut.edges = static_cast<int>(path.size()) - 1;
   std::vector<std::uint32_t> group_lower, group_upper;
+  // Copies made for earlier fans are past the topology's vertices and belong to
+  // another path vertex (a triangle can be in the fans of two path vertices).
+  const std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  auto canon_of = [&](std::uint32_t u) { return u < topo.num_vertices ? topo.canon(u) : kNone; };
   for (const Fan& fan : fans) {
     std::vector<std::uint32_t> upper_ids, lower_ids;
     for (std::uint32_t t : fan.upper)
       for (int k = 0; k < 3; ++k)
-        if (topo.canon(mesh->triangles[t][k]) == fan.c) upper_ids.push_back(mesh->triangles[t][k]);
+        if (canon_of(mesh->triangles[t][k]) == fan.c) upper_ids.push_back(mesh->triangles[t][k]);
     std::sort(upper_ids.begin(), upper_ids.end());
     upper_ids.erase(std::unique(upper_ids.begin(), upper_ids.end()), upper_ids.end());
     std::vector<std::pair<std::uint32_t, std::uint32_t>> copy_of;  // original -> lower id
     for (std::uint32_t t : fan.lower)
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t u = mesh->triangles[t][k];
-        if (topo.canon(u) != fan.c) continue;
+        if (canon_of(u) != fan.c) continue;
         auto it = std::find_if(copy_of.begin(), copy_of.end(), [&](const auto& p) { return p.first == u; });
         std::uint32_t id = u;
         if (it != copy_of.end()) {
