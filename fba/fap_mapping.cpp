@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -173,14 +172,12 @@ bool crosses_opening(Region a, Region b) {
 // Fade of a deformer towards the skin it must not move (Based on: the fold
 // test of fba/fold_limiter.h: a field cut hard at a region border compresses
 // the border's triangles until they fold). Per canonical vertex: smoothstep of
-// the geodesic distance (edge paths through the kept vertices, never across an
-// opening) to the nearest vertex left out within the radius, over a band of
+// the geodesic distance (geodesic_distances: edge paths through the kept
+// vertices, never across an opening) to the nearest vertex left out within the radius, over a band of
 // that distance at the FP (capped at the radius): 1 at the FP, 0 at the cut.
 std::vector<double> cut_fade(const Mesh& m, const MeshTopology& topo, const std::vector<char>& cand,
                              const std::vector<char>& reached, int fp_vertex, double radius) {
   const size_t n = m.positions.size();
-  const double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(n, kInf);
   std::vector<char> kept(n, 0), near(n, 0);
   const glm::dvec3 centre = m.positions[fp_vertex];
   for (size_t v = 0; v < n; ++v) {
@@ -189,33 +186,17 @@ std::vector<double> cut_fade(const Mesh& m, const MeshTopology& topo, const std:
     if (glm::length(glm::dvec3(m.positions[v]) - centre) < 1.2 * radius) near[c] = 1;
   }
   // Seeds: left-out vertices next to kept ones (the cut), distance 0.
-  using Item = std::pair<double, std::uint32_t>;
-  std::vector<Item> heap;
+  std::vector<std::uint32_t> seeds;
   for (std::uint32_t c = 0; c < n; ++c) {
     if (kept[c] || !near[c] || topo.canon(c) != c) continue;
     for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
       if (kept[*it]) {
-        dist[c] = 0.0;
-        heap.emplace_back(0.0, c);
+        seeds.push_back(c);
         break;
       }
   }
-  std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-    const Item top = heap.back();
-    heap.pop_back();
-    if (top.first > dist[top.second]) continue;
-    for (const std::uint32_t* it = topo.neighbours_begin(top.second); it != topo.neighbours_end(top.second); ++it) {
-      if (!kept[*it]) continue;
-      const double d = top.first + glm::length(glm::dvec3(m.positions[*it]) - glm::dvec3(m.positions[top.second]));
-      if (d < dist[*it]) {
-        dist[*it] = d;
-        heap.emplace_back(d, *it);
-        std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
-      }
-    }
-  }
+  // Beyond the radius the fade is 1 whatever the distance.
+  const std::vector<double> dist = geodesic_distances(m, topo, kept, seeds, radius);
   std::vector<double> fade(n, 1.0);
   const double band = std::min(dist[topo.canon(static_cast<std::uint32_t>(fp_vertex))], radius);
   if (!(band > 0.0) || !std::isfinite(band)) return fade;

@@ -394,18 +394,28 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
   return connected_zone(topo, cand, seeds);
 }
 
-void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                        std::vector<glm::vec3>* deltas, int iterations) {
-  const std::uint32_t n = topo.num_vertices;
-  std::vector<int> slot(n, -1);  // canonical id -> index into the canonical list
-  std::vector<std::uint32_t> canon_ids;
+namespace {
+// The distinct canonical ids of `vertices`, in first-seen order, and per
+// canonical id its index in that list (-1 when absent).
+void canonical_slots(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices, std::vector<int>* slot,
+                     std::vector<std::uint32_t>* canon_ids) {
+  slot->assign(topo.num_vertices, -1);
+  canon_ids->clear();
   for (std::uint32_t v : vertices) {
     const std::uint32_t c = topo.canon(v);
-    if (slot[c] < 0) {
-      slot[c] = static_cast<int>(canon_ids.size());
-      canon_ids.push_back(c);
+    if ((*slot)[c] < 0) {
+      (*slot)[c] = static_cast<int>(canon_ids->size());
+      canon_ids->push_back(c);
     }
   }
+}
+}  // namespace
+
+void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        std::vector<glm::vec3>* deltas, int iterations) {
+  std::vector<int> slot;  // canonical id -> index into canon_ids
+  std::vector<std::uint32_t> canon_ids;
+  canonical_slots(topo, vertices, &slot, &canon_ids);
   std::vector<glm::vec3> cur(canon_ids.size(), glm::vec3(0.0f)), next;
   for (size_t i = 0; i < vertices.size(); ++i) cur[slot[topo.canon(vertices[i])]] = (*deltas)[i];
   for (int it = 0; it < iterations; ++it) {
@@ -424,29 +434,23 @@ void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_
   for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = cur[slot[topo.canon(vertices[i])]];
 }
 
-// Based on: Dijkstra's shortest paths over the mesh edges (multi-source, from
-// the cut vertices) and a raised-cosine ramp of the field over `width`.
-void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas) {
-  if (vertices.empty() || cut.empty() || !(width > 0.0)) return;
-  const std::uint32_t n = topo.num_vertices;
-  std::vector<char> in_zone_c(n, 0);
-  for (std::uint32_t v : vertices) in_zone_c[topo.canon(v)] = 1;
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+// Based on: Dijkstra's shortest paths over the mesh edges (multi-source).
+std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& topo, const std::vector<char>& allowed,
+                                       const std::vector<std::uint32_t>& seeds, double max_distance) {
+  std::vector<double> g(topo.num_vertices, std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (std::uint32_t v : cut) {
-    const std::uint32_t c = topo.canon(v);
-    if (in_zone_c[c] || g[c] == 0.0) continue;
+  for (std::uint32_t c : seeds) {
+    if (g[c] == 0.0) continue;
     g[c] = 0.0;
     queue.push({0.0, c});
   }
   while (!queue.empty()) {
     const auto [d, c] = queue.top();
     queue.pop();
-    if (d > g[c] || d >= width) continue;
+    if (d > g[c] || d >= max_distance) continue;
     for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
-      if (!in_zone_c[*nb]) continue;
+      if (!allowed[*nb]) continue;
       const double nd = d + glm::length(glm::dvec3(skin.positions[*nb]) - glm::dvec3(skin.positions[c]));
       if (nd < g[*nb]) {
         g[*nb] = nd;
@@ -454,6 +458,20 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
       }
     }
   }
+  return g;
+}
+
+// Based on: geodesic_distances from the cut vertices and a raised-cosine ramp
+// of the field over `width`.
+void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas) {
+  if (vertices.empty() || cut.empty() || !(width > 0.0)) return;
+  std::vector<char> in_zone_c(topo.num_vertices, 0);
+  for (std::uint32_t v : vertices) in_zone_c[topo.canon(v)] = 1;
+  std::vector<std::uint32_t> seeds;
+  for (std::uint32_t v : cut)
+    if (!in_zone_c[topo.canon(v)]) seeds.push_back(topo.canon(v));
+  const std::vector<double> g = geodesic_distances(skin, topo, in_zone_c, seeds, width);
   constexpr double kPi = 3.14159265358979323846;
   for (size_t i = 0; i < vertices.size(); ++i) {
     const double t = std::min(g[topo.canon(vertices[i])] / width, 1.0);
@@ -491,16 +509,9 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
                       double full_displacement, double margin, int max_iterations,
                       std::vector<glm::vec3>* deltas) {
   if (vertices.empty() || !(full_displacement > 0.0)) return 0;
-  const std::uint32_t n = topo.num_vertices;
-  std::vector<int> slot(n, -1);
+  std::vector<int> slot;  // canonical id -> index into canon_ids
   std::vector<std::uint32_t> canon_ids;
-  for (std::uint32_t v : vertices) {
-    const std::uint32_t c = topo.canon(v);
-    if (slot[c] < 0) {
-      slot[c] = static_cast<int>(canon_ids.size());
-      canon_ids.push_back(c);
-    }
-  }
+  canonical_slots(topo, vertices, &slot, &canon_ids);
   const size_t ns = canon_ids.size();
   std::vector<glm::dvec3> cur(ns, glm::dvec3(0.0));
   for (size_t i = 0; i < vertices.size(); ++i) cur[slot[topo.canon(vertices[i])]] = glm::dvec3((*deltas)[i]);

@@ -91,6 +91,13 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
 void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
                         std::vector<glm::vec3>* deltas, int iterations = 3);
 
+// Shortest paths along mesh edges (model units), per canonical vertex id, from
+// `seeds` (distance 0) through the canonical vertices c with allowed[c] != 0
+// (seeds need not be allowed); edges are walked only from vertices nearer than
+// `max_distance`, so farther ones may stay infinite. Unreached: infinity.
+std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& topo, const std::vector<char>& allowed,
+                                       const std::vector<std::uint32_t>& seeds, double max_distance);
+
 // Fades a field towards its cuts: `cut` are the vertices the muscle's geometry
 // reaches but its zone leaves out (a forbidden region, an unconnected island).
 // Every zone vertex's delta is scaled by m = ½(1 − cos(π·min(g/width, 1))),
