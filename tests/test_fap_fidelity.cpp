@@ -183,13 +183,8 @@ TEST(FapFidelityCli, JsonHasTheIssueFormat) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SampleFaces, FapFidelity, ::testing::Values("song", "mediapipe", "cgal-head"),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) {
-                           std::string n = param_info.param;
-                           for (char& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(SampleFaces, FapFidelity, ::testing::ValuesIn(eval::sample_face_names()),
+                         eval::face_param_name<::testing::TestParamInfo<std::string>>);
 
 }  // namespace
 }  // namespace fba

@@ -133,13 +133,8 @@ TEST_P(RealStreams, YesNods) {
   EXPECT_GT(sp, 1.5 * sy);
 }
 
-INSTANTIATE_TEST_SUITE_P(SampleFaces, RealStreams, ::testing::Values("song", "mediapipe", "cgal-head"),
-                         [](const ::testing::TestParamInfo<std::string>& param_info) {
-                           std::string n = param_info.param;
-                           for (char& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(SampleFaces, RealStreams, ::testing::ValuesIn(eval::sample_face_names()),
+                         eval::face_param_name<::testing::TestParamInfo<std::string>>);
 
 }  // namespace
 }  // namespace fba

@@ -24,6 +24,16 @@ std::filesystem::path sample_face_path(const std::filesystem::path& source_dir, 
 // missing file, until the sample faces are generated).
 bool sample_faces_present(const std::filesystem::path& source_dir, std::string* missing = nullptr);
 
+// A gtest parameter name for a face name ("cgal-head" -> "cgal_head"): use as
+// INSTANTIATE_TEST_SUITE_P(..., ::testing::ValuesIn(sample_face_names()), face_param_name).
+template <typename ParamInfo>
+std::string face_param_name(const ParamInfo& info) {
+  std::string n = info.param;
+  for (char& ch : n)
+    if (ch == '-') ch = '_';
+  return n;
+}
+
 // Loads one / all sample faces (player::load_face). Errors as load_face's.
 Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out);
 Status load_sample_faces(const std::filesystem::path& source_dir, std::vector<NamedFace>* out);
