@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include <glm/common.hpp>
@@ -12,6 +13,32 @@
 
 namespace fba {
 namespace {
+
+// Lowest z a front-projection candidate at (x, y) may have: the front-most
+// surface hit by the ray along -Z through (x, y) (largest z among the
+// triangles covering it) less 20% of the mesh width; -inf when no triangle
+// covers (x, y). Keeps a sparse mesh's back-of-head vertices, which can be
+// nearer in XY than any front vertex, out of the projection.
+float front_min_z(const Mesh& mesh, glm::vec2 xy) {
+  float hit = -std::numeric_limits<float>::infinity();
+  for (const glm::uvec3& t : mesh.triangles) {
+    if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() || t.z >= mesh.positions.size()) continue;
+    const glm::vec3 &a = mesh.positions[t.x], &b = mesh.positions[t.y], &c = mesh.positions[t.z];
+    const float d = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (std::fabs(d) < 1e-12f) continue;
+    const float u = ((xy.x - a.x) * (c.y - a.y) - (c.x - a.x) * (xy.y - a.y)) / d;
+    const float w = ((b.x - a.x) * (xy.y - a.y) - (xy.x - a.x) * (b.y - a.y)) / d;
+    if (u < 0 || w < 0 || u + w > 1) continue;
+    hit = std::max(hit, a.z + u * (b.z - a.z) + w * (c.z - a.z));
+  }
+  if (!std::isfinite(hit)) return hit;
+  float lo = mesh.positions[0].x, hi = lo;
+  for (const glm::vec3& p : mesh.positions) {
+    lo = std::min(lo, p.x);
+    hi = std::max(hi, p.x);
+  }
+  return hit - 0.2f * (hi - lo);
+}
 
 struct Ctx {
   Face* face = nullptr;
@@ -52,12 +79,13 @@ struct Ctx {
       return;
     }
     float radius = 0.015f * width;
+    const float min_z = front_min_z(*mesh, glm::vec2(float(x), float(y)));
     for (int attempt = 0; attempt < 5; ++attempt, radius *= 2) {
       int best = -1;
       float bz = -std::numeric_limits<float>::infinity();
       for (size_t v = 0; v < mesh->positions.size(); ++v) {
         const glm::vec3& p = mesh->positions[v];
-        if ((p.x - x0) * (off > 0 ? 1 : -1) < 0.25 * std::fabs(off)) continue;
+        if ((p.x - x0) * (off > 0 ? 1 : -1) < 0.25 * std::fabs(off) || p.z < min_z) continue;
         const float dx = p.x - float(x), dy = p.y - float(y);
         if (dx * dx + dy * dy <= radius * radius && p.z > bz) {
           bz = p.z;
@@ -246,6 +274,7 @@ std::uint32_t nearest_in_x(const Mesh& mesh, const std::vector<std::uint32_t>& c
 
 int project_front(const Mesh& mesh, glm::vec2 xy, float radius) {
   if (mesh.positions.empty()) return -1;
+  const float min_z = front_min_z(mesh, xy);
   for (int attempt = 0; attempt < 4; ++attempt, radius *= 2) {
     int best = -1;
     float bz = -std::numeric_limits<float>::infinity();
@@ -253,7 +282,7 @@ int project_front(const Mesh& mesh, glm::vec2 xy, float radius) {
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const glm::vec3& p = mesh.positions[v];
       const float dx = p.x - xy.x, dy = p.y - xy.y;
-      if (dx * dx + dy * dy <= r2 && p.z > bz) {
+      if (dx * dx + dy * dy <= r2 && p.z > bz && p.z >= min_z) {
         bz = p.z;
         best = static_cast<int>(v);
       }
@@ -384,7 +413,6 @@ Status place_missing_fps(Face* face, PlacementReport* report) {
   const double W = 0.5 * (glm::length(c.pos({3, 7}) - c.pos({3, 11})) + glm::length(c.pos({3, 12}) - c.pos({3, 8})));
   for (const EyeSide& e : eyes) {
     if (c.has(e.lower)) c.put_front(e.lower_outer, c.pos(e.lower).x, c.pos(e.lower).y - 0.3 * W, "0.3 W below the lower eyelid");
-    if (c.has(e.upper)) c.put_front(e.upper_outer, c.pos(e.upper).x, c.pos(e.upper).y + 0.3 * W, "0.3 W above the upper eyelid");
     if (!c.has(e.upper)) {
       const glm::vec3 mid = 0.5f * (c.pos(e.outer) + c.pos(e.inner));
       c.put_front(e.upper, mid.x, mid.y + 0.12 * W, "0.12 W above the eye corners' midpoint");
@@ -582,22 +610,28 @@ Status place_missing_fps(Face* face, PlacementReport* report) {
   // --- Eyebrows: the brow ridge above each eye.
   auto brow = [&](FpId id, double x, double base_y, const std::string& what) {
     if (c.has(id)) return;
+    // Inner end and top of the brow (4.1..4.4): the highest z maximum of the
+    // scan, since a small bump of the lid fold just above the lid (MediaPipe)
+    // is a first maximum too. Outer end (4.5, 4.6): the first maximum, as the
+    // brow's tail lies low and the frontal eminence above it protrudes more.
+    const bool highest = id.index <= 4;
     int prev = -1, chosen = -1;
-    double prev_z = -std::numeric_limits<double>::infinity();
+    double prev_z = -std::numeric_limits<double>::infinity(), best_z = prev_z;
     bool rising = false;
     for (int k = 0; k <= 20; ++k) {
       const double y = base_y + (0.25 + 0.95 * k / 20.0) * W;
       const int v = project_front(m, glm::vec2(float(x), float(y)), 0.02f * c.width);
       const double z = m.positions[static_cast<size_t>(v)].z;
-      if (prev >= 0 && z < prev_z - 1e-4 * W && rising) {
+      if (prev >= 0 && z < prev_z - 1e-4 * W && rising && prev_z > best_z && (highest || chosen < 0)) {
         chosen = prev;
-        break;
+        best_z = prev_z;
       }
       if (z > prev_z + 1e-4 * W) rising = true;
+      if (z < prev_z - 1e-4 * W) rising = false;
       prev = v;
       prev_z = z;
     }
-    if (chosen >= 0) c.put_vertex(id, chosen, what + ": first z maximum (brow ridge) above the eye");
+    if (chosen >= 0) c.put_vertex(id, chosen, what + (highest ? ": highest" : ": first") + " z maximum (brow ridge) above the eye");
     else c.put_front(id, x, base_y + 0.55 * W, what + ": 0.55 W above the eye (no brow ridge found)");
   };
   const double up_l = c.has({3, 1}) ? c.pos({3, 1}).y : eye_y, up_r = c.has({3, 2}) ? c.pos({3, 2}).y : eye_y;
@@ -607,6 +641,47 @@ Status place_missing_fps(Face* face, PlacementReport* report) {
   brow({4, 4}, 0.5 * (c.pos({3, 12}).x + c.pos({3, 8}).x), up_r, "right eye's mid x");
   brow({4, 5}, c.pos({3, 7}).x + 0.15 * W, up_l, "left outer eye corner's x + 0.15 W");
   brow({4, 6}, c.pos({3, 12}).x - 0.15 * W, up_r, "right outer eye corner's x - 0.15 W");
+
+  // --- Upper outer eyelids 3.13/3.14 (the lid fold): 0.3 W above the upper
+  // eyelid, but below the brow above it (on a low-poly head 0.3 W above the
+  // lid is already the brow ridge): at most 60% of the lid-to-brow height,
+  // and never the brow's own vertex.
+  for (const EyeSide& e : eyes) {
+    if (c.has(e.upper_outer) || !c.has(e.upper)) continue;
+    const glm::vec3 lid = c.pos(e.upper);
+    const FpId brow_mid = e.upper_outer.index == 13 ? FpId{4, 3} : FpId{4, 4};
+    double dy = 0.3 * W;
+    std::string rule = "0.3 W above the upper eyelid";
+    int brow_vertex = -1;
+    if (c.has(brow_mid)) {
+      brow_vertex = face->fps[fp_dense_index(brow_mid)]->vertex;
+      const double gap = c.pos(brow_mid).y - lid.y;
+      if (gap > 0 && 0.6 * gap < dy) {
+        dy = 0.6 * gap;
+        rule = "60% of the way from the upper eyelid up to the brow (0.3 W above the lid is the brow)";
+      }
+    }
+    c.put_front(e.upper_outer, lid.x, lid.y + dy, rule);
+    std::optional<FeaturePoint>& placed = face->fps[fp_dense_index(e.upper_outer)];
+    if (brow_vertex >= 0 && placed && placed->vertex == brow_vertex) {
+      // The projection snapped to the brow: take the nearest vertex of the
+      // lid-to-brow gap instead (a sparse mesh has few vertices there).
+      const double brow_y = c.pos(brow_mid).y;
+      int best = -1;
+      double bd = std::numeric_limits<double>::infinity();
+      for (size_t v = 0; v < m.positions.size(); ++v) {
+        const glm::vec3& p = m.positions[v];
+        if (p.y <= lid.y || p.y >= brow_y || p.z < lid.z - 0.3 * W) continue;
+        const double d = std::hypot(p.x - lid.x, p.y - (lid.y + dy));
+        if (d < bd) bd = d, best = static_cast<int>(v);
+      }
+      if (best >= 0 && bd < 0.5 * W) {
+        placed->vertex = best;
+        placed->position = m.positions[static_cast<size_t>(best)];
+        rep.placed.back().rule = rule + "; nearest vertex between lid and brow";
+      }
+    }
+  }
 
   // --- Cheeks.
   if (c.has({3, 5}) && c.has({3, 6}) && c.has({8, 3}) && c.has({8, 4})) {

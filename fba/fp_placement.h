@@ -14,7 +14,8 @@
 //  - eye corners 3.7/3.11, 3.8/3.12 = x extremes of the eye loops; eyelids
 //    3.1..3.4 = loop vertices of the upper/lower chain nearest the corners'
 //    mid x; 3.9/3.10 (lower outer lid) and 3.13/3.14 (upper outer lid) =
-//    front projection 0.3 W below / above them; pupils 3.5/3.6 = front-most
+//    front projection 0.3 W below / above them, 3.13/3.14 at most 60% of the
+//    way up to the brow 4.3/4.4 and never on the brow's vertex; pupils 3.5/3.6 = front-most
 //    vertex of the eyeball mesh, else the eye loop centroid (explicit point).
 //  - inner lip 2.2..2.9 = mouth loop: corners 2.4/2.5 = x extremes, 2.2/2.3 =
 //    upper/lower chain vertex nearest x0, 2.6..2.9 = chain vertex nearest the
@@ -41,9 +42,11 @@
 //  - ears 10.7/10.8 (lobe contact) = lateral-most vertex behind the outer eye
 //    corners (z < 3.7.z - 0.3 ES0) in the slice halfway between 9.15 and 9.3
 //    in y (the mesh border on a face mask).
-//  - eyebrows 4.1..4.6: first local maximum of z (the brow ridge) scanning
-//    up from 0.25 W to 1.2 W above the eye, at the inner corner x, the mid x,
-//    and the outer corner + 0.15 W; fallback 0.55 W above the eye.
+//  - eyebrows 4.1..4.6: a local maximum of z (the brow ridge) scanning up
+//    from 0.25 W to 1.2 W above the eye, at the inner corner x, the mid x
+//    (4.1..4.4: the highest maximum, not a lid-fold bump) and the outer
+//    corner + 0.15 W (4.5/4.6: the first maximum, the brow's low tail);
+//    fallback 0.55 W above the eye.
 //  - cheeks 5.1/5.2 at the pupil x, 40% of the way from the lip corner's
 //    height to 9.15 (Song's Xface FDP: 41%); cheekbones 5.3/5.4 at pupil x + 0.1 ES0, at 9.3's height.
 //  - hairline 11.1 by the rule of facial thirds (hairline - glabella =
@@ -53,7 +56,9 @@
 //    10.7/10.8 in z, 0.3 ENS0 below them.
 // "Front projection" of (x, y): the skin vertex of largest z among those
 // within r = 1.5% of the face width in the XY plane (r doubled up to 3 times,
-// then the nearest in XY). Surface points always bind to a skin vertex.
+// then the nearest in XY), among vertices at most 20% of the mesh width
+// behind the front-most surface at (x, y) (so a sparse head's back vertices
+// never win). Surface points always bind to a skin vertex.
 //
 // Based on: the FP definitions (shared/spec §3), the paper's use of boundary
 // loops for openings (§4.3.1), and textbook facial proportions (neoclassical
