@@ -293,7 +293,7 @@ int project_front(const Mesh& mesh, glm::vec2 xy, float radius) {
   float bd = std::numeric_limits<float>::infinity();
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     const float dx = mesh.positions[v].x - xy.x, dy = mesh.positions[v].y - xy.y;
-    if (dx * dx + dy * dy < bd) {
+    if (dx * dx + dy * dy < bd && mesh.positions[v].z >= min_z) {
       bd = dx * dx + dy * dy;
       best = static_cast<int>(v);
     }

@@ -56,7 +56,7 @@
 //    10.7/10.8 in z, 0.3 ENS0 below them.
 // "Front projection" of (x, y): the skin vertex of largest z among those
 // within r = 1.5% of the face width in the XY plane (r doubled up to 3 times,
-// then the nearest in XY), among vertices at most 20% of the mesh width
+// then the nearest in XY), always among vertices at most 20% of the mesh width
 // behind the front-most surface at (x, y) (so a sparse head's back vertices
 // never win). Surface points always bind to a skin vertex.
 //

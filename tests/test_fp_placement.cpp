@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -59,6 +60,18 @@ TEST(FpPlacement, ProjectFrontTakesTheFrontSurface) {
   EXPECT_EQ(project_front(m, {0, 0}, 0.5f), 2);
   EXPECT_EQ(project_front(m, {10, 10}, 0.1f), 3);  // nothing within r (doubled 3x): nearest in XY
   EXPECT_EQ(project_front(Mesh{}, {0, 0}, 1.0f), -1);
+}
+
+// A thin slab seen from the front: a front quad at z = 5 with vertices only
+// at its corners and a back quad at z = -5 with a vertex right behind the
+// target. The back vertex is nearer in XY but must not win.
+TEST(FpPlacement, ProjectFrontIgnoresTheBackOfASparseMesh) {
+  Mesh m;
+  m.positions = {{-1, -1, 5}, {1, -1, 5}, {1, 1, 5}, {-1, 1, 5}, {0.2f, 0.1f, -5}, {-1, -1, -5}, {1, -1, -5}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {5, 4, 6}};
+  const int v = project_front(m, {0.2f, 0.1f}, 0.05f);
+  ASSERT_GE(v, 0);
+  EXPECT_GT(m.positions[static_cast<size_t>(v)].z, 0.0f) << "bound to vertex " << v;
 }
 
 TEST(FpPlacement, CutOpeningsRemovesSpanningTriangles) {
@@ -167,6 +180,42 @@ TEST(FpPlacement, MediaPipePlacementMatchesTheHandMadeReference) {
         EXPECT_EQ(f.fps[fp_dense_index(id)]->vertex, v) << to_string(id);
       }
     }
+}
+
+// The CGAL head is a whole low-poly head (back vertices behind every front
+// one, few vertices between lid and brow): surface points of the face stay on
+// its front, left/right twins mirror, and the upper outer lid lies between
+// the lid and the brow.
+TEST(FpPlacement, CgalHeadPointsStayOnTheFrontAndInOrder) {
+  FBA_REQUIRE_SHARED();
+  player::FaceLoadOptions o;
+  o.fdp_path = (test::source_dir() / "scripts/faces/cgal-head.fdp.json").string();
+  o.check = false;
+  Face f;
+  ASSERT_TRUE(player::load_face((test::shared_dir() / "data/faces/cgal-head/head.off").string(), o, &f).ok());
+  PlacementReport rep;
+  ASSERT_TRUE(place_missing_fps(&f, &rep).ok());
+  const double x0 = midline_x(f);
+  const float eye_z = 0.5f * (f.fp_position({3, 7}).z + f.fp_position({3, 12}).z);
+  for (int g : {2, 3, 4, 5, 8, 9})
+    for (int i = 1; i <= 15; ++i) {
+      const FpId id{static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(i)};
+      if (fp_dense_index(id) < 0 || !f.has_fp(id) || id == FpId{2, 13} || id == FpId{2, 14}) continue;
+      EXPECT_GT(f.fp_position(id).z, eye_z - 1.0f) << to_string(id) << " lies behind the face";
+    }
+  const FpId pairs[][2] = {{{9, 1}, {9, 2}}, {{3, 13}, {3, 14}}, {{4, 3}, {4, 4}}, {{5, 1}, {5, 2}}};
+  const double es0 = std::fabs(f.fp_position({3, 5}).x - f.fp_position({3, 6}).x);
+  for (const auto& pr : pairs) {
+    const glm::vec3 l = f.fp_position(pr[0]), r = f.fp_position(pr[1]);
+    EXPECT_NEAR(l.x - x0, -(r.x - x0), 0.1 * es0) << to_string(pr[0]);
+    EXPECT_NEAR(l.y, r.y, 0.05 * es0) << to_string(pr[0]);
+    EXPECT_NEAR(l.z, r.z, 0.1 * es0) << to_string(pr[0]);
+  }
+  for (const auto& [lid, outer, brow] : {std::tuple{FpId{3, 1}, FpId{3, 13}, FpId{4, 3}}, std::tuple{FpId{3, 2}, FpId{3, 14}, FpId{4, 4}}}) {
+    EXPECT_NE(f.fps[fp_dense_index(outer)]->vertex, f.fps[fp_dense_index(brow)]->vertex) << to_string(outer);
+    EXPECT_GT(f.fp_position(outer).y, f.fp_position(lid).y) << to_string(outer);
+    EXPECT_LT(f.fp_position(outer).y, f.fp_position(brow).y) << to_string(outer);
+  }
 }
 
 }  // namespace
