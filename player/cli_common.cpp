@@ -1,10 +1,36 @@
 #include "player/cli_common.h"
 
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
+#include "player/cli.h"
+
 namespace fba::player {
+
+bool parse_command(const std::vector<std::string>& args, const std::vector<OptionSpec>& specs, const char* usage,
+                   std::size_t min_positional, std::size_t max_positional, const std::vector<std::string>& required,
+                   ParsedArgs* out, int* exit_code) {
+  if (Status s = parse_args(args, specs, out); !s) {
+    *exit_code = report_error(s);
+    std::fputs(usage, stderr);
+    return false;
+  }
+  if (out->has("help")) {
+    std::fputs(usage, stdout);
+    *exit_code = 0;
+    return false;
+  }
+  bool ok = out->positional.size() >= min_positional && out->positional.size() <= max_positional;
+  for (const std::string& name : required) ok = ok && out->has(name);
+  if (!ok) {
+    std::fputs(usage, stderr);
+    *exit_code = 2;
+    return false;
+  }
+  return true;
+}
 
 std::string default_face_path() {
   namespace fs = std::filesystem;

@@ -28,18 +28,7 @@ constexpr const char* kUsage =
 int cli_conform(const Args& args) {
   ParsedArgs a;
   const std::vector<OptionSpec> specs = {{"face", true}, {"fdp", true}, {"junit", true}, {"no-animate", false}};
-  if (Status s = parse_args(args, specs, &a); !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
   const std::string dir = a.positional[0];
   std::vector<ConformCase> cases;
   if (Status s = find_conform_cases(dir, &cases); !s.ok()) return report_error(Status::error(Errc::kInvalidArgument, s.message));

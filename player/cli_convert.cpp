@@ -6,6 +6,7 @@
 #include "codec/fap_text.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 
 namespace fba::player {
 namespace {
@@ -37,18 +38,7 @@ int convert(const std::string& in, const std::string& out) {
 
 int cli_convert(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args, {}, &a); !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 2) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, {}, kUsage, 2, 2, {}, &a, &code)) return code;
   codec::StreamKind kind;
   if (Status s = codec::sniff_stream_kind(a.positional[0], &kind); !s.ok()) return report_error(s);
   if (kind == codec::StreamKind::kFapText)

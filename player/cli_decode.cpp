@@ -8,6 +8,7 @@
 #include "codec/fba_decoder.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 
 namespace fba::player {
 namespace {
@@ -24,18 +25,8 @@ constexpr const char* kUsage =
 
 int cli_decode(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args, {{"output", true, "o"}, {"bap", true}}, &a); !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1 || !a.has("output")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, {{"output", true, "o"}, {"bap", true}}, kUsage, 1, 1, {"output"}, &a, &code))
+    return code;
   const std::string in = a.positional[0];
   codec::StreamKind kind;
   if (Status s = codec::sniff_stream_kind(in, &kind); !s.ok()) return report_error(s);

@@ -7,6 +7,7 @@
 #include "codec/fba_encoder.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 
 namespace fba::player {
 namespace {
@@ -30,26 +31,9 @@ constexpr const char* kUsage =
 
 int cli_encode(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args,
-                            {{"output", true, "o"},
-                             {"bap", true},
-                             {"quant", true},
-                             {"bap-quant", true},
-                             {"intra-every", true},
-                             {"like", true}},
-                            &a);
-      !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1 || !a.has("output")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  const std::vector<OptionSpec> specs = {{"output", true, "o"}, {"bap", true},         {"quant", true},
+                                         {"bap-quant", true},   {"intra-every", true}, {"like", true}};
+  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {"output"}, &a, &code)) return code;
   const std::string in = a.positional[0];
   const std::string bap_in = a.get_or("bap", "");
   codec::FbaEncoderOptions opt;

@@ -7,6 +7,7 @@
 #include "fba/rig.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 #include "player/face_io.h"
 
 namespace fba::player {
@@ -28,19 +29,8 @@ constexpr const char* kUsage =
 
 int cli_eval(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args, {{"json", false}, {"variant", true}, {"extremes", false}}, &a); !s) {
-    report_error(s);
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, {{"json", false}, {"variant", true}, {"extremes", false}}, kUsage, 1, 1, {}, &a, &code))
+    return code;
   RigOptions options;
   const std::string variant = a.get_or("variant", "corrected");
   if (variant == "paper")

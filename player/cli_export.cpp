@@ -42,17 +42,10 @@ int cli_export(const Args& args) {
       {"face", true}, {"fdp", true}, {"output", true, "o"}, {"frames", true},
       {"fps", true},  {"baked", false}, {"no-animation", false},
   };
-  if (Status s = parse_args(args, specs, &a); !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
+  if (int code = 0; !parse_command(args, specs, kUsage, 0, 1, {"output"}, &a, &code)) return code;
   const bool animate = !a.has("no-animation");
   const bool baked = a.has("baked");
-  if (a.positional.size() > 1 || (animate && a.positional.size() != 1) || !a.get("output")) {
+  if (animate && a.positional.size() != 1) {
     std::fputs(kUsage, stderr);
     return 2;
   }

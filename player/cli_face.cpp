@@ -12,6 +12,7 @@
 #include "fba/fp_placement.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 #include "player/face_io.h"
 #include "player/gltf_face.h"
 #include "player/png.h"
@@ -125,15 +126,7 @@ int cli_face(const Args& args) {
   const std::vector<OptionSpec> specs = {{"fdp", true},     {"up", true},        {"front", true},     {"scale", true},
                                          {"flip-textures", false}, {"place", false}, {"no-check", false}, {"write", true},
                                          {"fp-image", true}, {"size", true},      {"yaw", true},       {"reference", true}};
-  if (Status st = parse_args(args, specs, &a); !st) return report_error(st);
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
   FaceLoadOptions lo;
   lo.fdp_path = a.get_or("fdp", "");
   lo.up = a.get_or("up", "");

@@ -10,6 +10,7 @@
 #include "codec/fap_text.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 
 namespace fba::player {
 namespace {
@@ -120,18 +121,7 @@ int info_bap(const std::string& path) {
 
 int cli_info(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args, {}, &a); !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, {}, kUsage, 1, 1, {}, &a, &code)) return code;
   const std::string& path = a.positional[0];
   codec::StreamKind kind;
   if (Status s = codec::sniff_stream_kind(path, &kind); !s.ok()) return report_error(s);

@@ -72,22 +72,9 @@ glm::vec3 hue(int i, int n) {
 
 int cli_muscles(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args, {{"image", true}, {"variant", true}, {"muscle", true}, {"size", true},
-                                   {"yaw", true}, {"pitch", true}, {"paper-zones", false}, {"quiet", false}},
-                            &a);
-      !s) {
-    report_error(s);
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() > 1 || !a.has("image")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  const std::vector<OptionSpec> specs = {{"image", true}, {"variant", true}, {"muscle", true},      {"size", true},
+                                         {"yaw", true},   {"pitch", true},   {"paper-zones", false}, {"quiet", false}};
+  if (int code = 0; !parse_command(args, specs, kUsage, 0, 1, {"image"}, &a, &code)) return code;
   RigOptions options;
   const std::string variant = a.get_or("variant", "corrected");
   if (variant == "paper")

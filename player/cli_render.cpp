@@ -20,8 +20,8 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <string>
@@ -165,19 +165,7 @@ int cli_render(const Args& args) {
       {"frames", true}, {"threads", true}, {"sheet", true},       {"video", true},
       {"audio", true},  {"yaw", true},     {"pitch", true},       {"background", true},
       {"quiet", false}};
-  if (Status s = parse_args(args, specs, &a); !s) {
-    report_error(s);
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
   const std::string in = a.positional[0];
   const std::string out_dir = a.get_or("output", "");
   const std::string sheet_path = a.get_or("sheet", "");

@@ -2,6 +2,7 @@
 // issue 6 (like the paper's Fig. 8): per face one row of neutral, the 6
 // expressions of FAP 2 at full intensity and 6 visemes of FAP 1 at full blend.
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "codec/fap_profiles.h"
@@ -10,6 +11,7 @@
 #include "fba/rig.h"
 #include "player/cli.h"
 #include "player/cli_args.h"
+#include "player/cli_common.h"
 #include "player/contact_sheet.h"
 #include "player/face_io.h"
 #include "player/png.h"
@@ -58,20 +60,8 @@ std::vector<Cell> sheet_cells(const HighLevelTable& table) {
 
 int cli_sheet(const Args& args) {
   ParsedArgs a;
-  if (Status s = parse_args(args, {{"output", true, "o"}, {"size", true}, {"expressions", true}, {"visemes", true}}, &a);
-      !s) {
-    report_error(s);
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.empty() || !a.has("output")) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  const std::vector<OptionSpec> specs = {{"output", true, "o"}, {"size", true}, {"expressions", true}, {"visemes", true}};
+  if (int code = 0; !parse_command(args, specs, kUsage, 1, std::numeric_limits<std::size_t>::max(), {"output"}, &a, &code)) return code;
   long long size = 256;
   if (a.has("size"))
     if (Status s = parse_int_option(a, "size", 32, 2048, &size); !s) return report_error(s);
