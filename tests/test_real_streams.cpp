@@ -1,6 +1,6 @@
 // Real streams (issue 6): every .fap under shared/data/fap and the reference
 // decodes in shared/conformance/fba/expected animate every sample face without
-// a flipped skin triangle (beyond its skinning: count_flipped_skinned) or an exploded vertex; the
+// a flipped skin triangle (beyond its skinning) or an exploded vertex (fba/frame_check.h); the
 // decoded yes_0 stream nods (head pitch dominates head yaw).
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include "codec/fap_text.h"
 #include "fba/animate.h"
 #include "fba/face_variants.h"
-#include "fba/fap_fidelity.h"
 #include "fba/fap_state.h"
+#include "fba/frame_check.h"
 #include "fba/high_level_faps.h"
 #include "tests/eval/eval_faces.h"
 #include "tests/shared_data.h"
@@ -51,9 +51,7 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
   FapState state;
   FapValues values;
   RigFrame frame = make_frame(rig);
-  const int skin = rig.skin_mesh;
-  const double radius = rig_radius(rig);
-  const double min_edge = fold_min_edge(rig.neutral[skin], face.meshes[skin].triangles);
+  FrameChecker checker(face, rig);
   FapFrame f;
   while (reader.next_frame(&f)) {
     state.apply(f);
@@ -61,23 +59,14 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
     add_high_level_faps(default_high_level_table(), &values);
     animate(rig, values, &frame);
     ++r->frames;
-    const auto joints = joint_matrices(rig, frame.pose);
-    const int flips = count_flipped_skinned(rig, frame.pose, skin, frame.positions[skin], face.meshes[skin].triangles, min_edge);
-    const double bound = explosion_bound(rig, values.value, radius);
-    double max_move = 0;
-    bool finite = true;
-    for (size_t m = 0; m < rig.neutral.size(); ++m)
-      for (size_t v = 0; v < rig.neutral[m].size(); ++v) {
-        const glm::vec3 p = frame.positions[m][v];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) finite = false;
-        max_move = std::max(max_move, static_cast<double>(glm::length(p - rig.neutral[m][v])));
-      }
-    if (flips) ++r->flipped_frames;
-    r->worst_flips = std::max(r->worst_flips, flips);
-    const bool exploded = !finite || max_move > bound;
+    const FrameCheck c = checker.check(values, frame);
+    if (c.flipped) ++r->flipped_frames;
+    r->worst_flips = std::max(r->worst_flips, c.flipped);
+    const bool exploded = !c.finite || c.max_move > c.bound;
     if (exploded) ++r->exploded_frames;
-    r->worst_ratio = std::max(r->worst_ratio, bound > 0 ? max_move / bound : 0.0);
-    if ((flips || exploded) && r->first_bad_frame < 0) r->first_bad_frame = f.frame_number;
+    r->worst_ratio = std::max(r->worst_ratio, c.bound > 0 ? c.max_move / c.bound : 0.0);
+    if ((c.flipped || exploded) && r->first_bad_frame < 0) r->first_bad_frame = f.frame_number;
+    const auto joints = joint_matrices(rig, frame.pose);
     const glm::vec3 fwd = glm::normalize(glm::vec3(joints[kJointHead] * glm::vec4(0, 0, 1, 0)));
     r->pitch.push_back(std::asin(std::clamp(-static_cast<double>(fwd.y), -1.0, 1.0)));
     r->yaw.push_back(std::atan2(static_cast<double>(fwd.x), static_cast<double>(fwd.z)));
