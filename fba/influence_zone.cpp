@@ -434,9 +434,11 @@ void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_
   for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = cur[slot[topo.canon(vertices[i])]];
 }
 
-// Based on: Dijkstra's shortest paths over the mesh edges (multi-source).
-std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& topo, const std::vector<char>& allowed,
-                                       const std::vector<std::uint32_t>& seeds, double max_distance) {
+namespace {
+// Multi-source Dijkstra over the canonical vertices (see geodesic_distances).
+std::vector<double> geodesic_from(const std::vector<glm::vec3>& positions, const MeshTopology& topo,
+                                  const std::vector<char>& allowed, const std::vector<std::uint32_t>& seeds,
+                                  double max_distance) {
   std::vector<double> g(topo.num_vertices, std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
@@ -451,7 +453,7 @@ std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& top
     if (d > g[c] || d >= max_distance) continue;
     for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
       if (!allowed[*nb]) continue;
-      const double nd = d + glm::length(glm::dvec3(skin.positions[*nb]) - glm::dvec3(skin.positions[c]));
+      const double nd = d + glm::length(glm::dvec3(positions[*nb]) - glm::dvec3(positions[c]));
       if (nd < g[*nb]) {
         g[*nb] = nd;
         queue.push({nd, *nb});
@@ -459,6 +461,13 @@ std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& top
     }
   }
   return g;
+}
+}  // namespace
+
+// Based on: Dijkstra's shortest paths over the mesh edges (multi-source).
+std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& topo, const std::vector<char>& allowed,
+                                       const std::vector<std::uint32_t>& seeds, double max_distance) {
+  return geodesic_from(skin.positions, topo, allowed, seeds, max_distance);
 }
 
 // Based on: geodesic_distances from the cut vertices and a raised-cosine ramp
@@ -502,39 +511,48 @@ bool folds_within(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& 
 }  // namespace
 
 // Based on: the fold condition of a linearly moved triangle (its normal is
-// quadratic in the weight) and Laplacian (Jacobi) smoothing of the displacement
-// restricted to the folding triangles, so the field keeps its shape elsewhere.
+// quadratic in the weight, folds_within) and a smooth scalar mask. The field is
+// scaled down around the folding triangles by a raised-cosine dip of depth
+// kDip whose geodesic radius R is kDipWidth times what the dip's centre moves
+// at k_max: the mask's slope is at most kDip·π/(2R), so the compression it adds
+// (displacement times slope) stays under kDip·π/4 and the dip cannot fold a
+// triangle itself (the fade_field_at_cuts argument). Directions are kept and
+// nothing outside the dips changes. (A Laplacian smoothing of the deltas, the
+// former method, is not geometry-aware: on irregular meshes, slivers and
+// subdivided faces, it moves each delta towards its neighbours' centroid,
+// which folds triangles the analytic field does not.)
 int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
                       const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,
                       double full_displacement, double margin, int max_iterations,
                       std::vector<glm::vec3>* deltas) {
   if (vertices.empty() || !(full_displacement > 0.0)) return 0;
+  constexpr double kDip = 0.2;
+  constexpr double kDipWidth = 2.0;
+  // The relaxation must not wipe out the muscle: it stops before the peak
+  // falls below kMinPeak of its start.
+  constexpr double kMinPeak = 0.3;
+  constexpr double kPi = 3.14159265358979323846;
   std::vector<int> slot;  // canonical id -> index into canon_ids
   std::vector<std::uint32_t> canon_ids;
   canonical_slots(topo, vertices, &slot, &canon_ids);
   const size_t ns = canon_ids.size();
-  std::vector<glm::dvec3> cur(ns, glm::dvec3(0.0));
-  for (size_t i = 0; i < vertices.size(); ++i) cur[slot[topo.canon(vertices[i])]] = glm::dvec3((*deltas)[i]);
+  std::vector<glm::dvec3> base(ns, glm::dvec3(0.0));
+  for (size_t i = 0; i < vertices.size(); ++i) base[slot[topo.canon(vertices[i])]] = glm::dvec3((*deltas)[i]);
+  std::vector<double> mask(ns, 1.0), saved;
+  std::vector<char> in_zone_c(topo.num_vertices, 0);
+  for (std::uint32_t c : canon_ids) in_zone_c[c] = 1;
   auto delta_of = [&](std::uint32_t v) {
     const int s = slot[topo.canon(v)];
-    return s < 0 ? glm::dvec3(0.0) : cur[s];
+    return s < 0 ? glm::dvec3(0.0) : mask[s] * base[s];
   };
-  auto max_delta = [&] {
+  auto peak = [&] {
     double m = 0.0;
-    for (const glm::dvec3& d : cur) m = std::max(m, glm::length(d));
+    for (size_t k = 0; k < ns; ++k) m = std::max(m, mask[k] * glm::length(base[k]));
     return m;
   };
-  double max_d = max_delta();
-  if (!(max_d > 0.0)) return 0;
-  double k_max = margin * full_displacement / max_d;
-  auto folds = [&](std::uint32_t t) {
-    const glm::uvec3& tr = triangles[t];
-    return folds_within(glm::dvec3(neutral[tr.x]), glm::dvec3(neutral[tr.y]), glm::dvec3(neutral[tr.z]),
-                        delta_of(tr.x), delta_of(tr.y), delta_of(tr.z), k_max);
-  };
-  // Active set: the folding triangles. A pass smooths their vertices and 1-rings,
-  // then re-tests only the triangles around the smoothed vertices (or all of the
-  // zone's triangles when k_max grew: a weaker peak lets every triangle go further).
+  const double start_peak = peak();
+  if (!(start_peak > 0.0)) return 0;
+  double k_max = margin * full_displacement / start_peak;
   std::vector<char> tri_seen(triangles.size(), 0);
   std::vector<std::uint32_t> zone_tris;
   for (std::uint32_t c : canon_ids)
@@ -545,102 +563,52 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
         zone_tris.push_back(t);
       }
     }
-  std::fill(tri_seen.begin(), tri_seen.end(), 0);
-  std::vector<std::uint32_t> bad, candidates;
-  for (std::uint32_t t : zone_tris)
-    if (folds(t)) bad.push_back(t);
-  // The smoothing region: the vertices (and 1-rings) of every triangle that
-  // folded so far, dilated by one ring whenever kStall passes bring no fewer
-  // folds (a patch whose harmonic fill still folds needs a wider patch).
-  constexpr int kStall = 6;
-  constexpr int kMaxDilations = 4;
-  // The relaxation must not wipe out the muscle: it stops before the peak
-  // falls below kMinPeak of its start.
-  constexpr double kMinPeak = 0.3;
-  const double start_peak = max_d;
-  std::vector<glm::dvec3> saved;
-  int dilations = 0;
-  std::vector<char> in_region(ns, 0);
-  std::vector<std::uint32_t> region;
-  auto add = [&](int s) {
-    if (s >= 0 && !in_region[s]) {
-      in_region[s] = 1;
-      region.push_back(static_cast<std::uint32_t>(s));
-    }
+  auto folds = [&](std::uint32_t t) {
+    const glm::uvec3& tr = triangles[t];
+    return folds_within(glm::dvec3(neutral[tr.x]), glm::dvec3(neutral[tr.y]), glm::dvec3(neutral[tr.z]),
+                        delta_of(tr.x), delta_of(tr.y), delta_of(tr.z), k_max);
   };
-  std::vector<glm::dvec3> next(ns);
-  double k_checked = k_max;
-  size_t best = bad.size();
-  int stall = 0;
-  for (int it = 0; it < max_iterations && !bad.empty(); ++it) {
+  std::vector<std::uint32_t> bad, seeds;
+  auto find_bad = [&] {
+    bad.clear();
+    for (std::uint32_t t : zone_tris)
+      if (folds(t)) bad.push_back(t);
+  };
+  find_bad();
+  for (int pass = 0; pass < max_iterations && !bad.empty(); ++pass) {
+    seeds.clear();
+    double moved = 0.0;  // the largest displacement of a dip centre at k_max
     for (std::uint32_t t : bad)
       for (std::uint32_t v : {triangles[t].x, triangles[t].y, triangles[t].z}) {
-        add(slot[topo.canon(v)]);
-        for (const std::uint32_t* nb = topo.neighbours_begin(v); nb != topo.neighbours_end(v); ++nb) add(slot[*nb]);
+        const std::uint32_t c = topo.canon(v);
+        if (slot[c] < 0) continue;
+        seeds.push_back(c);
+        moved = std::max(moved, k_max * glm::length(delta_of(v)));
       }
-    if (stall >= kStall && dilations < kMaxDilations) {
-      stall = 0;
-      ++dilations;
-      const size_t count = region.size();
-      for (size_t i = 0; i < count; ++i) {
-        const std::uint32_t c = canon_ids[region[i]];
-        for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) add(slot[*nb]);
-      }
+    const double radius = kDipWidth * moved;
+    if (seeds.empty() || !(radius > 0.0)) break;
+    const std::vector<double> g = geodesic_from(neutral, topo, in_zone_c, seeds, radius);
+    saved = mask;
+    for (size_t k = 0; k < ns; ++k) {
+      const double d = g[canon_ids[k]];
+      if (!(d < radius)) continue;
+      mask[k] *= 1.0 - kDip * 0.5 * (1.0 + std::cos(kPi * d / radius));
     }
-    for (std::uint32_t k : region) {
-      const std::uint32_t c = canon_ids[k];
-      const std::uint32_t deg = topo.degree(c);
-      next[k] = cur[k];
-      if (deg == 0) continue;
-      glm::dvec3 sum(0.0);
-      for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb)
-        if (slot[*nb] >= 0) sum += cur[slot[*nb]];
-      next[k] = 0.5 * cur[k] + 0.5 * sum / static_cast<double>(deg);
-    }
-    saved.assign(cur.begin(), cur.end());
-    for (std::uint32_t k : region) cur[k] = next[k];
-    max_d = max_delta();
-    if (!(max_d > kMinPeak * start_peak)) {
-      cur.swap(saved);
-      max_d = max_delta();
-      k_max = margin * full_displacement / max_d;
+    const double p = peak();
+    if (!(p > kMinPeak * start_peak)) {
+      mask.swap(saved);
+      k_max = margin * full_displacement / peak();
+      find_bad();
       break;
     }
-    k_max = margin * full_displacement / max_d;
-    bad.clear();
-    if (k_max > 1.002 * k_checked) {
-      k_checked = k_max;
-      for (std::uint32_t t : zone_tris)
-        if (folds(t)) bad.push_back(t);
-    } else {
-      candidates.clear();
-      for (std::uint32_t k : region) {
-        const std::uint32_t c = canon_ids[k];
-        for (std::uint32_t j = topo.vertex_face_offsets[c]; j < topo.vertex_face_offsets[c + 1]; ++j) {
-          const std::uint32_t t = topo.vertex_faces[j];
-          if (t < triangles.size() && !tri_seen[t]) {
-            tri_seen[t] = 1;
-            candidates.push_back(t);
-          }
-        }
-      }
-      for (std::uint32_t t : candidates) {
-        tri_seen[t] = 0;
-        if (folds(t)) bad.push_back(t);
-      }
-    }
-    if (bad.size() < best) {
-      best = bad.size();
-      stall = 0;
-    } else {
-      ++stall;
-    }
+    k_max = margin * full_displacement / p;
+    find_bad();
   }
-  // A last full check (k_max may have drifted below the last full check's).
-  int left = 0;
-  for (std::uint32_t t : zone_tris) left += folds(t) ? 1 : 0;
-  for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = glm::vec3(cur[slot[topo.canon(vertices[i])]]);
-  return left;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const int s = slot[topo.canon(vertices[i])];
+    (*deltas)[i] = glm::vec3(mask[s] * base[s]);
+  }
+  return static_cast<int>(bad.size());
 }
 
 std::vector<std::uint32_t> paper_zone(const Mesh& skin, const LinearMuscle& m) {

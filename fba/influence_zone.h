@@ -22,9 +22,9 @@
 //     opening) that distance alone keeps.
 //  3. Field shaping (build_rig): the field fades to 0 towards the vertices the
 //     cut removed (fade_field_at_cuts: raised cosine over a geodesic band as wide
-//     as twice what those vertices would move), its zone edge is smoothed
-//     (smooth_field_edges), and triangles that would still fold at full
-//     contraction are relaxed (relax_field_folds).
+//     as twice what those vertices would move), a sphincter's zone edge is
+//     smoothed (smooth_field_edges), and triangles that would still fold at
+//     full contraction are relaxed (relax_field_folds).
 #pragma once
 
 #include <cstdint>
@@ -110,16 +110,19 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
 // Relaxes a field (deltas of `vertices`, a zone) until no skin triangle folds
 // at weights up to `max_weight`: a triangle folds at weight k when its normal
 // turns by more than 90° (n0 · n(k) < 0, n(k) the normal of the triangle moved
-// by k·delta). While some triangle folds at k <= max_weight, the vertices of the
-// folding triangles take one Jacobi step d(v) <- ½ d(v) + ½ mean of the
-// neighbours' d (outside the zone: 0), at most `max_iterations` times.
-// `max_weight` is re-derived each pass as full_displacement / max |delta| (the
-// weight whose largest displacement is `full_displacement`, model units) times
-// `margin`. The patch smoothed is the folding triangles' vertices and 1-rings,
-// grown by a ring (at most 4 times) when 6 passes bring no fewer folds; it
-// stops before the peak falls below 30% of its start (the field is shaped, not
-// wiped out). Returns the number of folding triangles left (0: fold-free).
-// Vertices outside the zone never gain a delta; zero-area triangles are ignored.
+// by k·delta; exact, n0 · n(k) is a quadratic in k). While some triangle folds
+// at k <= max_weight, the field is scaled down around the folding triangles by
+// a smooth dip (at most `max_iterations` passes): every zone vertex within the
+// geodesic radius R of a folding triangle's vertex is scaled by
+// 1 − 0.2·½(1 + cos(π·g/R)), g its edge-path distance (through the zone) to the
+// nearest such vertex, R = twice the largest displacement of those vertices at
+// max_weight. Directions are kept; the dip is too shallow for its slope to fold
+// anything. `max_weight` is re-derived each pass as full_displacement / max
+// |delta| (the weight whose largest displacement is `full_displacement`, model
+// units) times `margin`. It stops before the peak falls below 30% of its start
+// (the field is shaped, not wiped out). Returns the number of folding
+// triangles left (0: fold-free). Vertices outside the zone never gain a delta;
+// zero-area triangles are ignored.
 int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
                       const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,
                       double full_displacement, double margin, int max_iterations,
