@@ -9,6 +9,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "fba/fold_limiter.h"
+
 namespace fba {
 namespace {
 
@@ -16,15 +18,21 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Fold-free amplitudes, as shares of the FAP's default I range (quantized units
 // read as FAPU counts): a muscle drive is kept when the skin's edge stretch stays
-// below kMaxStretch up to kMuscleFoldFreeShare of the range (else the deformer
-// serves the FAP); deformers widen by kWidenFactor per step (at most kMaxWiden
-// steps) to stay fold-free up to kDeformerFoldFreeShare. Beyond that, large FAP
-// values fold small-featured meshes (measured in test_fap_mapping, README).
+// below kMaxStretch up to kMuscleFoldFreeShare of the range and no triangle folds
+// (first_fold) up to kFoldFreeMargin x kDeformerFoldFreeShare of it (else the
+// deformer serves the FAP); deformers widen by kWidenFactor per step (at most
+// kMaxWiden steps) to keep the stretch and no fold up to kDeformerFoldFreeShare,
+// and when widening does not avoid the fold, the joined, wider joined and
+// relaxed variants are tried (calibrate_side). Beyond a quarter of the range,
+// large FAP values fold small-featured meshes and the player's fold limiter
+// scales them back (measured in test_fap_mapping, README).
 constexpr double kMuscleFoldFreeShare = 0.1;
 constexpr double kDeformerFoldFreeShare = 0.25;
 constexpr double kMaxStretch = 0.6;
 constexpr double kWidenFactor = 1.4;
+constexpr double kFoldFreeMargin = 1.05;  // exact fold test up to 1.05 x the fold-free share (float noise, small mesh edits)
 constexpr int kMaxWiden = 1;  // wider deformers overlap their neighbours (lead note: lips over-move)
+constexpr int kMaxJoinedWiden = 1;  // joined deformers (last resorts) may widen once more
 
 // clang-format off
 // The table of choices: which rig element each FAP drives, for v > 0 and v < 0.
@@ -136,6 +144,16 @@ ZoneCut deformer_cut(FpId fp, Region label) {
   return ZoneCut::kNone;
 }
 
+// The cut of a deformer that may also move the other lip: the lids stay out.
+// Near a lip corner both lips meet, and an FP there (the corners, Song's cheek
+// 5.1/5.2 beside them) moved by a deformer cut at the mouth line shears the
+// corner's triangles over the short distance to the other lip; moving both
+// lips spreads the motion.
+ZoneCut joined_cut(ZoneCut cut) {
+  return cut == ZoneCut::kAboveMouth || cut == ZoneCut::kBelowMouth || cut == ZoneCut::kBelowEyes ? ZoneCut::kAboveEyes
+                                                                                                  : cut;
+}
+
 // Radius of an FP's region deformer (model units): a share of the FAPU distance
 // of its part of the face, so the bump covers the FP's neighbourhood but not the
 // next FP of another FAP.
@@ -233,9 +251,15 @@ struct Builder {
   }
 
   // The FP's deformer along axis a (0..2), created on first use; -1 when the FP has no vertex.
-  int deformer(FpId fp, int a, int widen = 0) {
+  // join > 0: the variant that reaches across the opening beside its FP, "_j"
+  // (or "_j2") in its name: for a lip corner or a cheek FP whose region cut is
+  // the mouth, it also moves the other lip; for a brow, the upper lid's margin
+  // (a brow pressed far down narrows the eye), and at join 2 both lids (the
+  // brow pushes the closed eye's skin down before it; see calibrate_side).
+  int deformer(FpId fp, int a, int widen = 0, int join = 0) {
     std::string name = "deform_" + to_string(fp) + "_" + axis_name(a);
     if (widen > 0) name += "_w" + std::to_string(widen);
+    if (join > 0) name += join > 1 ? "_j2" : "_j";
     const int existing = rig.find_field(name);
     if (existing >= 0) return existing;
     const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
@@ -252,7 +276,7 @@ struct Builder {
     part.mesh = mesh;
     if (mesh == rig.skin_mesh) {
       const Region label = rig.regions.label[vertex];
-      const ZoneCut cut = deformer_cut(fp, label);
+      const ZoneCut cut = join > 0 ? joined_cut(deformer_cut(fp, label)) : deformer_cut(fp, label);
       const Side side = fp_info(fp).side;
       // Lid margins: lid vertices on the eye's opening (boundary edges, or edges
       // joining the upper and the lower lid of a closed eye).
@@ -280,7 +304,9 @@ struct Builder {
         if (cut == ZoneCut::kEyelids) ok = r == label || r == Region::kNone;
         // A brow pressed down pushes the upper lid's skin before it; the lid margin stays.
         if (fp.group == 4 && (r == Region::kUpperLidL || r == Region::kUpperLidR))
-          ok = !margin[topo_canon(v)];
+          ok = join > 0 || !margin[topo_canon(v)];
+        if (fp.group == 4 && join > 1 && (r == Region::kLowerLidL || r == Region::kLowerLidR))
+          ok = r == (side == Side::kRight ? Region::kLowerLidR : Region::kLowerLidL);
         cand[v] = ok ? 1 : 0;
       }
       cand[vertex] = 1;
@@ -353,6 +379,76 @@ struct Builder {
   std::vector<glm::dvec3> scratch;
   std::vector<char> seen_scratch;
 
+  // Smallest amplitude a in (0, cap] (FAPU counts) at which the fields
+  // Σ gain·D, scaled by a, fold a triangle of any mesh they move, by the fold
+  // test of fba/fold_limiter.h (the one the player applies; no joint moves for
+  // a field FAP alone): n0 · n(a) < 0 with n(a) = (e1 + a·h1) × (e2 + a·h2),
+  // a quadratic c0 + c1·a + c2·a² in a, so the first fold is its smallest
+  // positive root. Only fold_checked triangles, on the skin not those that
+  // close an opening. Returns +inf when nothing folds up to cap.
+  double first_fold(const std::vector<FapTerm>& terms, double cap) {
+    const double kNever = std::numeric_limits<double>::infinity();
+    double first = kNever;
+    for (size_t mesh = 0; mesh < rig.neutral.size(); ++mesh) {
+      const std::vector<glm::vec3>& p0 = rig.neutral[mesh];
+      fold_delta.assign(p0.size(), glm::dvec3(0.0));
+      fold_touched.assign(p0.size(), 0);
+      bool any = false;
+      for (const FapTerm& t : terms)
+        for (const FieldPart& p : rig.fields[t.field].parts) {
+          if (p.mesh != static_cast<int>(mesh)) continue;
+          for (size_t k = 0; k < p.vertices.size(); ++k) {
+            fold_delta[p.vertices[k]] += static_cast<double>(t.gain) * glm::dvec3(p.deltas[k]);
+            fold_touched[p.vertices[k]] = 1;
+            any = true;
+          }
+        }
+      if (!any) continue;
+      if (fold_min_edges.size() != rig.neutral.size()) {
+        fold_min_edges.clear();
+        for (size_t m = 0; m < rig.neutral.size(); ++m) fold_min_edges.push_back(fold_min_edge(rig.neutral[m], rig.triangles[m]));
+      }
+      for (const glm::uvec3& t : rig.triangles[mesh]) {
+        if (!fold_touched[t.x] && !fold_touched[t.y] && !fold_touched[t.z]) continue;
+        if (!fold_checked(p0, t, fold_min_edges[mesh])) continue;
+        if (static_cast<int>(mesh) == rig.skin_mesh && closes_opening(rig, t)) continue;
+        const glm::dvec3 e1 = glm::dvec3(p0[t.y]) - glm::dvec3(p0[t.x]), e2 = glm::dvec3(p0[t.z]) - glm::dvec3(p0[t.x]);
+        const glm::dvec3 h1 = fold_delta[t.y] - fold_delta[t.x], h2 = fold_delta[t.z] - fold_delta[t.x];
+        const glm::dvec3 n0 = glm::cross(e1, e2);
+        const double c0 = glm::dot(n0, n0), c1 = glm::dot(n0, glm::cross(e1, h2) + glm::cross(h1, e2)),
+                     c2 = glm::dot(n0, glm::cross(h1, h2));
+        double a = kNever;
+        if (std::abs(c2) <= 1e-12 * c0) {
+          if (c1 < 0.0) a = -c0 / c1;
+        } else {
+          const double disc = c1 * c1 - 4.0 * c0 * c2;
+          if (disc >= 0.0) {
+            const double sq = std::sqrt(disc);
+            const double r1 = (-c1 - sq) / (2.0 * c2), r2 = (-c1 + sq) / (2.0 * c2);
+            // c2 > 0: negative between the roots (both of one sign, f(0) = c0 > 0);
+            // c2 < 0: negative outside them, 0 lies between.
+            if (c2 > 0.0) {
+              if (std::min(r1, r2) > 0.0) a = std::min(r1, r2);
+            } else {
+              a = std::max(r1, r2);
+            }
+          } else if (c2 < 0.0) {
+            a = 0.0;  // cannot happen with c0 > 0; be safe
+          }
+        }
+        if (a > 0.0 && a <= cap) first = std::min(first, a);
+      }
+    }
+    return first;
+  }
+  bool fold_free(const std::vector<FapTerm>& terms, double amplitude) {
+    return !(first_fold(terms, amplitude) <= amplitude);
+  }
+  std::vector<glm::uvec3> checked_skin_triangles;
+  std::vector<glm::dvec3> fold_delta;
+  std::vector<char> fold_touched;
+  std::vector<double> fold_min_edges;
+
   // Calibrates one side of a translation FAP: terms that move the FP by `target`
   // (model units per FAPU count). Returns false (with *why) when nothing can.
   // `amplitude` (FAPU counts): the FAP's range; a muscle drive that folds the
@@ -404,9 +500,14 @@ struct Builder {
             *why += std::string(" + ") + rig.fields[df].name;
           }
           const double st = mesh == rig.skin_mesh ? strain(*terms) * amplitude * kMuscleFoldFreeShare : 0.0;
-          if (st <= kMaxStretch || !options.deformers) return true;
-          char sbuf[96];
-          std::snprintf(sbuf, sizeof sbuf, "%s folds the skin (stretch %.2f)", rule.c_str(), st);
+          const double fold_at = first_fold(*terms, kFoldFreeMargin * kDeformerFoldFreeShare * amplitude);
+          if ((st <= kMaxStretch && std::isinf(fold_at)) || !options.deformers) return true;
+          char sbuf[128];
+          if (st > kMaxStretch)
+            std::snprintf(sbuf, sizeof sbuf, "%s folds the skin (stretch %.2f)", rule.c_str(), st);
+          else
+            std::snprintf(sbuf, sizeof sbuf, "%s folds a triangle at %.0f%% of the range", rule.c_str(),
+                          100.0 * fold_at / amplitude);
           reason = sbuf;
           terms->clear();
         } else {
@@ -421,17 +522,115 @@ struct Builder {
       *why = reason.empty() ? "deformers off" : reason + ", deformers off";
       return false;
     }
+    // Candidates. As before: the FP's deformer, widened once when the skin
+    // stretches too much. Then the exact fold test decides (a fold up to the
+    // fold-free share of the range is what the player would scale back): the
+    // first fold-free of the widest, for a lip corner, a cheek beside it or a
+    // brow the one reaching across the opening (joined), then wider joined
+    // ones, last the fold-relaxed widest (relaxed_deformer).
+    const double fold_free_amplitude = kFoldFreeMargin * kDeformerFoldFreeShare * amplitude;
+    auto use = [&](int df) {
+      const glm::dvec3 d = field_delta_at(df, mesh, vertex);
+      if (!(d[axis] > 0.0)) return false;
+      terms->assign(1, FapTerm{static_cast<std::uint16_t>(df), static_cast<float>(target[axis] / d[axis])});
+      *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
+      return true;
+    };
+    auto fold_free_now = [&] { return mesh != rig.skin_mesh || fold_free(*terms, fold_free_amplitude); };
+    int widest = -1;
     for (int widen = 0; widen <= kMaxWiden; ++widen) {
       const int df = deformer(fp, axis, widen);
       if (df < 0) {
         *why = "FP " + to_string(fp) + " has no vertex";
         return false;
       }
-      terms->assign(1, FapTerm{static_cast<std::uint16_t>(df), static_cast<float>(target[axis])});
-      *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
-      if (mesh != rig.skin_mesh || strain(*terms) * amplitude * kDeformerFoldFreeShare <= kMaxStretch) break;
+      widest = df;
+      if (!use(df)) continue;
+      if (mesh != rig.skin_mesh) return true;
+      if (strain(*terms) * amplitude * kDeformerFoldFreeShare <= kMaxStretch && fold_free_now()) return true;
+    }
+    if (use(widest) && fold_free_now()) return true;
+    int last = widest;
+    const ZoneCut cut = deformer_cut(fp, rig.regions.label[vertex]);
+    const int max_join = fp.group == 4 ? 2 : joined_cut(cut) != cut ? 1 : 0;
+    for (int join = 1; join <= max_join; ++join)
+      for (int widen = kMaxWiden; widen <= kMaxWiden + kMaxJoinedWiden; ++widen) {
+        const int df = deformer(fp, axis, widen, join);
+        if (df >= 0 && use(df)) {
+          if (fold_free_now()) return true;
+          if (widen == kMaxWiden && join == 1) last = df;
+        }
+      }
+    const int relaxed = relaxed_deformer(last, target[axis] * fold_free_amplitude, vertex, axis);
+    if (relaxed >= 0 && use(relaxed) && fold_free_now()) return true;
+    use(widest);
+    const double at = first_fold(*terms, amplitude);
+    if (std::isfinite(at)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " (folds at %.0f%% of the range)", 100.0 * at / amplitude);
+      *why += buf;
     }
     return true;
+  }
+
+  // A copy of deformer `df` relaxed until it moves no triangle to a fold while
+  // its FP moves up to `displacement` (model units, signed) along `axis`
+  // (relax_field_folds: Jacobi smoothing of the folding patches, so the field
+  // keeps its shape elsewhere); "_f" ("_fn" for a negative displacement) in its
+  // name. The FP's own delta may drop (calibrate_side divides by it). -1 when
+  // relaxing does not make it fold-free.
+  int relaxed_deformer(int df, double signed_displacement, int vertex, int axis) {
+    if (df < 0) return -1;
+    const float sign = signed_displacement < 0.0 ? -1.0f : 1.0f;
+    const double displacement = std::abs(signed_displacement);
+    const std::string name = rig.fields[df].name + (sign < 0.0f ? "_fn" : "_f");
+    const int existing = rig.find_field(name);
+    if (existing >= 0) return existing;
+    DisplacementField f;
+    f.name = name;
+    f.kind = FieldKind::kDeformer;
+    FieldPart part = rig.fields[df].parts[0];
+    if (part.mesh != rig.skin_mesh) return -1;
+    // relax_field_folds checks positive weights: relax the field in the direction it will move.
+    for (glm::vec3& d : part.deltas) d *= sign;
+    const int fp_axis_sign = sign < 0.0f ? -1 : 1;
+    const Mesh& skin = face.meshes[rig.skin_mesh];
+    if (checked_skin_triangles.empty()) {
+      // The triangles the player's fold test checks (fold_limiter.h); tiny and
+      // opening-closing ones (Song's lip corners) become degenerate, which
+      // relax_field_folds ignores (it indexes triangles as the topology does).
+      const double min_edge = fold_min_edge(rig.neutral[rig.skin_mesh], rig.triangles[rig.skin_mesh]);
+      for (const glm::uvec3& t : rig.triangles[rig.skin_mesh])
+        checked_skin_triangles.push_back(fold_checked(rig.neutral[rig.skin_mesh], t, min_edge) && !closes_opening(rig, t)
+                                             ? t
+                                             : glm::uvec3(t.x));
+    }
+    for (int pass = 0; pass < 4; ++pass) {
+      // relax_field_folds scales by the field's peak; the FP may sit below it
+      // after a pass, so ask for the peak's displacement at the FP's weight.
+      double peak = 0.0, at_fp = 0.0;
+      for (size_t k = 0; k < part.vertices.size(); ++k) {
+        peak = std::max(peak, static_cast<double>(glm::length(part.deltas[k])));
+        if (part.vertices[k] == static_cast<std::uint32_t>(vertex)) at_fp = fp_axis_sign * part.deltas[k][axis];
+      }
+      if (!(at_fp > 0.0)) return -1;
+      relax_field_folds(rig.skin_topology, checked_skin_triangles, skin.positions, part.vertices,
+                        displacement * peak / at_fp, 1.0, 200, &part.deltas);
+      std::vector<FapTerm> probe;
+      DisplacementField tmp;
+      double fp_delta = 0.0;
+      for (size_t k = 0; k < part.vertices.size(); ++k)
+        if (part.vertices[k] == static_cast<std::uint32_t>(vertex)) fp_delta = fp_axis_sign * part.deltas[k][axis];
+      if (!(fp_delta > 0.0)) return -1;
+      f.parts.assign(1, part);
+      for (glm::vec3& d : f.parts[0].deltas) d *= sign;  // back to +axis at the FP
+      const int id = add_field(&rig, f);
+      probe.push_back({static_cast<std::uint16_t>(id), static_cast<float>(sign / fp_delta)});
+      const bool ok = fold_free(probe, displacement);
+      if (ok) return id;
+      rig.fields.pop_back();  // not fold-free yet: one more pass
+    }
+    return -1;
   }
 };
 
@@ -554,7 +753,7 @@ const FapRule& fap_rule(int n) { return kFapRules[n - 1]; }
 // senses from fba/fap_table.h).
 Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* rig) {
   if (!rig || rig->skin_mesh < 0) return Status::error(Errc::kInvalidArgument, "calibrate_fap_mapping: rig has no skin");
-  Builder b{face, options, *rig, {}, {}};
+  Builder b{face, options, *rig, {}, {}, {}, {}, {}, {}};
   const int tongue = face.find_mesh(MeshRole::kTongue);
 
   for (int n = 3; n <= kNumFaps; ++n) {

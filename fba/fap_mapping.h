@@ -10,10 +10,15 @@
 // e_z at f). Without a usable muscle the FP's deformer along e carries the FAP
 // alone. Hence every FAP moves its FP by v·FAPU along its axis (exactly, for one
 // FAP acting alone). Jaw, head and eyes are joints; the tongue uses deformers on
-// the tongue mesh. A drive must not fold the skin (no edge stretched by its own
-// length) up to a share of the FAP's range: a muscle that would is replaced by the
-// deformer, a deformer that would is widened (fap_mapping.cpp, kMaxStretch);
-// edges that close an opening (upper to lower lip or lid) are exempt.
+// the tongue mesh. A drive must not fold a triangle up to a quarter of the
+// FAP's range (the fold test of fba/fold_limiter.h, exact for linear fields, so
+// the player's fold limiter leaves a single FAP there alone) nor stretch an
+// edge by more than 0.6 of its length (muscles: up to a tenth of the range): a
+// muscle that would is replaced by the deformer; a deformer that would is
+// widened, then (lip corners, the cheeks beside them, brows) made to reach
+// across the opening beside its FP, then fold-relaxed (fap_mapping.cpp,
+// calibrate_side). Triangles that close an opening (upper to lower lip or lid)
+// are exempt.
 //
 // Joint calibration (FAPs acting together): neighbouring FAPs' fields overlap
 // (4, 8, 9, 51, 55, 56 all lift the upper lip), so summing the single-FAP

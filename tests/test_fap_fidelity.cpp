@@ -70,13 +70,10 @@ TEST_P(FapFidelity, EveryFapMovesItsFeaturePointAsTheStandardSays) {
   expect_fidelity(GetParam(), false);
 }
 
-// DISABLED_ (a known failure, not a loosened check): what the player shows
-// (animate() with the fold limiter) at a quarter of the range. Some single FAPs
-// fold a few skin triangles already there (Song: lower eyebrows 33-36, push_t_lip,
-// lip stretch, puff cheek < 0; README "Known gaps"), so the limiter scales them
-// back and the FP falls short. Run on demand:
-//   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*FoldFree*'
-TEST_P(FapFidelity, DISABLED_EveryFapMovesItsFeaturePointFoldFree) {
+// What the player shows (animate() with the fold limiter) at a quarter of the
+// range: the calibration keeps every single-FAP drive fold-free there (exact
+// fold test, fap_mapping.cpp), so the limiter leaves it alone.
+TEST_P(FapFidelity, EveryFapMovesItsFeaturePointFoldFree) {
   FBA_REQUIRE_SAMPLE_FACES();
   expect_fidelity(GetParam(), true);
 }
