@@ -1,6 +1,7 @@
 #include "fba/fold_limiter.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -26,37 +27,47 @@ glm::mat3 vertex_linear(const MeshSkin& sk, const std::array<glm::mat3, kNumJoin
   return m;
 }
 
+float frobenius(const glm::mat3& m) {
+  float s = 0.0f;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) s += m[c][r] * m[c][r];
+  return std::sqrt(s);
+}
+
 struct Frame {
   const Rig& rig;
-  const FoldLimiter& lim;
+  FoldJoints joints;
   std::array<glm::mat3, kNumJoints> lin;
-  std::array<bool, kNumJoints> still;
+  // Per skin class 4·j0 + j1: the mean matrix's base M_j0 and step M_j1 − M_j0
+  // (linear parts), and whether it blends (the whole transforms differ: a jaw
+  // shifted without turning has head's linear part but still deforms the
+  // triangles blended between them).
+  std::array<glm::mat3, 16> class_base, class_step;
+  std::array<bool, 16> class_blend;
 
-  std::array<std::array<bool, kNumJoints>, kNumJoints> same;  // M_a == M_b (whole transforms)
+  explicit Frame(const Rig& r) : rig(r) {}
 
   void set_joints(const Pose& pose) {
     const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
-    for (int j = 0; j < kNumJoints; ++j) {
-      lin[j] = glm::mat3(mats[j]);
-      still[j] = lin[j] == glm::mat3(1.0f);
-    }
-    // Whole transforms: a jaw shifted without turning has head's linear part but
-    // still deforms the triangles blended between them.
+    joints = make_fold_joints(mats);
+    for (int j = 0; j < kNumJoints; ++j) lin[j] = glm::mat3(mats[j]);
     for (int a = 0; a < kNumJoints; ++a)
-      for (int b = 0; b < kNumJoints; ++b) same[a][b] = mats[a] == mats[b];
+      for (int b = 0; b < kNumJoints; ++b) {
+        const int c = 4 * a + b;
+        class_base[c] = lin[a];
+        class_step[c] = lin[b] - lin[a];
+        class_blend[c] = !(mats[a] == mats[b]);
+      }
   }
 
   // The neutral normal as the skinning carries it (count_flipped_skinned's N0').
   glm::vec3 carried_normal(const FoldMesh& fm, std::uint32_t t) const {
-    const int j = fm.joint[t];
-    if (j >= 0) return still[j] ? fm.neutral_normal[t] : lin[j] * fm.neutral_normal[t];
-    const int j0 = fm.blend_j0[t];
-    if (j0 >= 0) {
-      const int j1 = fm.blend_j1[t];
-      if (same[j0][j1]) return still[j0] ? fm.neutral_normal[t] : lin[j0] * fm.neutral_normal[t];
+    const std::uint8_t c = fm.skin_class[t];
+    const glm::vec3 n = fm.neutral_normal[t];
+    if (c < kFoldClassGeneral) {
+      if (!class_blend[c]) return class_base[c] * n;
       // cross(M a, M b) = cof(M) (a × b), cof(M) = [c1 × c2, c2 × c0, c0 × c1] for M = [c0 c1 c2].
-      const glm::mat3 m = lin[j0] + fm.blend_w[t] * (lin[j1] - lin[j0]);
-      const glm::vec3 n = fm.neutral_normal[t];
+      const glm::mat3 m = class_base[c] + fm.blend_w[t] * class_step[c];
       return n.x * glm::cross(m[1], m[2]) + n.y * glm::cross(m[2], m[0]) + n.z * glm::cross(m[0], m[1]);
     }
     const MeshSkin& sk = rig.skins[fm.mesh];
@@ -73,38 +84,59 @@ struct Frame {
     return glm::dot(carried_normal(fm, t), glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f;
   }
 
-  // Every folded triangle, skipping the cells that cannot fold (kFoldFreeBound;
-  // cells with blended triangles whose joints differ are always checked).
-  void find_folds(const MeshPositions& pos, const std::vector<float>& weights, std::vector<float>* cell_sum_of,
-                  std::uint32_t slot, std::vector<FoldedTriangle>* out) const {
-    const FoldMesh& fm = lim.meshes[slot];
-    std::vector<float>& sum = *cell_sum_of;
-    std::fill(sum.begin(), sum.end(), 0.0f);
+  // Every folded triangle of one mesh, skipping the cells the bound clears
+  // (fold_cell_q < kFoldFreeBound).
+  void find_folds(const MeshPositions& pos, const std::vector<float>& weights, FoldMesh* mesh, std::uint32_t slot,
+                  std::vector<FoldedTriangle>* out) const {
+    FoldMesh& fm = *mesh;
+    std::vector<glm::vec2>& sum = fm.cell_sum;
+    std::fill(sum.begin(), sum.end(), glm::vec2(0.0f));
     const size_t nf = std::min(weights.size(), fm.field_cell_offsets.size() - 1);
     for (size_t f = 0; f < nf; ++f) {
       const float w = std::abs(weights[f]);
       if (w == 0.0f) continue;
+      const FoldFieldCell* fc = fm.field_cells.data();
       for (std::uint32_t i = fm.field_cell_offsets[f]; i < fm.field_cell_offsets[f + 1]; ++i)
-        sum[fm.field_cells[i]] += w * fm.field_cell_q[i];
+        sum[fc[i].cell] += w * glm::vec2(fc[i].q, fc[i].m);
     }
-    std::array<bool, 1 << kNumJoints> mask_still{};
-    for (int mask = 0; mask < (1 << kNumJoints); ++mask) {
-      int first = -1;
-      bool ok = true;
-      for (int j = 0; j < kNumJoints; ++j)
-        if (mask & (1 << j)) {
-          if (first < 0) first = j;
-          else ok = ok && same[first][j];
-        }
-      mask_still[mask] = ok;
-    }
-    const std::vector<glm::vec3>& p = pos[fm.mesh];
-    const size_t cells = fm.cell_offsets.size() - 1;
+    const glm::vec3* p = pos[fm.mesh].data();
+    const size_t cells = fm.cells.size();
     for (size_t c = 0; c < cells; ++c) {
-      if (sum[c] < kFoldFreeBound && mask_still[fm.cell_blend_joints[c]]) continue;
-      for (std::uint32_t i = fm.cell_offsets[c]; i < fm.cell_offsets[c + 1]; ++i) {
-        const std::uint32_t t = fm.cell_triangles[i];
-        if (folds(fm, p, t)) out->push_back({slot, t});
+      const FoldCell& cell = fm.cells[c];
+      const float q = !cell.blended && !cell.always ? cell.rigid_scale * joints.rigid[cell.ref] * sum[c].x
+                                                    : fold_cell_q(cell, joints, sum[c].x, sum[c].y);
+      if (q < kFoldFreeBound) continue;
+      // The cell's triangles are runs of one skin class each: one carried-normal rule per run.
+      const std::uint32_t end = fm.cell_offsets[c + 1];
+      for (std::uint32_t t = fm.cell_offsets[c]; t < end;) {
+        const std::uint8_t cls = fm.skin_class[t];
+        std::uint32_t run = t + 1;
+        while (run < end && fm.skin_class[run] == cls) ++run;
+        if (cls >= kFoldClassGeneral) {
+          for (; t < run; ++t)
+            if (folds(fm, pos[fm.mesh], t)) out->push_back({slot, t});
+          continue;
+        }
+        const glm::mat3 base = class_base[cls];
+        if (!class_blend[cls]) {
+          for (; t < run; ++t) {
+            const glm::uvec3 tri = fm.triangles[t];
+            const glm::vec3 a = p[tri.x];
+            if (glm::dot(base * fm.neutral_normal[t], glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f)
+              out->push_back({slot, t});
+          }
+          continue;
+        }
+        const glm::mat3 step = class_step[cls];
+        for (; t < run; ++t) {
+          const glm::uvec3 tri = fm.triangles[t];
+          const glm::vec3 a = p[tri.x];
+          const glm::mat3 m = base + fm.blend_w[t] * step;
+          const glm::vec3 n = fm.neutral_normal[t];
+          const glm::vec3 carried =
+              n.x * glm::cross(m[1], m[2]) + n.y * glm::cross(m[2], m[0]) + n.z * glm::cross(m[0], m[1]);
+          if (glm::dot(carried, glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f) out->push_back({slot, t});
+        }
       }
     }
   }
@@ -158,56 +190,171 @@ bool fold_checked(const std::vector<glm::vec3>& p, const glm::uvec3& t, double m
 
 namespace {
 
-// The cells of a fold mesh and every field's bound per cell (FoldMesh comment).
-void build_cells(const Rig& rig, FoldMesh* out) {
+// Rounding margin of the build-time factors: they are bounds, keep them from rounding down.
+float up(float x) { return x * 1.001f + 1e-12f; }
+
+}  // namespace
+
+FoldCell make_fold_cell(const FoldTriangleSkin* tris, std::size_t n) {
+  FoldCell cell;
+  if (n == 0) {
+    cell.always = true;
+    return cell;
+  }
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  for (size_t t = 0; t < n; ++t)
+    for (const glm::vec3& p : tris[t].p) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  cell.centre = 0.5f * (lo + hi);
+  cell.sum_lo = std::numeric_limits<float>::max();
+  cell.sum_hi = 0.0f;
+  for (size_t t = 0; t < n; ++t) {
+    const FoldTriangleSkin& tr = tris[t];
+    for (const glm::vec3& p : tr.p) cell.radius = std::max(cell.radius, up(glm::length(p - cell.centre)));
+    const glm::vec3 n0 = glm::cross(tr.p[1] - tr.p[0], tr.p[2] - tr.p[0]);
+    const float longest = std::max({glm::length(tr.p[1] - tr.p[0]), glm::length(tr.p[2] - tr.p[1]),
+                                    glm::length(tr.p[0] - tr.p[2])});
+    const float h = glm::length(n0) / longest;
+    if (!(h > 0.0f) || !std::isfinite(h)) {
+      cell.always = true;
+      continue;
+    }
+    // Weight sums and means in double: weights of exactly one joint give s̄ = 1 exactly.
+    std::array<double, 3> s{};
+    std::array<double, kNumJoints> mean{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < kNumJoints; ++j) {
+        const float w = tr.w[i][j];
+        if (!(w >= 0.0f)) cell.always = true;
+        s[i] += w;
+        mean[j] += w;
+      }
+    double sbar = 0.0;
+    for (int j = 0; j < kNumJoints; ++j) sbar += (mean[j] /= 3.0);
+    for (int i = 0; i < 3; ++i)
+      if (!(std::abs(s[i] - 1.0) <= 1e-3)) cell.always = true;
+    const float sf = static_cast<float>(sbar);
+    cell.sum_lo = std::min(cell.sum_lo, sbar == 1.0 ? 1.0f : sf / 1.001f);
+    cell.sum_hi = std::max(cell.sum_hi, sbar == 1.0 ? 1.0f : up(sf));
+    double dev = 0.0;
+    for (int i = 0; i < 3; ++i) dev = std::max(dev, std::abs(s[i] - sbar));
+    if (dev > 0.0) cell.sum_dev = std::max(cell.sum_dev, up(static_cast<float>(dev) / h));
+    for (int j = 0; j < kNumJoints; ++j) {
+      const float g = std::max(std::abs(tr.w[1][j] - tr.w[0][j]), std::abs(tr.w[2][j] - tr.w[0][j]));
+      const float b = static_cast<float>(std::abs(tr.w[0][j] - mean[j]));
+      if (g > 0.0f) cell.grad[j] = std::max(cell.grad[j], up(g / h));
+      if (b > 0.0f) {
+        cell.base[j] = std::max(cell.base[j], up(b));
+        cell.base_aspect[j] = std::max(cell.base_aspect[j], up(b * longest / h));
+      }
+      if (mean[j] > 0.0) cell.mean[j] = std::max(cell.mean[j], up(static_cast<float>(mean[j])));
+    }
+  }
+  if (cell.sum_lo > cell.sum_hi) cell.sum_lo = cell.sum_hi = 1.0f;  // every triangle degenerate (always)
+  cell.rigid_scale = cell.sum_hi / cell.sum_lo;
+  cell.rigid_scale *= cell.rigid_scale;
+  cell.centre_norm = up(glm::length(cell.centre));
+  int ref = 0;
+  for (int j = 1; j < kNumJoints; ++j)
+    if (cell.mean[j] > cell.mean[ref]) ref = j;
+  cell.ref = static_cast<std::int8_t>(ref);
+  cell.blended = cell.sum_dev > 0.0f;
+  for (int j = 0; j < kNumJoints; ++j)
+    if (j != ref && (cell.grad[j] > 0.0f || cell.base[j] > 0.0f || cell.mean[j] > 0.0f)) cell.blended = true;
+  return cell;
+}
+
+FoldJoints make_fold_joints(const std::array<glm::mat4, kNumJoints>& m) {
+  FoldJoints fj;
+  fj.m = m;
+  std::array<glm::mat3, kNumJoints> lin;
+  fj.sigma = 1.0f;
+  for (int j = 0; j < kNumJoints; ++j) {
+    lin[j] = glm::mat3(m[j]);
+    fj.eps[j] = frobenius(glm::transpose(lin[j]) * lin[j] - glm::mat3(1.0f));
+    if (fj.eps[j] > 0.0f) fj.eps[j] = up(fj.eps[j]);
+    fj.sigma_lo[j] = fj.eps[j] < 1.0f ? std::sqrt(1.0f - fj.eps[j]) : 0.0f;
+    fj.sigma = std::max(fj.sigma, fj.eps[j] > 0.0f ? up(std::sqrt(1.0f + fj.eps[j])) : 1.0f);
+    fj.shift[j] = glm::length(glm::vec3(m[j][3]));
+    if (fj.shift[j] > 0.0f) fj.shift[j] = up(fj.shift[j]);
+  }
+  for (int k = 0; k < kNumJoints; ++k) {
+    const float r = fj.sigma_lo[k] > 0.0f ? fj.sigma / fj.sigma_lo[k] : std::numeric_limits<float>::infinity();
+    fj.rigid[k] = r == 1.0f ? 1.0f : up(r * r);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const float l = j == k ? 0.0f : frobenius(lin[j] - lin[k]);
+      fj.lambda[j][k] = l > 0.0f ? up(l) : 0.0f;
+      if (j != k && !(m[j] == m[k])) fj.apart[k] = true;
+    }
+  }
+  return fj;
+}
+
+float fold_cell_q(const FoldCell& cell, const FoldJoints& joints, float s_q, float s_m) {
+  constexpr float kUnbounded = std::numeric_limits<float>::infinity();
+  if (cell.always) return kUnbounded;
+  const int k = cell.ref;
+  if (!cell.blended) return cell.rigid_scale * joints.rigid[k] * s_q;  // κ σ⁺ S_q, one joint K
+  const float sigma_plus = cell.sum_hi * joints.sigma;
+  float sigma_minus = cell.sum_lo * joints.sigma_lo[k];
+  const bool apart = joints.apart[k];
+  if (apart)
+    for (int j = 0; j < kNumJoints; ++j)
+      if (j != k) sigma_minus -= cell.mean[j] * joints.lambda[j][k];
+  if (!(sigma_minus > 0.0f)) return kUnbounded;
+  const float reach = cell.radius + s_m;
+  float q = sigma_plus * s_q;
+  if (apart) {
+    const glm::vec4 c(cell.centre, 1.0f);
+    const glm::vec3 mk(joints.m[k] * c);
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (j == k || (cell.grad[j] == 0.0f && cell.base[j] == 0.0f)) continue;
+      const float lambda = joints.lambda[j][k];
+      const float alpha = cell.grad[j] > 0.0f ? up(glm::length(glm::vec3(joints.m[j] * c) - mk)) : 0.0f;
+      q += lambda * (cell.grad[j] * reach + cell.base_aspect[j] + cell.base[j] * s_q) + cell.grad[j] * alpha;
+    }
+  }
+  // |M_K c| ≤ σ̂ |c| + |t_K|.
+  if (cell.sum_dev > 0.0f)
+    q += 2.0f * cell.sum_dev * (joints.sigma * (reach + cell.centre_norm) + joints.shift[k]);
+  return sigma_plus * q / (sigma_minus * sigma_minus);
+}
+
+namespace {
+
+// Joint weights of vertex v (dense, per joint).
+std::array<float, kNumJoints> vertex_weights(const MeshSkin& sk, std::uint32_t v) {
+  std::array<float, kNumJoints> w{};
+  if (sk.single_joint >= 0) {
+    w[sk.single_joint] = 1.0f;
+    return w;
+  }
+  const SkinInfluence& in = sk.influences[v];
+  for (int q = 0; q < 4; ++q)
+    if (in.weight[q] != 0.0f) w[in.joint[q]] += in.weight[q];
+  return w;
+}
+
+// The cells of a fold mesh (its triangles already ordered by cell) and every
+// field's factors per cell (the bound in the header).
+void build_cells(const Rig& rig, const std::vector<int>& triangle_cell, FoldMesh* out) {
   FoldMesh& fm = *out;
   const std::vector<glm::vec3>& p0 = rig.neutral[fm.mesh];
-  const size_t nt = fm.triangles.size(), nf = rig.fields.size();
-  constexpr int kGrid = 8;
-  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-  std::vector<glm::vec3> centroid(nt);
-  for (size_t t = 0; t < nt; ++t) {
-    const glm::uvec3 tri = fm.triangles[t];
-    centroid[t] = (p0[tri.x] + p0[tri.y] + p0[tri.z]) / 3.0f;
-    lo = glm::min(lo, centroid[t]);
-    hi = glm::max(hi, centroid[t]);
-  }
-  const glm::vec3 extent = glm::max(hi - lo, glm::vec3(1e-20f));
-  std::vector<int> raw_cell(nt);
-  std::vector<int> compact(kGrid * kGrid * kGrid, -1);
-  int cells = 0;
-  for (size_t t = 0; t < nt; ++t) {
-    const glm::ivec3 g = glm::clamp(glm::ivec3((centroid[t] - lo) / extent * float(kGrid)), 0, kGrid - 1);
-    const int r = (g.z * kGrid + g.y) * kGrid + g.x;
-    if (compact[r] < 0) compact[r] = cells++;
-    raw_cell[t] = compact[r];
-  }
-  fm.cell_offsets.assign(cells + 1, 0);
-  fm.cell_blend_joints.assign(cells, 0);
-  for (size_t t = 0; t < nt; ++t) ++fm.cell_offsets[raw_cell[t] + 1];
-  for (int c = 0; c < cells; ++c) fm.cell_offsets[c + 1] += fm.cell_offsets[c];
-  fm.cell_triangles.resize(nt);
-  {
-    std::vector<std::uint32_t> at(fm.cell_offsets.begin(), fm.cell_offsets.end() - 1);
-    for (size_t t = 0; t < nt; ++t) fm.cell_triangles[at[raw_cell[t]]++] = static_cast<std::uint32_t>(t);
-  }
   const MeshSkin& sk = rig.skins[fm.mesh];
-  for (size_t t = 0; t < nt; ++t) {
-    if (fm.joint[t] >= 0) continue;
-    std::uint8_t bits = 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t v = fm.triangles[t][k];
-      if (sk.single_joint >= 0) {
-        bits |= static_cast<std::uint8_t>(1u << sk.single_joint);
-        continue;
-      }
-      const SkinInfluence& in = sk.influences[v];
-      for (int q = 0; q < 4; ++q)
-        if (in.weight[q] != 0.0f) bits |= static_cast<std::uint8_t>(1u << in.joint[q]);
+  const size_t nt = fm.triangles.size(), nf = rig.fields.size();
+  const int cells = static_cast<int>(fm.cell_offsets.size()) - 1;
+  std::vector<FoldTriangleSkin> skin(nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 3; ++i) {
+      skin[t].p[i] = p0[fm.triangles[t][i]];
+      skin[t].w[i] = vertex_weights(sk, fm.triangles[t][i]);
     }
-    fm.cell_blend_joints[raw_cell[t]] |= bits;
-  }
-  // Per field: q of each triangle it moves, the largest per cell.
+  fm.cells.resize(cells);
+  for (int c = 0; c < cells; ++c)
+    fm.cells[c] = make_fold_cell(skin.data() + fm.cell_offsets[c], fm.cell_offsets[c + 1] - fm.cell_offsets[c]);
+  // Per field: q_f and m_f of each triangle it moves, the largest per cell.
   std::vector<float> height(nt);
   for (size_t t = 0; t < nt; ++t) {
     const glm::uvec3 tri = fm.triangles[t];
@@ -217,7 +364,7 @@ void build_cells(const Rig& rig, FoldMesh* out) {
   }
   std::vector<glm::vec3> dense(p0.size(), glm::vec3(0.0f));
   std::vector<std::uint32_t> stamp(nt, 0);
-  std::vector<float> cell_q(cells, 0.0f);
+  std::vector<glm::vec2> cell_qm(cells, glm::vec2(0.0f));
   std::vector<std::uint32_t> touched;
   fm.field_cell_offsets.assign(nf + 1, 0);
   for (size_t f = 0; f < nf; ++f) {
@@ -234,20 +381,20 @@ void build_cells(const Rig& rig, FoldMesh* out) {
         const glm::uvec3 tri = fm.triangles[t];
         const float q = std::max(glm::length(dense[tri.y] - dense[tri.x]), glm::length(dense[tri.z] - dense[tri.x])) /
                         height[t];
-        const int c = raw_cell[t];
-        if (cell_q[c] == 0.0f) touched.push_back(static_cast<std::uint32_t>(c));
-        // Rounding margin: q is a bound, keep it from rounding down to 0.
-        cell_q[c] = std::max(cell_q[c], q * 1.001f + 1e-12f);
+        const float m = std::max({glm::length(dense[tri.x]), glm::length(dense[tri.y]), glm::length(dense[tri.z])});
+        const int c = triangle_cell[t];
+        if (cell_qm[c] == glm::vec2(0.0f)) touched.push_back(static_cast<std::uint32_t>(c));
+        cell_qm[c] = glm::max(cell_qm[c], glm::vec2(up(q), up(m)));
       }
+    std::sort(touched.begin(), touched.end());
     for (std::uint32_t c : touched) {
-      fm.field_cells.push_back(c);
-      fm.field_cell_q.push_back(cell_q[c]);
-      cell_q[c] = 0.0f;
+      fm.field_cells.push_back({c, cell_qm[c].x, cell_qm[c].y});
+      cell_qm[c] = glm::vec2(0.0f);
     }
     fm.field_cell_offsets[f + 1] = static_cast<std::uint32_t>(fm.field_cells.size());
     for (std::uint32_t v : part.vertices) dense[v] = glm::vec3(0.0f);
   }
-  fm.cell_sum.assign(cells, 0.0f);
+  fm.cell_sum.assign(cells, glm::vec2(0.0f));
 }
 
 FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
@@ -272,26 +419,20 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
       if (part.mesh == mesh)
         for (std::uint32_t v : part.vertices)
           if (v < field_vertex.size()) field_vertex[v] = 1;
+  std::vector<glm::uvec3> checked;
+  std::vector<std::uint8_t> skin_class;
+  std::vector<float> blend_w;
   for (const glm::uvec3& t : tris) {
     if (!fold_checked(p0, t, min_edge) || (mesh == rig.skin_mesh && closes_opening(rig, t))) continue;
-    const int a0 = single(t.x);
-    const bool rigid = a0 >= 0 && a0 == single(t.y) && a0 == single(t.z);
-    if (rigid && !field_vertex[t.x] && !field_vertex[t.y] && !field_vertex[t.z]) continue;  // cannot fold
-    fm.triangles.push_back(t);
-    fm.neutral_normal.push_back(glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]));
     const int a = single(t.x), b = single(t.y), c = single(t.z);
     const bool one = a >= 0 && a == b && a == c;
-    fm.joint.push_back(static_cast<std::int8_t>(one ? a : -1));
-    // Mean weight per joint over the three vertices; two joints at most -> the blend path.
+    if (one && !field_vertex[t.x] && !field_vertex[t.y] && !field_vertex[t.z]) continue;  // cannot fold
+    checked.push_back(t);
+    // Mean weight per joint over the three vertices; two joints at most -> a blend class.
     std::array<float, kNumJoints> mean{};
     for (int k = 0; k < 3; ++k) {
-      if (sk.single_joint >= 0) {
-        mean[sk.single_joint] += 1.0f / 3.0f;
-        continue;
-      }
-      const SkinInfluence& in = sk.influences[t[k]];
-      for (int q = 0; q < 4; ++q)
-        if (in.weight[q] != 0.0f) mean[in.joint[q]] += in.weight[q] / 3.0f;
+      const std::array<float, kNumJoints> w = vertex_weights(sk, t[k]);
+      for (int q = 0; q < kNumJoints; ++q) mean[q] += w[q] / 3.0f;
     }
     int j0 = -1, j1 = -1, used = 0;
     for (int q = 0; q < kNumJoints; ++q)
@@ -299,12 +440,58 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
         (j0 < 0 ? j0 : j1) = q;
         ++used;
       }
-    if (one || used > 2 || j0 < 0) j0 = j1 = -1;
-    if (j0 >= 0 && j1 < 0) j1 = j0;
-    fm.blend_j0.push_back(static_cast<std::int8_t>(j0));
-    fm.blend_j1.push_back(static_cast<std::int8_t>(j1));
-    fm.blend_w.push_back(j1 >= 0 && j1 != j0 ? mean[j1] / (mean[j0] + mean[j1]) : 0.0f);
+    if (one) {
+      skin_class.push_back(static_cast<std::uint8_t>(4 * a + a));
+      blend_w.push_back(0.0f);
+    } else if (used > 2 || j0 < 0) {
+      skin_class.push_back(kFoldClassGeneral);
+      blend_w.push_back(0.0f);
+    } else {
+      if (j1 < 0) j1 = j0;
+      skin_class.push_back(static_cast<std::uint8_t>(4 * j0 + j1));
+      blend_w.push_back(j1 != j0 ? mean[j1] / (mean[j0] + mean[j1]) : 0.0f);
+    }
   }
+  // Cells: a g³ grid over the rest centroids, g = √(triangles / 20) (at most
+  // kFoldGrid; Song's skin: 16, ~7 triangles per cell: a surface fills ~g²
+  // cells); triangles ordered by (cell, skin class) so a cell is one range and
+  // its classes are runs.
+  const size_t nt = checked.size();
+  const int grid = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(nt) / 20.0))), 1, kFoldGrid);
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  std::vector<glm::vec3> centroid(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const glm::uvec3 tri = checked[t];
+    centroid[t] = (p0[tri.x] + p0[tri.y] + p0[tri.z]) / 3.0f;
+    lo = glm::min(lo, centroid[t]);
+    hi = glm::max(hi, centroid[t]);
+  }
+  const glm::vec3 extent = glm::max(hi - lo, glm::vec3(1e-20f));
+  std::vector<int> raw_cell(nt), compact(grid * grid * grid, -1);
+  int cells = 0;
+  for (size_t t = 0; t < nt; ++t) {
+    const glm::ivec3 g = glm::clamp(glm::ivec3((centroid[t] - lo) / extent * float(grid)), 0, grid - 1);
+    const int r = (g.z * grid + g.y) * grid + g.x;
+    if (compact[r] < 0) compact[r] = cells++;
+    raw_cell[t] = compact[r];
+  }
+  std::vector<std::uint32_t> order(nt);
+  for (size_t t = 0; t < nt; ++t) order[t] = static_cast<std::uint32_t>(t);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+    return raw_cell[x] != raw_cell[y] ? raw_cell[x] < raw_cell[y] : skin_class[x] < skin_class[y];
+  });
+  std::vector<int> triangle_cell(nt);
+  fm.cell_offsets.assign(cells + 1, 0);
+  for (size_t i = 0; i < nt; ++i) {
+    const std::uint32_t t = order[i];
+    fm.triangles.push_back(checked[t]);
+    fm.neutral_normal.push_back(glm::cross(p0[checked[t].y] - p0[checked[t].x], p0[checked[t].z] - p0[checked[t].x]));
+    fm.skin_class.push_back(skin_class[t]);
+    fm.blend_w.push_back(blend_w[t]);
+    triangle_cell[i] = raw_cell[t];
+    ++fm.cell_offsets[raw_cell[t] + 1];
+  }
+  for (int c = 0; c < cells; ++c) fm.cell_offsets[c + 1] += fm.cell_offsets[c];
   // Vertex -> checked triangles, CSR.
   const size_t nv = p0.size();
   fm.vertex_triangle_offsets.assign(nv + 1, 0);
@@ -345,7 +532,7 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
       ++fill[v];
     }
   }
-  build_cells(rig, &fm);
+  build_cells(rig, triangle_cell, &fm);
   return fm;
 }
 
@@ -384,7 +571,7 @@ namespace {
 void find_all_folds(const Frame& fr, FoldLimiter& lim, const MeshPositions& pos, const std::vector<float>& weights) {
   lim.folded.clear();
   for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot)
-    fr.find_folds(pos, weights, &lim.meshes[slot].cell_sum, slot, &lim.folded);
+    fr.find_folds(pos, weights, &lim.meshes[slot], slot, &lim.folded);
 }
 }  // namespace
 
@@ -392,7 +579,7 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
   FoldReport report;
   FoldLimiter& lim = *limiter;
   if (lim.meshes.empty()) return report;
-  Frame fr{rig, lim, {}, {}, {}};  // lim.meshes' scratch is written through `limiter` only
+  Frame fr(rig);
   fr.set_joints(*pose);
   find_all_folds(fr, lim, *positions, pose->weights);
   report.folded = static_cast<int>(lim.folded.size());
@@ -425,6 +612,8 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         }
     }
     if (lim.step.empty()) break;  // the joints fold it, not the fields
+    // In field order: the result does not depend on the order the folds were found in.
+    std::sort(lim.step.begin(), lim.step.end());
     // Scale the blamed fields back and update every mesh they move.
     for (std::uint32_t f : lim.step) {
       lim.mark[f] &= static_cast<std::uint8_t>(~1u);

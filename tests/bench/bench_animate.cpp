@@ -55,19 +55,27 @@ void run(benchmark::State& state, const std::string& stream, bool with_viseme, b
   fba::FapValues values;
   fba::RigFrame frame = fba::make_frame(rig);
   frame.limit_folds = limit_folds;
-  size_t k = 0;
+  size_t k = 0, folding = 0, jaw_limited = 0;
   for (auto _ : state) {
     fap_state.apply(frames[k]);
     fap_state.fill(&values);
     fba::add_high_level_faps(fba::default_high_level_table(), &values);
     fba::animate(rig, values, &frame);
     benchmark::DoNotOptimize(frame.positions[rig.skin_mesh].data());
+    folding += frame.fold.folded > 0;
+    jaw_limited += frame.fold.jaw_scale < 1.0f;
     if (++k == frames.size()) k = 0;
   }
   size_t vertices = 0;
   for (const auto& m : rig.neutral) vertices += m.size();
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["vertices"] = static_cast<double>(vertices);
+  if (limit_folds) {
+    // Share of the frames in which the limiter found folds / scaled the jaw back.
+    const double n = static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+    state.counters["folding"] = static_cast<double>(folding) / n;
+    state.counters["jaw_limited"] = static_cast<double>(jaw_limited) / n;
+  }
 }
 
 void BM_AnimateSong_XfaceJoy(benchmark::State& state) {
