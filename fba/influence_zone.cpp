@@ -339,6 +339,7 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
   double best = std::numeric_limits<double>::infinity();
   for (size_t v = 0; v < n; ++v) {
     const glm::dvec3 p = skin.positions[v];
+    if (topo.component[v] < 0) continue;  // used by no triangle: not skin (a seed by distance alone)
     if (!in_zone(m, p) || !region_allowed(cut, side, regions.label[v])) continue;
     cand[v] = 1;
     best = std::min(best, glm::length(p - m.insertion));
@@ -359,6 +360,7 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
   std::vector<char> cand(n, 0);
   for (size_t v = 0; v < n; ++v) {
     const glm::dvec3 p = skin.positions[v];
+    if (topo.component[v] < 0) continue;  // used by no triangle
     if (!in_zone(m, p, half)) continue;
     const Region r = regions.label[v];
     if (cut == ZoneCut::kEyelids && eye_labels) {
@@ -409,32 +411,7 @@ void canonical_slots(const MeshTopology& topo, const std::vector<std::uint32_t>&
     }
   }
 }
-}  // namespace
 
-void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                        std::vector<glm::vec3>* deltas, int iterations) {
-  std::vector<int> slot;  // canonical id -> index into canon_ids
-  std::vector<std::uint32_t> canon_ids;
-  canonical_slots(topo, vertices, &slot, &canon_ids);
-  std::vector<glm::vec3> cur(canon_ids.size(), glm::vec3(0.0f)), next;
-  for (size_t i = 0; i < vertices.size(); ++i) cur[slot[topo.canon(vertices[i])]] = (*deltas)[i];
-  for (int it = 0; it < iterations; ++it) {
-    next = cur;
-    for (size_t k = 0; k < canon_ids.size(); ++k) {
-      const std::uint32_t c = canon_ids[k];
-      const std::uint32_t deg = topo.degree(c);
-      if (deg == 0) continue;
-      glm::vec3 sum(0.0f);
-      for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb)
-        if (slot[*nb] >= 0) sum += cur[slot[*nb]];
-      next[k] = 0.5f * cur[k] + 0.5f * sum / static_cast<float>(deg);
-    }
-    cur.swap(next);
-  }
-  for (size_t i = 0; i < vertices.size(); ++i) (*deltas)[i] = cur[slot[topo.canon(vertices[i])]];
-}
-
-namespace {
 // Multi-source Dijkstra over the canonical vertices (see geodesic_distances).
 std::vector<double> geodesic_from(const std::vector<glm::vec3>& positions, const MeshTopology& topo,
                                   const std::vector<char>& allowed, const std::vector<std::uint32_t>& seeds,

@@ -22,9 +22,8 @@
 //     opening) that distance alone keeps.
 //  3. Field shaping (build_rig): the field fades to 0 towards the vertices the
 //     cut removed (fade_field_at_cuts: raised cosine over a geodesic band as wide
-//     as twice what those vertices would move), a sphincter's zone edge is
-//     smoothed (smooth_field_edges), and triangles that would still fold at
-//     full contraction are relaxed (relax_field_folds).
+//     as twice what those vertices would move), and triangles that would
+//     still fold at full contraction are relaxed (relax_field_folds).
 #pragma once
 
 #include <cstdint>
@@ -82,14 +81,6 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
 // Zone of a sphincter (or one half) on the skin mesh: ascending vertex indices.
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
                                         const SphincterMuscle& m, SphincterHalf half, ZoneCut cut, Side side);
-
-// Fades a field (deltas of `vertices`, a zone) towards the edges of its zone, so
-// that where a cut stops a zone abruptly the skin stretches over a few rings of
-// vertices instead of shearing one triangle: `iterations` Jacobi steps of
-// d(v) <- ½ d(v) + ½ mean of the neighbours' d (neighbours outside the zone count
-// as 0). Openings have no edges, so lips and lids at an opening keep their motion.
-void smooth_field_edges(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                        std::vector<glm::vec3>* deltas, int iterations = 3);
 
 // Shortest paths along mesh edges (model units), per canonical vertex id, from
 // `seeds` (distance 0) through the canonical vertices c with allowed[c] != 0

@@ -134,12 +134,12 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   // Muscles. Full contraction: a muscle shortens by up to a quarter of its
   // length (a sphincter closes by a quarter of its semi-minor axis), the
   // recognition criterion (tests/eval/muscle_recognition.h). A linear field is
-  // faded towards its cuts (fade_field_at_cuts) and otherwise keeps Waters'
-  // analytic falloff (which already reaches 0 at the cone's edge and at Rf: a
-  // Laplacian smoothing of the deltas folded the skin of irregular meshes);
-  // a sphincter's zone edges are smoothed (smooth_field_edges: its lid halves
-  // end at the lid line); every field is relaxed until no triangle folds up to
-  // kFoldMargin times full contraction (relax_field_folds).
+  // faded towards its cuts (fade_field_at_cuts); otherwise the fields keep
+  // their analytic falloff, which reaches 0 at the zone's edge (the cone, Rf,
+  // the ellipsoid's rim): a Laplacian smoothing of the deltas folded the skin
+  // of irregular meshes and turned sphincter deltas near the epicentre away
+  // from it. Every field is relaxed until no triangle folds up to kFoldMargin
+  // times full contraction (relax_field_folds).
   constexpr double kFullContraction = 0.25;
   constexpr double kFoldMargin = 1.25;
   constexpr double kFadeWidth = 2.0;
@@ -232,7 +232,6 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
           part.deltas.push_back(glm::vec3(d));
         }
         if (part.vertices.empty()) rig.notes.push_back(f.name + ": empty zone");
-        smooth_field_edges(rig.skin_topology, part.vertices, &part.deltas);
         relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, kFullContraction * sm.b,
                           kFoldMargin, kFoldIterations, &part.deltas);
         f.parts.push_back(std::move(part));

@@ -65,13 +65,9 @@ const Tables& tables() {
   return t;
 }
 
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 5 is
-// not met yet: 86% of the muscle x variant cells pass (recognition_full); the
-// rest are flipped triangles at full contraction, mostly levator labii,
-// mentalis, depressor anguli oris, nasalis and zygomaticus minor on the >4000
-// and 1000-4000 variants (README "Known gaps"). The test still runs on demand:
-//   build/tests/test_muscle_recognition --gtest_also_run_disabled_tests --gtest_filter='*CorrectedTable*'
-TEST(MuscleRecognition, DISABLED_CorrectedTableRecognisesEveryMuscleInEveryClass) {
+// Issue 5's target: every muscle recognised in every vertex class (here on 2
+// variants per class and face; tests/bench/recognition_full runs 6).
+TEST(MuscleRecognition, CorrectedTableRecognisesEveryMuscleInEveryClass) {
   FBA_REQUIRE_SAMPLE_FACES();
   const Tables& t = tables();
   ASSERT_TRUE(t.ready) << t.error;
