@@ -99,45 +99,97 @@ struct Frame {
       for (std::uint32_t i = fm.field_cell_offsets[f]; i < fm.field_cell_offsets[f + 1]; ++i)
         sum[fc[i].cell] += w * glm::vec2(fc[i].q, fc[i].m);
     }
-    const glm::vec3* p = pos[fm.mesh].data();
+    // The triangles of the cells the bound does not clear, bucketed by skin class.
+    FoldScratch& sc = fm.scratch;
+    std::copy(sc.class_offsets.begin(), sc.class_offsets.end() - 1, sc.class_fill.begin());
     const size_t cells = fm.cells.size();
     for (size_t c = 0; c < cells; ++c) {
       const FoldCell& cell = fm.cells[c];
-      const float q = !cell.blended && !cell.always ? cell.rigid_scale * joints.rigid[cell.ref] * sum[c].x
-                                                    : fold_cell_q(cell, joints, sum[c].x, sum[c].y);
-      if (q < kFoldFreeBound) continue;
-      // The cell's triangles are runs of one skin class each: one carried-normal rule per run.
-      const std::uint32_t end = fm.cell_offsets[c + 1];
-      for (std::uint32_t t = fm.cell_offsets[c]; t < end;) {
-        const std::uint8_t cls = fm.skin_class[t];
-        std::uint32_t run = t + 1;
-        while (run < end && fm.skin_class[run] == cls) ++run;
-        if (cls >= kFoldClassGeneral) {
-          for (; t < run; ++t)
-            if (folds(fm, pos[fm.mesh], t)) out->push_back({slot, t});
-          continue;
+      // Checking a cell is always safe: the bound only saves work, so it is
+      // not evaluated where the field sum alone reaches the threshold.
+      if (sum[c].x < kFoldFreeBound) {
+        const float q = !cell.blended && !cell.always ? cell.rigid_scale * joints.rigid[cell.ref] * sum[c].x
+                                                      : fold_cell_q(cell, joints, sum[c].x, sum[c].y);
+        sc.cell_checked[c] = q >= kFoldFreeBound;
+        if (q < kFoldFreeBound) continue;
+      } else {
+        sc.cell_checked[c] = 1;
+      }
+      for (std::uint32_t t = fm.cell_offsets[c]; t < fm.cell_offsets[c + 1]; ++t) sc.todo[sc.class_fill[fm.class_slot[t]]++] = t;
+    }
+    const glm::vec3* p = pos[fm.mesh].data();
+    for (size_t k = 0; k < sc.classes.size(); ++k) {
+      const std::uint32_t* todo = sc.todo.data() + sc.class_offsets[k];
+      const int n = static_cast<int>(sc.class_fill[k] - sc.class_offsets[k]);
+      if (n == 0) continue;
+      const std::uint8_t cls = sc.classes[k];
+      if (cls >= kFoldClassGeneral) {
+        for (int i = 0; i < n; ++i)
+          if (folds(fm, pos[fm.mesh], todo[i])) out->push_back({slot, todo[i]});
+        continue;
+      }
+      // Gather (edges, rest normal, blend weight), then the test in plain
+      // float arrays (vectorised), in glm's operation order: the same bits.
+      float* __restrict ax = sc.e1x.data();
+      float* __restrict ay = sc.e1y.data();
+      float* __restrict az = sc.e1z.data();
+      float* __restrict bx = sc.e2x.data();
+      float* __restrict by = sc.e2y.data();
+      float* __restrict bz = sc.e2z.data();
+      float* __restrict nx = sc.nx.data();
+      float* __restrict ny = sc.ny.data();
+      float* __restrict nz = sc.nz.data();
+      float* __restrict wt = sc.w.data();
+      float* __restrict d = sc.d.data();
+      for (int i = 0; i < n; ++i) {
+        const std::uint32_t t = todo[i];
+        const glm::uvec3 tri = fm.triangles[t];
+        const glm::vec3 a = p[tri.x], e1 = p[tri.y] - a, e2 = p[tri.z] - a;
+        const glm::vec3 n0 = fm.neutral_normal[t];
+        ax[i] = e1.x, ay[i] = e1.y, az[i] = e1.z;
+        bx[i] = e2.x, by[i] = e2.y, bz[i] = e2.z;
+        nx[i] = n0.x, ny[i] = n0.y, nz[i] = n0.z;
+        wt[i] = fm.blend_w[t];
+      }
+      const glm::mat3 b = class_base[cls];
+      if (!class_blend[cls]) {
+        // carried = B·n0
+        const float b00 = b[0][0], b01 = b[0][1], b02 = b[0][2], b10 = b[1][0], b11 = b[1][1], b12 = b[1][2],
+                    b20 = b[2][0], b21 = b[2][1], b22 = b[2][2];
+        for (int i = 0; i < n; ++i) {
+          const float cx = b00 * nx[i] + b10 * ny[i] + b20 * nz[i];
+          const float cy = b01 * nx[i] + b11 * ny[i] + b21 * nz[i];
+          const float cz = b02 * nx[i] + b12 * ny[i] + b22 * nz[i];
+          const float ux = ay[i] * bz[i] - by[i] * az[i], uy = az[i] * bx[i] - bz[i] * ax[i],
+                      uz = ax[i] * by[i] - bx[i] * ay[i];
+          d[i] = (cx * ux + cy * uy) + cz * uz;
         }
-        const glm::mat3 base = class_base[cls];
-        if (!class_blend[cls]) {
-          for (; t < run; ++t) {
-            const glm::uvec3 tri = fm.triangles[t];
-            const glm::vec3 a = p[tri.x];
-            if (glm::dot(base * fm.neutral_normal[t], glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f)
-              out->push_back({slot, t});
-          }
-          continue;
-        }
-        const glm::mat3 step = class_step[cls];
-        for (; t < run; ++t) {
-          const glm::uvec3 tri = fm.triangles[t];
-          const glm::vec3 a = p[tri.x];
-          const glm::mat3 m = base + fm.blend_w[t] * step;
-          const glm::vec3 n = fm.neutral_normal[t];
-          const glm::vec3 carried =
-              n.x * glm::cross(m[1], m[2]) + n.y * glm::cross(m[2], m[0]) + n.z * glm::cross(m[0], m[1]);
-          if (glm::dot(carried, glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f) out->push_back({slot, t});
+      } else {
+        // carried = cof(B + w·S)·n0 = n0.x (m1 × m2) + n0.y (m2 × m0) + n0.z (m0 × m1)
+        const glm::mat3 st = class_step[cls];
+        const float b00 = b[0][0], b01 = b[0][1], b02 = b[0][2], b10 = b[1][0], b11 = b[1][1], b12 = b[1][2],
+                    b20 = b[2][0], b21 = b[2][1], b22 = b[2][2];
+        const float s00 = st[0][0], s01 = st[0][1], s02 = st[0][2], s10 = st[1][0], s11 = st[1][1], s12 = st[1][2],
+                    s20 = st[2][0], s21 = st[2][1], s22 = st[2][2];
+        for (int i = 0; i < n; ++i) {
+          const float w = wt[i];
+          const float m00 = b00 + w * s00, m01 = b01 + w * s01, m02 = b02 + w * s02;
+          const float m10 = b10 + w * s10, m11 = b11 + w * s11, m12 = b12 + w * s12;
+          const float m20 = b20 + w * s20, m21 = b21 + w * s21, m22 = b22 + w * s22;
+          // m1 × m2, m2 × m0, m0 × m1 (glm::cross order)
+          const float k0x = m11 * m22 - m21 * m12, k0y = m12 * m20 - m22 * m10, k0z = m10 * m21 - m20 * m11;
+          const float k1x = m21 * m02 - m01 * m22, k1y = m22 * m00 - m02 * m20, k1z = m20 * m01 - m00 * m21;
+          const float k2x = m01 * m12 - m11 * m02, k2y = m02 * m10 - m12 * m00, k2z = m00 * m11 - m10 * m01;
+          const float cx = (nx[i] * k0x + ny[i] * k1x) + nz[i] * k2x;
+          const float cy = (nx[i] * k0y + ny[i] * k1y) + nz[i] * k2y;
+          const float cz = (nx[i] * k0z + ny[i] * k1z) + nz[i] * k2z;
+          const float ux = ay[i] * bz[i] - by[i] * az[i], uy = az[i] * bx[i] - bz[i] * ax[i],
+                      uz = ax[i] * by[i] - bx[i] * ay[i];
+          d[i] = (cx * ux + cy * uy) + cz * uz;
         }
       }
+      for (int i = 0; i < n; ++i)
+        if (d[i] < 0.0f) out->push_back({slot, todo[i]});
     }
   }
 
@@ -286,6 +338,7 @@ FoldJoints make_fold_joints(const std::array<glm::mat4, kNumJoints>& m) {
     for (int j = 0; j < kNumJoints; ++j) {
       const float l = j == k ? 0.0f : frobenius(lin[j] - lin[k]);
       fj.lambda[j][k] = l > 0.0f ? up(l) : 0.0f;
+      fj.apart_m[j][k] = m[j] - m[k];
       if (j != k && !(m[j] == m[k])) fj.apart[k] = true;
     }
   }
@@ -307,12 +360,15 @@ float fold_cell_q(const FoldCell& cell, const FoldJoints& joints, float s_q, flo
   const float reach = cell.radius + s_m;
   float q = sigma_plus * s_q;
   if (apart) {
-    const glm::vec4 c(cell.centre, 1.0f);
-    const glm::vec3 mk(joints.m[k] * c);
     for (int j = 0; j < kNumJoints; ++j) {
       if (j == k || (cell.grad[j] == 0.0f && cell.base[j] == 0.0f)) continue;
       const float lambda = joints.lambda[j][k];
-      const float alpha = cell.grad[j] > 0.0f ? up(glm::length(glm::vec3(joints.m[j] * c) - mk)) : 0.0f;
+      float alpha = 0.0f;  // |A_j c| = |(M_j − M_K) c|
+      if (cell.grad[j] > 0.0f) {
+        const glm::mat4& d = joints.apart_m[j][k];
+        alpha = up(glm::length(glm::vec3(d[0]) * cell.centre.x + glm::vec3(d[1]) * cell.centre.y +
+                               glm::vec3(d[2]) * cell.centre.z + glm::vec3(d[3])));
+      }
       q += lambda * (cell.grad[j] * reach + cell.base_aspect[j] + cell.base[j] * s_q) + cell.grad[j] * alpha;
     }
   }
@@ -395,6 +451,23 @@ void build_cells(const Rig& rig, const std::vector<int>& triangle_cell, FoldMesh
     for (std::uint32_t v : part.vertices) dense[v] = glm::vec3(0.0f);
   }
   fm.cell_sum.assign(cells, glm::vec2(0.0f));
+  // Fold-test scratch: one bucket per skin class present.
+  FoldScratch& sc = fm.scratch;
+  fm.class_slot.resize(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    auto it = std::find(sc.classes.begin(), sc.classes.end(), fm.skin_class[t]);
+    if (it == sc.classes.end()) it = sc.classes.insert(sc.classes.end(), fm.skin_class[t]);
+    fm.class_slot[t] = static_cast<std::uint8_t>(it - sc.classes.begin());
+  }
+  sc.class_offsets.assign(sc.classes.size() + 1, 0);
+  for (size_t t = 0; t < nt; ++t) ++sc.class_offsets[fm.class_slot[t] + 1];
+  for (size_t k = 0; k < sc.classes.size(); ++k) sc.class_offsets[k + 1] += sc.class_offsets[k];
+  sc.class_fill.assign(sc.classes.size(), 0);
+  sc.cell_checked.assign(cells, 1);
+  fm.triangle_cell.assign(triangle_cell.begin(), triangle_cell.end());
+  sc.todo.assign(nt, 0);
+  for (std::vector<float>* v : {&sc.e1x, &sc.e1y, &sc.e1z, &sc.e2x, &sc.e2y, &sc.e2z, &sc.nx, &sc.ny, &sc.nz, &sc.w, &sc.d})
+    v->assign(nt, 0.0f);
 }
 
 FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
@@ -633,7 +706,9 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         }
       }
     }
-    // Re-check only the triangles the scaled fields move; the others keep their state.
+    // Re-check only the triangles the scaled fields move; the others keep their
+    // state. Scaling weights back only lowers a cell's bound (S_q, S_m shrink,
+    // the joints stay): cells it cleared this frame stay cleared.
     lim.recheck.clear();
     for (std::uint32_t f : lim.step)
       for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot) {
@@ -642,7 +717,7 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         for (std::uint32_t v : rig.fields[f].parts[fm.part[f]].vertices)
           for (std::uint32_t i = fm.vertex_triangle_offsets[v]; i < fm.vertex_triangle_offsets[v + 1]; ++i) {
             const std::uint32_t t = fm.vertex_triangles[i];
-            if (fm.affected[t]) continue;
+            if (fm.affected[t] || !fm.scratch.cell_checked[fm.triangle_cell[t]]) continue;
             fm.affected[t] = 1;
             lim.recheck.push_back({slot, t});
           }

@@ -83,11 +83,11 @@ bool fold_checked(const std::vector<glm::vec3>& positions, const glm::uvec3& t, 
 //   |d_k − d_0| ≤ h S_q,  S_q = Σ_f |w_f| q_f,  q_f = max_k |D_f(v_k) − D_f(v_0)| / h
 //   |d_i| ≤ S_m,          S_m = Σ_f |w_f| m_f,  m_f = max_i |D_f(v_i)|
 //   |A_j y_k| ≤ λ_j (r + S_m) + α_j  (r ≥ |p_i − c| about a centre c, α_j = |A_j c|, λ_j = ‖Λ_j‖_F)
-//   |M_K y_i| ≤ σ̂ (r + S_m) + |M_K c|,   |y_k − y_0| ≤ ℓ + h S_q
+//   |M_K y_i| ≤ σ̂ (r + S_m + |c|) + |t_K|,   |y_k − y_0| ≤ ℓ + h S_q
 //   σ⁺ = s̄ σ̂, σ̂ = max_j √(1 + ε_j), ε_j = ‖L_jᵀ L_j − I‖_F
 //   σ⁻ = s̄ √(1 − ε_K) − Σ_{j≠K} ω̄_j λ_j   (Weyl: σ_min(X + Y) ≥ σ_min(X) − ‖Y‖)
 // hence
-//   Q = κ [σ⁺ S_q + Σ_{j≠K} (λ_j (G_j (r + S_m) + BL_j + B_j S_q) + G_j α_j) + 2 U (σ̂ (r + S_m) + |M_K c|)]
+//   Q = κ [σ⁺ S_q + Σ_{j≠K} (λ_j (G_j (r + S_m) + BL_j + B_j S_q) + G_j α_j) + 2 U (σ̂ (r + S_m + |c|) + |t_K|)]
 // with G_j = max_k |ω_kj − ω_0j| / h, B_j = |ω_0j − ω̄_j|, BL_j = B_j ℓ / h,
 // U = max_i |s_i − s̄| / h. A cell keeps the largest of every per-triangle
 // factor (q_f, m_f, G_j, B_j, BL_j, U, ω̄_j, s̄; the smallest s̄ for σ⁻) and r
@@ -133,6 +133,7 @@ struct FoldJoints {
   std::array<float, kNumJoints> rigid{};    // (σ̂ / √(1 − ε_K))² (+inf when ε_K ≥ 1): Q / S_q of a one-joint cell
   std::array<float, kNumJoints> shift{};    // |t_j| (model units)
   std::array<bool, kNumJoints> apart{};     // some other joint's M_j differs from M_K
+  std::array<std::array<glm::mat4, kNumJoints>, kNumJoints> apart_m{};  // M_j − M_k
 };
 FoldJoints make_fold_joints(const std::array<glm::mat4, kNumJoints>& m);
 
@@ -157,6 +158,17 @@ constexpr int kFoldGrid = 16;
 // Skin class of a triangle whose vertices use more than two joints (mean of the vertex matrices).
 constexpr std::uint8_t kFoldClassGeneral = 16;
 
+// Per-frame scratch of a FoldMesh's fold test (sized once): the triangles to
+// test, bucketed by skin class, and their data gathered into float arrays.
+struct FoldScratch {
+  std::vector<std::uint8_t> classes;         // the skin classes of the mesh's triangles
+  std::vector<std::uint32_t> class_offsets;  // bucket of classes[k]: todo[class_offsets[k], class_fill[k])
+  std::vector<std::uint32_t> class_fill;
+  std::vector<std::uint32_t> todo;
+  std::vector<std::uint8_t> cell_checked;    // per cell: not cleared by the bound in the last pass
+  std::vector<float> e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz, w, d;
+};
+
 // The checked triangles of one mesh that fields move (the skin, the tongue,
 // meshes that follow the skin), with its vertex -> field table.
 struct FoldMesh {
@@ -170,6 +182,8 @@ struct FoldMesh {
   // then being (1 − w)·M_j0 + w·M_j1 (w = blend_w); else kFoldClassGeneral.
   std::vector<std::uint8_t> skin_class;
   std::vector<float> blend_w;
+  std::vector<std::uint8_t> class_slot;     // per triangle: index of its class in scratch.classes
+  std::vector<std::uint32_t> triangle_cell; // per triangle: its cell
   std::vector<std::uint32_t> vertex_field_offsets, vertex_fields;  // vertex -> fields with a delta there (CSR)
   std::vector<std::uint32_t> vertex_slots;  // same order: index of the vertex in the field's part on this mesh
   std::vector<int> part;                    // per field: index of its part on this mesh, -1
@@ -180,6 +194,7 @@ struct FoldMesh {
   std::vector<std::uint32_t> field_cell_offsets;  // field -> field_cells (CSR, size fields + 1)
   std::vector<FoldFieldCell> field_cells;
   std::vector<glm::vec2> cell_sum;          // scratch per cell: (S_q, S_m)
+  FoldScratch scratch;
 };
 
 struct FoldedTriangle {
