@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "fba/fold_limiter.h"
+#include "fba/high_level_faps.h"
 
 namespace fba {
 namespace {
@@ -32,7 +33,7 @@ constexpr double kMaxStretch = 0.6;
 constexpr double kWidenFactor = 1.4;
 constexpr double kFoldFreeMargin = 1.05;  // exact fold test up to 1.05 x the fold-free share (float noise, small mesh edits)
 constexpr int kMaxWiden = 1;  // wider deformers overlap their neighbours (lead note: lips over-move)
-constexpr int kMaxJoinedWiden = 1;  // joined deformers (last resorts) may widen once more
+constexpr int kMaxLastResortWiden = 1;  // when widening once still folds: once more (last resorts)
 
 // clang-format off
 // The table of choices: which rig element each FAP drives, for v > 0 and v < 0.
@@ -451,11 +452,12 @@ struct Builder {
 
   // Calibrates one side of a translation FAP: terms that move the FP by `target`
   // (model units per FAPU count). Returns false (with *why) when nothing can.
-  // `amplitude` (FAPU counts): the FAP's range; a muscle drive that folds the
-  // skin below kMuscleFoldFreeShare of it is replaced by the deformer, a deformer
-  // that folds below kDeformerFoldFreeShare of it is widened.
+  // `amplitude` (FAPU counts): the FAP's range; a muscle drive that stretches
+  // the skin too much below kMuscleFoldFreeShare of it, or folds a triangle
+  // below `fold_free` (FAPU counts, fold_free_counts), is replaced by the
+  // deformer; a deformer that does either (kDeformerFoldFreeShare) is widened.
   bool calibrate_side(FpId fp, int axis, const glm::dvec3& target, const std::string& rule, double amplitude,
-                      std::vector<FapTerm>* terms, std::string* why) {
+                      double fold_free_counts, std::vector<FapTerm>* terms, std::string* why) {
     const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
     const double t_len = glm::length(target);
     const glm::dvec3 e = target / t_len;
@@ -500,7 +502,7 @@ struct Builder {
             *why += std::string(" + ") + rig.fields[df].name;
           }
           const double st = mesh == rig.skin_mesh ? strain(*terms) * amplitude * kMuscleFoldFreeShare : 0.0;
-          const double fold_at = first_fold(*terms, kFoldFreeMargin * kDeformerFoldFreeShare * amplitude);
+          const double fold_at = first_fold(*terms, kFoldFreeMargin * fold_free_counts);
           if ((st <= kMaxStretch && std::isinf(fold_at)) || !options.deformers) return true;
           char sbuf[128];
           if (st > kMaxStretch)
@@ -523,12 +525,12 @@ struct Builder {
       return false;
     }
     // Candidates. As before: the FP's deformer, widened once when the skin
-    // stretches too much. Then the exact fold test decides (a fold up to the
-    // fold-free share of the range is what the player would scale back): the
-    // first fold-free of the widest, for a lip corner, a cheek beside it or a
-    // brow the one reaching across the opening (joined), then wider joined
-    // ones, last the fold-relaxed widest (relaxed_deformer).
-    const double fold_free_amplitude = kFoldFreeMargin * kDeformerFoldFreeShare * amplitude;
+    // stretches too much. Then the exact fold test decides (a fold below
+    // fold_free_counts is what the player would scale back): the first
+    // fold-free of the widest; for a lip corner, a cheek beside it or a brow
+    // the one reaching across the opening (joined) and its wider one; the
+    // widest widened once more; last the fold-relaxed widest (relaxed_deformer).
+    const double fold_free_amplitude = kFoldFreeMargin * fold_free_counts;
     auto use = [&](int df) {
       const glm::dvec3 d = field_delta_at(df, mesh, vertex);
       if (!(d[axis] > 0.0)) return false;
@@ -554,13 +556,17 @@ struct Builder {
     const ZoneCut cut = deformer_cut(fp, rig.regions.label[vertex]);
     const int max_join = fp.group == 4 ? 2 : joined_cut(cut) != cut ? 1 : 0;
     for (int join = 1; join <= max_join; ++join)
-      for (int widen = kMaxWiden; widen <= kMaxWiden + kMaxJoinedWiden; ++widen) {
+      for (int widen = kMaxWiden; widen <= kMaxWiden + kMaxLastResortWiden; ++widen) {
         const int df = deformer(fp, axis, widen, join);
         if (df >= 0 && use(df)) {
           if (fold_free_now()) return true;
           if (widen == kMaxWiden && join == 1) last = df;
         }
       }
+    for (int widen = kMaxWiden + 1; widen <= kMaxWiden + kMaxLastResortWiden; ++widen) {
+      const int df = deformer(fp, axis, widen);
+      if (df >= 0 && use(df) && fold_free_now()) return true;
+    }
     const int relaxed = relaxed_deformer(last, target[axis] * fold_free_amplitude, vertex, axis);
     if (relaxed >= 0 && use(relaxed) && fold_free_now()) return true;
     use(widest);
@@ -633,6 +639,19 @@ struct Builder {
     return -1;
   }
 };
+
+// Up to which value (FAPU counts) FAP n on side `sign` must not fold a
+// triangle: a quarter of its range (the fidelity test's value, issue 6), or
+// what the default visemes and expressions ask for at full intensity when
+// that is more (viseme ou stretches the lip corners by -280 MNS, 47% of the
+// range), so that they too show without the fold limiter stepping in.
+double fold_free_counts(int n, int sign) {
+  double a = kDeformerFoldFreeShare * fap_info(n).i_max;
+  const HighLevelTable& table = default_high_level_table();
+  for (const FapProfile& p : table.visemes) a = std::max(a, sign * p.value[n - 1]);
+  for (const FapProfile& p : table.expressions) a = std::max(a, sign * p.value[n - 1]);
+  return a;
+}
 
 // Two FAPs interact when one's drive moves the other's FP by more than this
 // share of the other's FAPU (per FAPU count).
@@ -891,10 +910,11 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
     const std::string neg_rule = rule.negative;
     const double amplitude = info.i_max;
     const bool pos_ok = b.calibrate_side(info.fp, axis_index, target, pos_rule == "tongue" ? "deformer" : pos_rule,
-                                         amplitude, &drive.positive, &why_pos);
+                                         amplitude, fold_free_counts(n, +1), &drive.positive, &why_pos);
     bool neg_ok = false;
     if (!info.unidirectional && !neg_rule.empty())
-      neg_ok = b.calibrate_side(info.fp, axis_index, -target, neg_rule, amplitude, &drive.negative, &why_neg);
+      neg_ok = b.calibrate_side(info.fp, axis_index, -target, neg_rule, amplitude, fold_free_counts(n, -1),
+                                &drive.negative, &why_neg);
     else if (pos_ok) {
       for (FapTerm t : drive.positive) drive.negative.push_back({t.field, -t.gain});  // linear in v
       neg_ok = true;

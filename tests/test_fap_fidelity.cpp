@@ -55,6 +55,9 @@ void expect_fidelity(const std::string& name, bool limit_folds) {
                          << " not shown although FP " << to_string(r.fp) << " exists: " << r.reason;
       continue;
     }
+    // The calibration keeps a single FAP fold-free up to a quarter of its
+    // range (fap_mapping.cpp): the limiter must not engage at all.
+    if (limit_folds) EXPECT_EQ(r.folded, 0) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value;
     if (!measurable(r.fap)) continue;
     EXPECT_TRUE(r.ok) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value << ": target "
                       << r.target << " moved " << r.moved << " cosine " << r.cosine << " (" << r.reason << ")"
@@ -101,9 +104,10 @@ TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
 // moves by what its own FAPs ask (10%), the lips riding on the jaw.
 // DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
 // not met yet: FP rows off by more than 10% over the expressions and visemes, as
-// the player shows them (fold limiter on), are Song 24/354, MediaPipe 55/358,
-// cgal-head 42/364 (sadness targets that conflict in sign, anger's lids; README
-// "Known gaps"). The test still runs on demand:
+// the player shows them (fold limiter on), are Song 14/354, MediaPipe 31/358,
+// cgal-head 36/364 (sadness: the joint solve's lower lip; anger's lids and
+// brows and viseme ou: FAPs that fold together although each alone does not;
+// README "Known gaps"). The test still runs on demand:
 //   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*CombinedFaps*'
 TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
   FBA_REQUIRE_SAMPLE_FACES();
