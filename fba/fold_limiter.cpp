@@ -117,6 +117,12 @@ struct Frame {
       }
       for (std::uint32_t t = fm.cell_offsets[c]; t < fm.cell_offsets[c + 1]; ++t) sc.todo[sc.class_fill[fm.class_slot[t]]++] = t;
     }
+    test_buckets(pos, fm, slot, out);
+  }
+
+  // The fold test of the triangles in fm's buckets (scratch.todo), appended to *out.
+  void test_buckets(const MeshPositions& pos, FoldMesh& fm, std::uint32_t slot, std::vector<FoldedTriangle>* out) const {
+    FoldScratch& sc = fm.scratch;
     const glm::vec3* p = pos[fm.mesh].data();
     for (size_t k = 0; k < sc.classes.size(); ++k) {
       const std::uint32_t* todo = sc.todo.data() + sc.class_offsets[k];
@@ -313,8 +319,14 @@ FoldCell make_fold_cell(const FoldTriangleSkin* tris, std::size_t n) {
     if (cell.mean[j] > cell.mean[ref]) ref = j;
   cell.ref = static_cast<std::int8_t>(ref);
   cell.blended = cell.sum_dev > 0.0f;
+  int others = 0;
   for (int j = 0; j < kNumJoints; ++j)
-    if (j != ref && (cell.grad[j] > 0.0f || cell.base[j] > 0.0f || cell.mean[j] > 0.0f)) cell.blended = true;
+    if (j != ref && (cell.grad[j] > 0.0f || cell.base[j] > 0.0f || cell.mean[j] > 0.0f)) {
+      cell.blended = true;
+      cell.other = static_cast<std::int8_t>(j);
+      ++others;
+    }
+  if (others != 1) cell.other = -1;
   return cell;
 }
 
@@ -353,14 +365,16 @@ float fold_cell_q(const FoldCell& cell, const FoldJoints& joints, float s_q, flo
   const float sigma_plus = cell.sum_hi * joints.sigma;
   float sigma_minus = cell.sum_lo * joints.sigma_lo[k];
   const bool apart = joints.apart[k];
+  // One other joint (the head/jaw blend): its term alone; else every joint's.
+  const int j_lo = cell.other >= 0 ? cell.other : 0, j_hi = cell.other >= 0 ? cell.other + 1 : kNumJoints;
   if (apart)
-    for (int j = 0; j < kNumJoints; ++j)
+    for (int j = j_lo; j < j_hi; ++j)
       if (j != k) sigma_minus -= cell.mean[j] * joints.lambda[j][k];
   if (!(sigma_minus > 0.0f)) return kUnbounded;
   const float reach = cell.radius + s_m;
   float q = sigma_plus * s_q;
   if (apart) {
-    for (int j = 0; j < kNumJoints; ++j) {
+    for (int j = j_lo; j < j_hi; ++j) {
       if (j == k || (cell.grad[j] == 0.0f && cell.base[j] == 0.0f)) continue;
       const float lambda = joints.lambda[j][k];
       float alpha = 0.0f;  // |A_j c| = |(M_j − M_K) c|
@@ -633,7 +647,6 @@ FoldLimiter make_fold_limiter(const Rig& rig) {
         total += lim.meshes.back().triangles.size();
       }
   lim.folded.reserve(total);
-  lim.recheck.reserve(total);
   return lim;
 }
 
@@ -709,27 +722,32 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
     // Re-check only the triangles the scaled fields move; the others keep their
     // state. Scaling weights back only lowers a cell's bound (S_q, S_m shrink,
     // the joints stay): cells it cleared this frame stay cleared.
-    lim.recheck.clear();
+    // The re-checked triangles go into the meshes' class buckets (fold test of find_folds).
+    for (FoldMesh& fm : lim.meshes)
+      std::copy(fm.scratch.class_offsets.begin(), fm.scratch.class_offsets.end() - 1, fm.scratch.class_fill.begin());
     for (std::uint32_t f : lim.step)
       for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot) {
         FoldMesh& fm = lim.meshes[slot];
         if (fm.part[f] < 0) continue;
+        FoldScratch& sc = fm.scratch;
         for (std::uint32_t v : rig.fields[f].parts[fm.part[f]].vertices)
           for (std::uint32_t i = fm.vertex_triangle_offsets[v]; i < fm.vertex_triangle_offsets[v + 1]; ++i) {
             const std::uint32_t t = fm.vertex_triangles[i];
-            if (fm.affected[t] || !fm.scratch.cell_checked[fm.triangle_cell[t]]) continue;
+            if (fm.affected[t] || !sc.cell_checked[fm.triangle_cell[t]]) continue;
             fm.affected[t] = 1;
-            lim.recheck.push_back({slot, t});
+            sc.todo[sc.class_fill[fm.class_slot[t]]++] = t;
           }
       }
     size_t kept = 0;
     for (const FoldedTriangle& ft : lim.folded)
       if (!lim.meshes[ft.slot].affected[ft.triangle]) lim.folded[kept++] = ft;
     lim.folded.resize(kept);
-    for (const FoldedTriangle& ft : lim.recheck) {
-      FoldMesh& fm = lim.meshes[ft.slot];
-      fm.affected[ft.triangle] = 0;
-      if (fr.folds(fm, (*positions)[fm.mesh], ft.triangle)) lim.folded.push_back(ft);
+    for (std::uint32_t slot = 0; slot < lim.meshes.size(); ++slot) {
+      FoldMesh& fm = lim.meshes[slot];
+      FoldScratch& sc = fm.scratch;
+      for (size_t k = 0; k < sc.classes.size(); ++k)
+        for (std::uint32_t i = sc.class_offsets[k]; i < sc.class_fill[k]; ++i) fm.affected[sc.todo[i]] = 0;
+      fr.test_buckets(*positions, fm, slot, &lim.folded);
     }
   }
   report.fields_limited = static_cast<int>(lim.limited.size());

@@ -102,6 +102,7 @@ struct FoldCell {
   glm::vec3 centre{0.0f};   // c: centre of the bounding box of the cell's vertices (model units)
   float radius = 0.0f;      // r: largest |p_i − c| (model units)
   std::int8_t ref = 0;      // K: the joint of the largest mean weight
+  std::int8_t other = -1;   // the one other joint with a weight in the cell, -1 (none or several)
   bool always = false;      // a negative weight or weights far from summing to 1: always checked
   bool blended = false;     // some triangle has weights on more than one joint, or U > 0
   float sum_lo = 1.0f, sum_hi = 1.0f;           // smallest / largest s̄
@@ -212,7 +213,6 @@ struct FoldLimiter {
   std::vector<std::uint32_t> limited;       // fields scaled this frame
   std::vector<std::uint8_t> mark;           // per field: in `step` (1) / in `limited` (2)
   std::vector<std::uint32_t> step;          // fields to scale in the current step
-  std::vector<FoldedTriangle> recheck;      // triangles the current step's fields move
 };
 
 FoldLimiter make_fold_limiter(const Rig& rig);
