@@ -57,7 +57,9 @@ void expect_fidelity(const std::string& name, bool limit_folds) {
     }
     // The calibration keeps a single FAP fold-free up to a quarter of its
     // range (fap_mapping.cpp): the limiter must not engage at all.
-    if (limit_folds) EXPECT_EQ(r.folded, 0) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value;
+    if (limit_folds) {
+      EXPECT_EQ(r.folded, 0) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value;
+    }
     if (!measurable(r.fap)) continue;
     EXPECT_TRUE(r.ok) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value << ": target "
                       << r.target << " moved " << r.moved << " cosine " << r.cosine << " (" << r.reason << ")"
