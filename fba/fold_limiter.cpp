@@ -539,12 +539,13 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
       blend_w.push_back(j1 != j0 ? mean[j1] / (mean[j0] + mean[j1]) : 0.0f);
     }
   }
-  // Cells: a g³ grid over the rest centroids, g = √(triangles / 20) (at most
-  // kFoldGrid; Song's skin: 16, ~7 triangles per cell: a surface fills ~g²
-  // cells); triangles ordered by (cell, skin class) so a cell is one range and
+  // Cells: a g³ grid over the rest centroids, g = √(triangles / 35) (at most
+  // kFoldGrid; Song's skin: 12, ~12 triangles per cell: a surface fills ~g²
+  // cells; 8 to 24 measured within 3% of each other in instructions per
+  // frame, 10-12 the fewest); triangles ordered by (cell, skin class) so a cell is one range and
   // its classes are runs.
   const size_t nt = checked.size();
-  const int grid = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(nt) / 20.0))), 1, kFoldGrid);
+  const int grid = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(nt) / 35.0))), 1, kFoldGrid);
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   std::vector<glm::vec3> centroid(nt);
   for (size_t t = 0; t < nt; ++t) {

@@ -154,7 +154,7 @@ struct FoldFieldCell {
 constexpr float kFoldFreeBound = 0.35f;
 
 // Largest number of cells per axis of the grid the checked triangles of a mesh are grouped in.
-constexpr int kFoldGrid = 16;
+constexpr int kFoldGrid = 12;
 
 // Skin class of a triangle whose vertices use more than two joints (mean of the vertex matrices).
 constexpr std::uint8_t kFoldClassGeneral = 16;
