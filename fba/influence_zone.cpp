@@ -497,7 +497,8 @@ bool folds_within(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& 
 // nothing outside the dips changes. (A Laplacian smoothing of the deltas, the
 // former method, is not geometry-aware: on irregular meshes, slivers and
 // subdivided faces, it moves each delta towards its neighbours' centroid,
-// which folds triangles the analytic field does not.)
+// which folds triangles the analytic field does not.) Folds left by a single
+// moving vertex are then undone by turning that vertex's delta (below).
 int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
                       const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,
                       double full_displacement, double margin, int max_iterations,
@@ -580,6 +581,54 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
     }
     k_max = margin * full_displacement / p;
     find_bad();
+  }
+  // What a dip cannot undo: a triangle folded by one moving vertex, typically
+  // the peak of a zone of a few vertices on a coarse mesh (scaling it only
+  // raises the weight of full contraction). Such a fold is linear in that
+  // vertex's delta d: n0 · n(k) = A + k·(d · w), w = n0 × (b − a) for the
+  // triangle (a, b, d's vertex), so it folds at k_max exactly when the unit
+  // direction u = d/|d| has u · ŵ < t = −A/(k_max·|d|·|w|). The delta is turned
+  // (its length kept, so k_max stays) in the plane of u and ŵ until u · ŵ = t
+  // with a margin, by at most kMaxTilt; the pull stays within kMaxTilt of
+  // Waters' direction towards AP.
+  constexpr double kMaxTilt = 20.0 * kPi / 180.0;
+  constexpr double kTiltMargin = 0.95;  // aim at 95% of the allowed crossing
+  if (!bad.empty()) {
+    const std::vector<glm::dvec3> untilted = base;
+    const size_t folds_before = bad.size();
+    for (std::uint32_t t : bad) {
+      const glm::uvec3& tr = triangles[t];
+      const std::uint32_t vs[3] = {tr.x, tr.y, tr.z};
+      int mover = -1, moving = 0;
+      for (int j = 0; j < 3; ++j)
+        if (glm::length(delta_of(vs[j])) > 0.0) {
+          ++moving;
+          mover = j;
+        }
+      if (moving != 1) continue;
+      const int s = slot[topo.canon(vs[mover])];
+      const glm::dvec3 a(neutral[vs[(mover + 1) % 3]]), b(neutral[vs[(mover + 2) % 3]]), c(neutral[vs[mover]]);
+      const glm::dvec3 n0 = glm::cross(b - a, c - a);
+      const glm::dvec3 w = glm::cross(n0, b - a);
+      const glm::dvec3 d = mask[s] * base[s];
+      const double len = glm::length(d), wl = glm::length(w);
+      if (!(len > 0.0) || !(wl > 0.0)) continue;
+      const glm::dvec3 u = d / len, wh = w / wl;
+      const double cu = glm::dot(u, wh);
+      const double target = -kTiltMargin * glm::dot(n0, n0) / (k_max * len * wl);
+      if (cu >= target || target <= -1.0) continue;
+      const glm::dvec3 perp = u - cu * wh;
+      const double pl = glm::length(perp);
+      if (!(pl > 0.0)) continue;
+      if (std::acos(std::clamp(cu, -1.0, 1.0)) - std::acos(std::clamp(target, -1.0, 1.0)) > kMaxTilt) continue;
+      const glm::dvec3 u2 = target * wh + std::sqrt(1.0 - target * target) * (perp / pl);
+      base[s] = (len / mask[s]) * u2;
+    }
+    find_bad();
+    if (bad.size() >= folds_before) {  // the turn folded a neighbour instead: undone
+      base = untilted;
+      find_bad();
+    }
   }
   for (size_t i = 0; i < vertices.size(); ++i) {
     const int s = slot[topo.canon(vertices[i])];

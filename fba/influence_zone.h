@@ -111,7 +111,11 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
 // anything. `max_weight` is re-derived each pass as full_displacement / max
 // |delta| (the weight whose largest displacement is `full_displacement`, model
 // units) times `margin`. It stops before the peak falls below 30% of its start
-// (the field is shaped, not wiped out). Returns the number of folding
+// (the field is shaped, not wiped out). A triangle still folded by a single
+// moving vertex (a zone of a few vertices on a coarse mesh, where scaling
+// only raises the weight) then has that vertex's delta turned, its length
+// kept, by at most 20° until it no longer folds (undone unless fewer
+// triangles fold then). Returns the number of folding
 // triangles left (0: fold-free). Vertices outside the zone never gain a delta;
 // zero-area triangles are ignored.
 int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,

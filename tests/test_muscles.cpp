@@ -199,6 +199,35 @@ TEST(FieldShaping, RelaxationRemovesFoldsAndKeepsTheZone) {
   EXPECT_EQ(moved(1.5 / peak), 0);
 }
 
+TEST(FieldShaping, RelaxationTurnsALoneVertexThatFoldsASliver) {
+  // A one-vertex zone (c, the apex of the sliver a-b-c, 0.5 above its long
+  // edge) pulled 0.7 towards the edge and sideways: the sliver folds, and no
+  // scaling helps (full contraction is measured on the vertex itself). The
+  // relaxation turns the delta by a few degrees instead.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {4, 0, 0}, {2, 0.5f, 0}, {2, 2, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {2, 1, 3}};
+  MeshTopology topo;
+  ASSERT_TRUE(build_topology(m, &topo));
+  const std::vector<std::uint32_t> zone = {2};
+  const glm::vec3 pull = glm::normalize(glm::vec3(-1.0f, -1.2f, 0.0f));
+  std::vector<glm::vec3> deltas = {pull};
+  auto flips = [&](double displacement) {
+    std::vector<glm::vec3> p = m.positions;
+    p[2] += static_cast<float>(displacement / glm::length(deltas[0])) * deltas[0];
+    return count_flipped_triangles(m.positions, p, m.triangles);
+  };
+  ASSERT_EQ(flips(0.7), 1);
+  EXPECT_EQ(relax_field_folds(topo, m.triangles, m.positions, zone, 0.7, 1.0, 400, &deltas), 0);
+  EXPECT_EQ(flips(0.7), 0);
+  const double turned = std::acos(std::min(1.0, static_cast<double>(glm::dot(glm::normalize(deltas[0]), pull))));
+  EXPECT_GT(turned, 1.0 * 3.14159265358979 / 180.0);
+  EXPECT_LT(turned, 20.0 * 3.14159265358979 / 180.0);
+  // A fold that needs more than 20 degrees is left (and reported).
+  std::vector<glm::vec3> steep = {glm::vec3(0.0f, -1.0f, 0.0f)};
+  EXPECT_EQ(relax_field_folds(topo, m.triangles, m.positions, zone, 1.5, 1.0, 400, &steep), 1);
+}
+
 TEST(SphincterMuscle, SqueezesTowardsTheEpicentre) {
   // Ellipse a = 2 along X, b = 1 along -Y (SN below), c = max(sqrt(3), 1).
   const SphincterMuscle m = make_sphincter_muscle({2, 0, 0}, {0, -1, 0}, {0, 0, 0});
