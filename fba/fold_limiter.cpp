@@ -437,8 +437,10 @@ void build_cells(const Rig& rig, const std::vector<int>& triangle_cell, FoldMesh
   std::vector<glm::vec2> cell_qm(cells, glm::vec2(0.0f));
   std::vector<std::uint32_t> touched;
   fm.field_cell_offsets.assign(nf + 1, 0);
+  fm.field_triangle_offsets.assign(nf + 1, 0);
   for (size_t f = 0; f < nf; ++f) {
     fm.field_cell_offsets[f + 1] = fm.field_cell_offsets[f];
+    fm.field_triangle_offsets[f + 1] = fm.field_triangle_offsets[f];
     if (fm.part[f] < 0) continue;
     const FieldPart& part = rig.fields[f].parts[fm.part[f]];
     for (size_t k = 0; k < part.vertices.size(); ++k) dense[part.vertices[k]] = part.deltas[k];
@@ -448,6 +450,7 @@ void build_cells(const Rig& rig, const std::vector<int>& triangle_cell, FoldMesh
         const std::uint32_t t = fm.vertex_triangles[i];
         if (stamp[t] == f + 1) continue;
         stamp[t] = static_cast<std::uint32_t>(f + 1);
+        fm.field_triangles.push_back(t);
         const glm::uvec3 tri = fm.triangles[t];
         const float q = std::max(glm::length(dense[tri.y] - dense[tri.x]), glm::length(dense[tri.z] - dense[tri.x])) /
                         height[t];
@@ -462,6 +465,7 @@ void build_cells(const Rig& rig, const std::vector<int>& triangle_cell, FoldMesh
       cell_qm[c] = glm::vec2(0.0f);
     }
     fm.field_cell_offsets[f + 1] = static_cast<std::uint32_t>(fm.field_cells.size());
+    fm.field_triangle_offsets[f + 1] = static_cast<std::uint32_t>(fm.field_triangles.size());
     for (std::uint32_t v : part.vertices) dense[v] = glm::vec3(0.0f);
   }
   fm.cell_sum.assign(cells, glm::vec2(0.0f));
@@ -731,13 +735,12 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         FoldMesh& fm = lim.meshes[slot];
         if (fm.part[f] < 0) continue;
         FoldScratch& sc = fm.scratch;
-        for (std::uint32_t v : rig.fields[f].parts[fm.part[f]].vertices)
-          for (std::uint32_t i = fm.vertex_triangle_offsets[v]; i < fm.vertex_triangle_offsets[v + 1]; ++i) {
-            const std::uint32_t t = fm.vertex_triangles[i];
-            if (fm.affected[t] || !sc.cell_checked[fm.triangle_cell[t]]) continue;
-            fm.affected[t] = 1;
-            sc.todo[sc.class_fill[fm.class_slot[t]]++] = t;
-          }
+        for (std::uint32_t i = fm.field_triangle_offsets[f]; i < fm.field_triangle_offsets[f + 1]; ++i) {
+          const std::uint32_t t = fm.field_triangles[i];
+          if (fm.affected[t] || !sc.cell_checked[fm.triangle_cell[t]]) continue;
+          fm.affected[t] = 1;
+          sc.todo[sc.class_fill[fm.class_slot[t]]++] = t;
+        }
       }
     size_t kept = 0;
     for (const FoldedTriangle& ft : lim.folded)

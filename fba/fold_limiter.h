@@ -194,6 +194,7 @@ struct FoldMesh {
   std::vector<FoldCell> cells;
   std::vector<std::uint32_t> field_cell_offsets;  // field -> field_cells (CSR, size fields + 1)
   std::vector<FoldFieldCell> field_cells;
+  std::vector<std::uint32_t> field_triangle_offsets, field_triangles;  // field -> checked triangles it moves (CSR)
   std::vector<glm::vec2> cell_sum;          // scratch per cell: (S_q, S_m)
   FoldScratch scratch;
 };
