@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <set>
 
 #include <glm/common.hpp>
@@ -40,6 +39,29 @@ float front_min_z(const Mesh& mesh, glm::vec2 xy) {
   return hit - 0.2f * (hi - lo);
 }
 
+// The vertex of largest z among those `accept` admits, not behind `min_z`,
+// within `radius` of xy in the XY plane, the radius doubled up to
+// attempts - 1 times; -1 when none qualifies.
+template <class Accept>
+int largest_z_within(const Mesh& mesh, glm::vec2 xy, float radius, int attempts, float min_z, Accept accept) {
+  for (int attempt = 0; attempt < attempts; ++attempt, radius *= 2) {
+    int best = -1;
+    float bz = -std::numeric_limits<float>::infinity();
+    const float r2 = radius * radius;
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const glm::vec3& p = mesh.positions[v];
+      if (p.z < min_z || !accept(p)) continue;
+      const float dx = p.x - xy.x, dy = p.y - xy.y;
+      if (dx * dx + dy * dy <= r2 && p.z > bz) {
+        bz = p.z;
+        best = static_cast<int>(v);
+      }
+    }
+    if (best >= 0) return best;
+  }
+  return -1;
+}
+
 struct Ctx {
   Face* face = nullptr;
   int skin = -1;
@@ -71,33 +93,17 @@ struct Ctx {
   // Front projection; for off-midline targets only vertices on the target's
   // side (at least a quarter of its offset from x0) qualify, so left/right
   // twins never collapse onto one midline vertex of a sparse mesh.
-  void put_front(FpId id, double x, double y, const std::string& rule) {
-    if (has(id)) return;
+  int front_vertex(double x, double y) const {
+    const glm::vec2 xy{static_cast<float>(x), static_cast<float>(y)};
     const double off = x - x0;
-    if (std::fabs(off) < 0.005 * width) {
-      put_vertex(id, project_front(*mesh, glm::vec2(float(x), float(y)), 0.015f * width), rule);
-      return;
-    }
-    float radius = 0.015f * width;
-    const float min_z = front_min_z(*mesh, glm::vec2(float(x), float(y)));
-    for (int attempt = 0; attempt < 5; ++attempt, radius *= 2) {
-      int best = -1;
-      float bz = -std::numeric_limits<float>::infinity();
-      for (size_t v = 0; v < mesh->positions.size(); ++v) {
-        const glm::vec3& p = mesh->positions[v];
-        if ((p.x - x0) * (off > 0 ? 1 : -1) < 0.25 * std::fabs(off) || p.z < min_z) continue;
-        const float dx = p.x - float(x), dy = p.y - float(y);
-        if (dx * dx + dy * dy <= radius * radius && p.z > bz) {
-          bz = p.z;
-          best = static_cast<int>(v);
-        }
-      }
-      if (best >= 0) {
-        put_vertex(id, best, rule);
-        return;
-      }
-    }
-    put_vertex(id, project_front(*mesh, glm::vec2(float(x), float(y)), 0.015f * width), rule);
+    if (std::fabs(off) < 0.005 * width) return project_front(*mesh, xy, 0.015f * width);
+    const int v = largest_z_within(*mesh, xy, 0.015f * width, 5, front_min_z(*mesh, xy), [&](const glm::vec3& p) {
+      return !((p.x - x0) * (off > 0 ? 1 : -1) < 0.25 * std::fabs(off));
+    });
+    return v >= 0 ? v : project_front(*mesh, xy, 0.015f * width);
+  }
+  void put_front(FpId id, double x, double y, const std::string& rule) {
+    if (!has(id)) put_vertex(id, front_vertex(x, y), rule);
   }
   // Midline vertices (|x - x0| small), used by profile searches.
   std::vector<std::uint32_t> midline;
@@ -275,20 +281,7 @@ std::uint32_t nearest_in_x(const Mesh& mesh, const std::vector<std::uint32_t>& c
 int project_front(const Mesh& mesh, glm::vec2 xy, float radius) {
   if (mesh.positions.empty()) return -1;
   const float min_z = front_min_z(mesh, xy);
-  for (int attempt = 0; attempt < 4; ++attempt, radius *= 2) {
-    int best = -1;
-    float bz = -std::numeric_limits<float>::infinity();
-    const float r2 = radius * radius;
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-      const glm::vec3& p = mesh.positions[v];
-      const float dx = p.x - xy.x, dy = p.y - xy.y;
-      if (dx * dx + dy * dy <= r2 && p.z > bz && p.z >= min_z) {
-        bz = p.z;
-        best = static_cast<int>(v);
-      }
-    }
-    if (best >= 0) return best;
-  }
+  if (int v = largest_z_within(mesh, xy, radius, 4, min_z, [](const glm::vec3&) { return true; }); v >= 0) return v;
   int best = 0;
   float bd = std::numeric_limits<float>::infinity();
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -661,26 +654,25 @@ Status place_missing_fps(Face* face, PlacementReport* report) {
         rule = "60% of the way from the upper eyelid up to the brow (0.3 W above the lid is the brow)";
       }
     }
-    c.put_front(e.upper_outer, lid.x, lid.y + dy, rule);
-    std::optional<FeaturePoint>& placed = face->fps[fp_dense_index(e.upper_outer)];
-    if (brow_vertex >= 0 && placed && placed->vertex == brow_vertex) {
+    int v = c.front_vertex(lid.x, lid.y + dy);
+    if (brow_vertex >= 0 && v == brow_vertex) {
       // The projection snapped to the brow: take the nearest vertex of the
       // lid-to-brow gap instead (a sparse mesh has few vertices there).
       const double brow_y = c.pos(brow_mid).y;
       int best = -1;
       double bd = std::numeric_limits<double>::infinity();
-      for (size_t v = 0; v < m.positions.size(); ++v) {
-        const glm::vec3& p = m.positions[v];
+      for (size_t u = 0; u < m.positions.size(); ++u) {
+        const glm::vec3& p = m.positions[u];
         if (p.y <= lid.y || p.y >= brow_y || p.z < lid.z - 0.3 * W) continue;
         const double d = std::hypot(p.x - lid.x, p.y - (lid.y + dy));
-        if (d < bd) bd = d, best = static_cast<int>(v);
+        if (d < bd) bd = d, best = static_cast<int>(u);
       }
       if (best >= 0 && bd < 0.5 * W) {
-        placed->vertex = best;
-        placed->position = m.positions[static_cast<size_t>(best)];
-        rep.placed.back().rule = rule + "; nearest vertex between lid and brow";
+        v = best;
+        rule += "; nearest vertex between lid and brow";
       }
     }
+    c.put_vertex(e.upper_outer, v, rule);
   }
 
   // --- Cheeks.
