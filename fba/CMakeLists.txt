@@ -26,6 +26,7 @@ add_library(fba_core
   fap_joint_solve.cpp
   animate.cpp
   fold_limiter.cpp
+  interior_check.cpp
 )
 add_library(fba::core ALIAS fba_core)
 set_target_properties(fba_core PROPERTIES EXPORT_NAME core)

@@ -12,7 +12,8 @@ namespace {
 // Joint calibration, frame side. Over the FPs of the group's non-zero FAPs
 // (rows: x, y, z of each), unknowns: each non-zero FAP's effective value u_j
 // (its response column of the side of u_j) and the corrector deformer of every
-// row that no non-zero FAP targets; targets: v_i·FAPU along FAP i's axis, 0 on
+// row that no non-zero FAP targets; targets: v_i·FAPU along FAP i's axis (plus
+// the forward motion of a lip corner drawn in, FapGroup::forward), 0 on
 // the other rows. Solved as regularised least squares (AᵀA + λI)x = Aᵀt
 // (Cholesky, fixed-size arrays, no allocation). When u_j comes out against the
 // side its column assumed, the column switches to the other side once; a
@@ -87,8 +88,11 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
   int nt = 0;
   for (int r = 0; r < nr; ++r) {
     t[r] = 0.0;
-    for (int a = 0; a < nf; ++a)
+    for (int a = 0; a < nf; ++a) {
       if (g.row[fj[a]] == rows[r]) t[r] += g.target[fj[a]] * v[a];
+      // A corner drawn in also moves forward (its Z row keeps its corrector free).
+      if (v[a] < 0.0 && g.forward[fj[a]] != 0.0f && 3 * (g.row[fj[a]] / 3) + 2 == rows[r]) t[r] -= g.forward[fj[a]] * v[a];
+    }
     if (t[r] != 0.0) trow[nt++] = r;
   }
   // Unknowns: nf FAPs, then the correctors of the rows (on for the rows no

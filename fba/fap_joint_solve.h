@@ -5,7 +5,8 @@
 // x, y, z of each, in the world frame the skinning gives each FP), unknowns are
 // each non-zero FAP's effective value u_j (FAPU counts, the response column of
 // the side of u_j) and the corrector deformer weight of every row no non-zero
-// FAP targets; targets are v_i·FAPU along FAP i's axis and 0 on the other rows.
+// FAP targets; targets are v_i·FAPU along FAP i's axis (a lip corner drawn in
+// also forward, FapGroup::forward) and 0 on the other rows.
 // Solved as regularised least squares with sign constraints (the solver
 // header comment in fap_joint_solve.cpp gives the method and λ). A group with
 // fewer than two non-zero FAPs is left as given.

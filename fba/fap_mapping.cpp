@@ -102,6 +102,19 @@ const std::array<FapRule, kNumFaps> kFapRules = {{
 }};
 // clang-format on
 
+// Lip corners drawn in (FAPs 6, 7, 53, 54 at v < 0: rounding, visemes oh, ou,
+// CH, RR) also move forward by kCornerForward times their inward motion: the
+// lips ride forward over the teeth as they round. Drawn straight in, a corner
+// slides into the face's curve (the skin beside it went behind Song's upper
+// teeth and showed them through the cheek in viseme ou, tests/test_interior.cpp).
+// The FP still moves v x FAPU along the axis; its direction cosine with the
+// axis is 1/sqrt(1 + 0.2^2) = 0.981 (the fidelity criterion is 0.95). 0.2 is
+// the least that keeps Song's upper teeth behind the skin in viseme ou (0.1
+// leaves one vertex out); 0.3 folds the skin beside the corners when ou's
+// pushed lips act with it.
+constexpr double kCornerForward = 0.2;
+double corner_forward(int n) { return n == 6 || n == 7 || n == 53 || n == 54 ? kCornerForward : 0.0; }
+
 glm::dvec3 axis_vector(Axis a) {
   switch (a) {
     case Axis::kX: return {1, 0, 0};
@@ -534,8 +547,19 @@ struct Builder {
     auto use = [&](int df) {
       const glm::dvec3 d = field_delta_at(df, mesh, vertex);
       if (!(d[axis] > 0.0)) return false;
-      terms->assign(1, FapTerm{static_cast<std::uint16_t>(df), static_cast<float>(target[axis] / d[axis])});
+      const double gain = target[axis] / d[axis];
+      terms->assign(1, FapTerm{static_cast<std::uint16_t>(df), static_cast<float>(gain)});
       *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
+      // An off-axis part of the target (kCornerForward) from the FP's own axis deformers.
+      const glm::dvec3 residual = target - gain * d;
+      for (int a = 0; a < 3; ++a) {
+        if (a == axis || std::abs(residual[a]) <= 1e-6 * t_len) continue;
+        const int oa = deformer(fp, a);
+        const double da = oa >= 0 ? field_delta_at(oa, mesh, vertex)[a] : 0.0;
+        if (!(da > 0.0)) continue;
+        terms->push_back({static_cast<std::uint16_t>(oa), static_cast<float>(residual[a] / da)});
+        *why += std::string(" + ") + rig.fields[oa].name;
+      }
       return true;
     };
     auto fold_free_now = [&] { return mesh != rig.skin_mesh || fold_free(*terms, fold_free_amplitude); };
@@ -673,6 +697,7 @@ void build_fap_groups(Builder& b, Rig* rig) {
     FpId fp;
     int mesh, vertex, axis;
     double unit;  // sign · FAPU, model units per FAPU count along the axis
+    double forward;  // model units per FAPU count of -v (v < 0) along +Z (kCornerForward)
   };
   std::vector<Member> members;
   for (int n = 3; n <= kNumFaps; ++n) {
@@ -685,7 +710,7 @@ void build_fap_groups(Builder& b, Rig* rig) {
     const double unit = rig->fapu.unit(info.unit);
     if (!(unit > 0.0)) continue;
     const int axis = info.axis == Axis::kX ? 0 : info.axis == Axis::kY ? 1 : 2;
-    members.push_back({n, info.fp, mesh, vertex, axis, static_cast<double>(info.sign) * unit});
+    members.push_back({n, info.fp, mesh, vertex, axis, static_cast<double>(info.sign) * unit, corner_forward(n) * unit});
   }
   const size_t m = members.size();
   auto response = [&](size_t j, int s, int mesh, int vertex) {
@@ -740,6 +765,7 @@ void build_fap_groups(Builder& b, Rig* rig) {
       const int slot = static_cast<int>(std::find(fps.begin(), fps.end(), mj.fp) - fps.begin());
       g.row[j] = static_cast<std::uint8_t>(3 * slot + mj.axis);
       g.target[j] = static_cast<float>(mj.unit / scale);
+      g.forward[j] = static_cast<float>(mj.forward / scale);
       list += (j ? " " : "") + std::to_string(mj.fap);
       for (int s = 0; s < 2; ++s)
         for (int f = 0; f < g.num_fps; ++f) {
@@ -913,8 +939,8 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
                                          amplitude, fold_free_counts(n, +1), &drive.positive, &why_pos);
     bool neg_ok = false;
     if (!info.unidirectional && !neg_rule.empty())
-      neg_ok = b.calibrate_side(info.fp, axis_index, -target, neg_rule, amplitude, fold_free_counts(n, -1),
-                                &drive.negative, &why_neg);
+      neg_ok = b.calibrate_side(info.fp, axis_index, -target + glm::dvec3(0.0, 0.0, corner_forward(n) * unit), neg_rule,
+                                amplitude, fold_free_counts(n, -1), &drive.negative, &why_neg);
     else if (pos_ok) {
       for (FapTerm t : drive.positive) drive.negative.push_back({t.field, -t.gain});  // linear in v
       neg_ok = true;

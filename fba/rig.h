@@ -127,6 +127,8 @@ struct FapGroup {
   std::array<std::uint8_t, kMaxFapGroup> fap{};    // FAP numbers
   std::array<std::uint8_t, kMaxFapGroup> row{};    // row of each FAP's target: 3·fp slot + axis
   std::array<float, kMaxFapGroup> target{};        // row units per FAPU count (sign·FAPU/scale)
+  std::array<float, kMaxFapGroup> forward{};       // row units along +Z of the FAP's FP per count of -v, for v < 0 only
+                                                   // (lip corners drawn in move forward, fap_mapping.cpp kCornerForward)
   // fap_response[s][j][r]: displacement of row r (FP slot r/3, axis r%3; model
   // units / scale) per signed FAPU count of FAP fap[j] driven by side s (0: v > 0, 1: v < 0).
   std::array<std::array<std::array<float, kMaxGroupRows>, kMaxFapGroup>, 2> fap_response{};
@@ -145,6 +147,16 @@ struct MuscleInstance {
   LinearMuscle linear;        // kLinear: AP, IP, RP, Rs, Rf, alpha
   SphincterMuscle sphincter;  // kSphincter: EP, axes, semi-axes
   std::vector<std::uint32_t> paper_zone;  // skin vertices passing the paper's conditions only
+};
+
+// Vertex v of a mesh follows skin[k] with weight weight[k] for k in
+// [start[v], start[v + 1]); the weights of a vertex sum to 0..1 (0: rigid with
+// the head, 1: moves with the lips). start is empty when the mesh is not bound.
+struct LipBinding {
+  std::vector<std::uint32_t> start;  // per vertex, plus one past the end
+  std::vector<std::uint32_t> skin;   // skin vertices
+  std::vector<float> weight;
+  bool empty() const { return start.empty(); }
 };
 
 struct Rig {
@@ -172,6 +184,11 @@ struct Rig {
   // Per mesh that follows the skin (kOther + Attachment::kSkin): the nearest skin
   // vertex of each of its vertices; empty for other meshes.
   std::vector<std::vector<int>> skin_followers;
+  // Per mesh inside the mouth that moves with the head (kOther + kHead, a mouth
+  // bag): its vertices near the lips take a weighted share of the motion of
+  // the lip vertices around them (field deltas and jaw weight); empty for other
+  // meshes (rig.cpp bind_to_lips).
+  std::vector<LipBinding> lip_bindings;
   std::vector<std::string> notes;  // what the build decided (closed mouth, estimated 7.1, ...)
 
   // Index of a field by name, or -1.

@@ -492,11 +492,15 @@ TEST(GltfExport, RigOnlyIsNeutralAndLoadsBackAsAFace) {
   pose.weights[static_cast<size_t>(field)] = 1.0f;
   MeshPositions expected = make_positions(rig);
   evaluate(rig, pose, &expected);
+  // Every mesh the field reaches carries it as a target (the skin, and the
+  // mouth bag's rim that follows the lips).
   tg::Model m1 = m;
-  tg::Mesh& sm = m1.meshes.at(static_cast<size_t>(rig.skin_mesh));
-  const tg::Value& names = sm.extras.Get("targetNames");
-  for (int i = 0; i < static_cast<int>(names.ArrayLen()); ++i)
-    if (names.Get(i).Get<std::string>() == "zygomaticus_major_l") sm.weights[static_cast<size_t>(i)] = 1.0;
+  for (tg::Mesh& sm : m1.meshes) {
+    if (!sm.extras.Has("targetNames")) continue;
+    const tg::Value& names = sm.extras.Get("targetNames");
+    for (int i = 0; i < static_cast<int>(names.ArrayLen()); ++i)
+      if (names.Get(i).Get<std::string>() == "zygomaticus_major_l") sm.weights[static_cast<size_t>(i)] = 1.0;
+  }
   EXPECT_LT(max_error(evaluate_gltf(m1, -1, 0.0), expected), 1e-6 * rig.fapu.es0);
   // The face reader takes it back (roles and FPs in extras).
   Face back;

@@ -1,7 +1,9 @@
 // Real streams (issue 6): every .fap under shared/data/fap and the reference
 // decodes in shared/conformance/fba/expected animate every sample face without
-// a flipped skin triangle (beyond its skinning) or an exploded vertex (fba/frame_check.h); the
-// decoded yes_0 stream nods (head pitch dominates head yaw).
+// a flipped skin triangle (beyond its skinning), an exploded vertex
+// (fba/frame_check.h) or an inner-mouth vertex showing through the skin
+// (fba/interior_check.h); the decoded yes_0 stream nods (head pitch dominates
+// head yaw).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "fba/fap_state.h"
 #include "fba/frame_check.h"
 #include "fba/high_level_faps.h"
+#include "fba/interior_check.h"
 #include "tests/eval/eval_faces.h"
 #include "tests/shared_data.h"
 
@@ -38,6 +41,7 @@ std::vector<fs::path> real_streams() {
 struct StreamResult {
   std::int64_t frames = 0;
   int flipped_frames = 0, exploded_frames = 0;
+  int poke_frames = 0, worst_pokes = 0;  // frames with an inner-mouth vertex showing through the skin (fba/interior_check.h)
   int worst_flips = 0;
   double worst_ratio = 0;  // max move / bound
   std::int64_t first_bad_frame = -1;
@@ -52,6 +56,7 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
   FapValues values;
   RigFrame frame = make_frame(rig);
   FrameChecker checker(face, rig);
+  InteriorChecker interior(face, rig, 0.01 * rig.fapu.mns0);
   FapFrame f;
   while (reader.next_frame(&f)) {
     state.apply(f);
@@ -65,7 +70,10 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
     const bool exploded = !c.finite || c.max_move > c.bound;
     if (exploded) ++r->exploded_frames;
     r->worst_ratio = std::max(r->worst_ratio, c.bound > 0 ? c.max_move / c.bound : 0.0);
-    if ((c.flipped || exploded) && r->first_bad_frame < 0) r->first_bad_frame = f.frame_number;
+    const int pokes = interior.check(frame.pose, frame.positions).outside;
+    if (pokes) ++r->poke_frames;
+    r->worst_pokes = std::max(r->worst_pokes, pokes);
+    if ((c.flipped || exploded || pokes) && r->first_bad_frame < 0) r->first_bad_frame = f.frame_number;
     const auto joints = joint_matrices(rig, frame.pose);
     const glm::vec3 fwd = glm::normalize(glm::vec3(joints[kJointHead] * glm::vec4(0, 0, 1, 0)));
     r->pitch.push_back(std::asin(std::clamp(-static_cast<double>(fwd.y), -1.0, 1.0)));
@@ -91,12 +99,14 @@ TEST_P(RealStreams, AnimateWithoutFlipsOrExplosions) {
     StreamResult r;
     Status s = play(face, rig, p, &r);
     ASSERT_TRUE(s) << s.message;
-    std::printf("%s %-40s %5lld frames, %d with flips (worst %d), %d exploded, max move/bound %.2f\n", GetParam().c_str(),
-                p.filename().string().c_str(), static_cast<long long>(r.frames), r.flipped_frames, r.worst_flips,
-                r.exploded_frames, r.worst_ratio);
+    std::printf("%s %-40s %5lld frames, %d with flips (worst %d), %d exploded, max move/bound %.2f, %d with inner-mouth "
+                "pokes (worst %d)\n",
+                GetParam().c_str(), p.filename().string().c_str(), static_cast<long long>(r.frames), r.flipped_frames,
+                r.worst_flips, r.exploded_frames, r.worst_ratio, r.poke_frames, r.worst_pokes);
     EXPECT_GT(r.frames, 0) << p;
     EXPECT_EQ(r.flipped_frames, 0) << GetParam() << " " << p.filename() << ": first bad frame " << r.first_bad_frame;
     EXPECT_EQ(r.exploded_frames, 0) << GetParam() << " " << p.filename() << ": first bad frame " << r.first_bad_frame;
+    EXPECT_EQ(r.poke_frames, 0) << GetParam() << " " << p.filename() << ": first bad frame " << r.first_bad_frame;
   }
 }
 

@@ -1,0 +1,136 @@
+// Inner meshes stay inside the skin (fba/interior_check.h): the checker itself
+// on a synthetic head, then every default expression and viseme on every
+// sample face (found by looking at Song's visemes oh and ou, where the mouth bag
+// and the upper teeth showed through the cheeks; the real streams are checked
+// in test_real_streams.cpp).
+#include "fba/interior_check.h"
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "fba/animate.h"
+#include "fba/high_level_faps.h"
+#include "tests/eval/eval_faces.h"
+
+namespace fba {
+namespace {
+
+// A rig with a skin box [-1,1]^3 (outward, counter-clockwise) and a small
+// inner box of `inner` half-size at `centre`; fields and joints at rest.
+Rig box_rig(float inner, glm::vec3 centre) {
+  auto box = [](float h, glm::vec3 c, std::vector<glm::vec3>* p, std::vector<glm::uvec3>* t) {
+    for (int i = 0; i < 8; ++i) p->push_back(c + h * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+    // Faces as quads (outward order), split in two triangles.
+    const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& f : q) {
+      t->push_back(glm::uvec3(f[0], f[1], f[2]));
+      t->push_back(glm::uvec3(f[0], f[2], f[3]));
+    }
+  };
+  Rig rig;
+  rig.skin_mesh = 0;
+  rig.neutral.resize(2);
+  rig.triangles.resize(2);
+  box(1.0f, glm::vec3(0.0f), &rig.neutral[0], &rig.triangles[0]);
+  box(inner, centre, &rig.neutral[1], &rig.triangles[1]);
+  rig.joints[kJointHead] = Joint{"head", -1, glm::vec3(0.0f)};
+  rig.joints[kJointJaw] = Joint{"jaw", kJointHead, glm::vec3(0.0f)};
+  return rig;
+}
+
+TEST(InteriorCheck, InnerBoxIsInsideAndAPokeIsFound) {
+  const Rig rig = box_rig(0.5f, glm::vec3(0.0f));
+  InteriorChecker checker(Face{}, rig, 1e-3);
+  Pose pose = make_pose(rig);
+  MeshPositions pos = rig.neutral;
+  InteriorReport r = checker.check(pose, pos);
+  EXPECT_EQ(r.checked, 8);
+  EXPECT_EQ(r.outside, 0);
+  // Push one inner vertex through the front (+Z): seen over the skin. One
+  // pushed out through the back is still behind the front skin: not seen.
+  pos[1][7].z = 1.25f;  // (+0.5, +0.5, +0.5) -> z 1.25: 0.25 in front of the skin
+  pos[1][0].z = -1.5f;
+  r = checker.check(pose, pos);
+  EXPECT_EQ(r.outside, 1);
+  EXPECT_EQ(r.outside_per_mesh[1], 1);
+  EXPECT_NEAR(r.max_depth, 0.25, 1e-6);
+  EXPECT_EQ(r.worst_vertex, 7);
+  // Moving the skin instead: its front face pushed behind the inner box.
+  pos = rig.neutral;
+  for (glm::vec3& p : pos[0])
+    if (p.z > 0.0f) p.z = 0.25f;
+  r = checker.check(pose, pos);
+  EXPECT_EQ(r.outside, 4);  // the inner box's front corners (z 0.5)
+  EXPECT_NEAR(r.max_depth, 0.25, 1e-6);
+}
+
+TEST(InteriorCheck, HeadRotationIsNotAPoke) {
+  const Rig rig = box_rig(0.9f, glm::vec3(0.0f));
+  InteriorChecker checker(Face{}, rig, 1e-3);
+  Pose pose = make_pose(rig);
+  // The whole head turned by 40 degrees about Y: the skin's Z line in the world
+  // would cross the corners differently, the head frame does not.
+  pose.joints[kJointHead].rotation = glm::angleAxis(0.7f, glm::vec3(0, 1, 0));
+  MeshPositions pos = rig.neutral;
+  const glm::mat4 m = joint_matrices(rig, pose)[kJointHead];
+  for (auto& mesh : pos)
+    for (glm::vec3& p : mesh) p = glm::vec3(m * glm::vec4(p, 1.0f));
+  const InteriorReport& r = checker.check(pose, pos);
+  EXPECT_EQ(r.checked, 8);
+  EXPECT_EQ(r.outside, 0);
+}
+
+TEST(InteriorCheck, OnOrOutsideTheSkinIsNotChecked) {
+  // An inner box wider than the skin in X: its corners' Z lines meet no skin.
+  const Rig rig = box_rig(1.5f, glm::vec3(0.0f));
+  InteriorChecker checker(Face{}, rig, 1e-3);
+  EXPECT_EQ(checker.check(make_pose(rig), rig.neutral).checked, 0);
+}
+
+class InteriorFaces : public ::testing::TestWithParam<std::string> {};
+
+// Every default expression (intensity 63) and viseme (blend 63), as the player
+// shows them (animate() with the fold limiter): no vertex of the meshes inside
+// the mouth (Song: the mouth bag and the teeth) shows through the skin, with a
+// tolerance of 1% of MNS0 (MediaPipe and cgal-head have no inner meshes).
+TEST_P(InteriorFaces, ExpressionsAndVisemesKeepInnerMeshesInside) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(FBA_SOURCE_DIR, GetParam(), &face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  InteriorChecker checker(face, rig, 0.01 * rig.fapu.mns0);
+  RigFrame frame = make_frame(rig);
+  auto run = [&](const char* label, const FapValues& values) {
+    animate(rig, values, &frame);
+    const InteriorReport& r = checker.check(frame.pose, frame.positions);
+    std::string per_mesh;
+    for (size_t m = 0; m < r.outside_per_mesh.size(); ++m)
+      if (r.outside_per_mesh[m]) per_mesh += " " + face.meshes[m].name + ":" + std::to_string(r.outside_per_mesh[m]);
+    std::printf("%s %-18s %5d checked, %3d outside (worst %.3f MNS0)%s\n", GetParam().c_str(), label, r.checked, r.outside,
+                r.max_depth / rig.fapu.mns0, per_mesh.c_str());
+    EXPECT_EQ(r.outside, 0) << GetParam() << " " << label << ":" << per_mesh << ", worst "
+                            << (r.worst_mesh >= 0 ? face.meshes[r.worst_mesh].name : "") << " vertex " << r.worst_vertex
+                            << " " << r.max_depth / rig.fapu.mns0 << " MNS0 out";
+  };
+  run("neutral", FapValues{});
+  for (int e = 1; e < kNumExpressions; ++e) {
+    FapValues v;
+    v.expression = Expression{e, kMaxBlend, 0, 0, 0, 0};
+    add_high_level_faps(default_high_level_table(), &v);
+    run(expression_name(e), v);
+  }
+  for (int s = 1; s < kNumVisemes; ++s) {
+    FapValues v;
+    v.viseme = Viseme{s, 0, kMaxBlend, 0};
+    add_high_level_faps(default_high_level_table(), &v);
+    run((std::string("viseme ") + viseme_name(s)).c_str(), v);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleFaces, InteriorFaces, ::testing::ValuesIn(eval::sample_face_names()),
+                         eval::face_param_name<::testing::TestParamInfo<std::string>>);
+
+}  // namespace
+}  // namespace fba
