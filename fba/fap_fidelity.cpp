@@ -188,7 +188,7 @@ Status evaluate_combined_fidelity(const Face& face, const Rig& rig, const FapVal
     const FapInfo& f = fap_info(n);
     const double v = values.get(n);
     if (is_joint_fap(n) || f.motion != Motion::kTranslation || v == 0 || !std::isfinite(v)) continue;
-    own[fp_dense_index(f.fp)] += axis_vector(f.axis) * static_cast<double>(f.sign) * v * rig.fapu.unit(f.unit);
+    own[fp_dense_index(f.fp)] += fap_target_displacement(rig.fapu, n, v);
   }
   std::vector<CombinedFpRow> all;
   double largest = 0;

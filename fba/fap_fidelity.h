@@ -67,7 +67,8 @@ Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFi
 // Several FAPs at once (an expression, a viseme, a stream frame): each FP must
 // still move by what its own FAPs ask. target = the FP's displacement under the
 // joint FAPs alone (jaw 3/14/15, head 48-50, eyeballs 23-28: the lips ride on
-// the jaw) + the sum over the translation FAPs of that FP of v·FAPU·e.
+// the jaw) + the sum over the translation FAPs of that FP of
+// fap_target_displacement() (v·FAPU·e; a lip corner drawn in also forward).
 // error = |moved − target| / |target|. Only FPs addressed by a translation FAP
 // of the frame are rows (others may move with their neighbours); FPs whose
 // target is under 5% of the largest target, and FPs that are not mesh

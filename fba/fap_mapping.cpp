@@ -793,6 +793,16 @@ void build_fap_groups(Builder& b, Rig* rig) {
 
 const FapRule& fap_rule(int n) { return kFapRules[n - 1]; }
 
+glm::dvec3 fap_target_displacement(const Fapu& fapu, int n, double v) {
+  if (n < 1 || n > kNumFaps) return glm::dvec3(0.0);
+  const FapInfo& info = fap_info(n);
+  if (info.motion != Motion::kTranslation || info.axis == Axis::kNone || !std::isfinite(v)) return glm::dvec3(0.0);
+  const double unit = fapu.unit(info.unit);
+  glm::dvec3 d = static_cast<double>(info.sign) * v * unit * axis_vector(info.axis);
+  if (v < 0.0) d.z += corner_forward(n) * -v * unit;
+  return d;
+}
+
 // Based on: DESIGN.md "Calibration" (closed form for linear fields) and the
 // table above; joints per DESIGN.md "Coordinates and units" (rotation axes and
 // senses from fba/fap_table.h).
@@ -931,7 +941,8 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
       continue;
     }
     const int axis_index = info.axis == Axis::kX ? 0 : info.axis == Axis::kY ? 1 : 2;
-    const glm::dvec3 target = static_cast<double>(info.sign) * unit * axis;
+    // Per FAPU count on each side (fap_target_displacement: a corner drawn in also moves forward).
+    const glm::dvec3 target = fap_target_displacement(rig->fapu, n, 1.0), target_neg = fap_target_displacement(rig->fapu, n, -1.0);
     std::string why_pos, why_neg;
     const std::string neg_rule = rule.negative;
     const double amplitude = info.i_max;
@@ -939,8 +950,8 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
                                          amplitude, fold_free_counts(n, +1), &drive.positive, &why_pos);
     bool neg_ok = false;
     if (!info.unidirectional && !neg_rule.empty())
-      neg_ok = b.calibrate_side(info.fp, axis_index, -target + glm::dvec3(0.0, 0.0, corner_forward(n) * unit), neg_rule,
-                                amplitude, fold_free_counts(n, -1), &drive.negative, &why_neg);
+      neg_ok = b.calibrate_side(info.fp, axis_index, target_neg, neg_rule, amplitude, fold_free_counts(n, -1),
+                                &drive.negative, &why_neg);
     else if (pos_ok) {
       for (FapTerm t : drive.positive) drive.negative.push_back({t.field, -t.gain});  // linear in v
       neg_ok = true;

@@ -52,6 +52,13 @@ struct FapRule {
 // The rule of FAP n (3..68).
 const FapRule& fap_rule(int n);
 
+// The displacement FAP n alone asks of its FP at value v (FAPU counts), in
+// model units on the neutral face: v·FAPU along the FAP's axis; a lip corner
+// drawn in (FAPs 6, 7, 53, 54 at v < 0) also moves forward (+Z) by 0.2 times its
+// inward motion (fap_mapping.cpp kCornerForward). Zero for FAPs other than
+// translations along an axis (joints, tongue roll).
+glm::dvec3 fap_target_displacement(const Fapu& fapu, int n, double v);
+
 // Adds the region deformers the FAPs need to `rig` and fills rig->drives. Called
 // by build_rig(); rig must already hold the muscles and joints. Errors: none
 // beyond kInvalidArgument for a rig without skin; FAPs the face cannot show get
