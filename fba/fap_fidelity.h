@@ -15,6 +15,8 @@
 // Translation FAPs: the FP (on its mesh vertex) moves by d; with e the FAP's
 // positive direction (sign x axis): target = v·FAPU (model units), moved = d·e,
 // cosine = d·e / |d| (times the sign of v: the cosine with the target's direction). ok when |moved − target| <= 10% |target| and cosine >= 0.95.
+// (Lip corners drawn in, FAPs 6, 7, 53, 54 at v < 0, also move forward by
+// design, fap_target_displacement: their cosine is 1/sqrt(1.04) = 0.981.)
 // Rotation FAPs (eyeballs 23-26, head 48-50): the rotation of the FP (for the
 // head FP 7.1 is the pivot, so the nose tip 9.3 — else the first FP of the
 // head that is off the pivot — is measured) about the FAP's axis through the

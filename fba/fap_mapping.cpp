@@ -473,7 +473,12 @@ struct Builder {
                       double fold_free_counts, std::vector<FapTerm>* terms, std::string* why) {
     const int mesh = fp_mesh(fp), vertex = fp_vertex(fp);
     const double t_len = glm::length(target);
-    const glm::dvec3 e = target / t_len;
+    // The gain is set on the FAP's axis (e: the axis, towards the target); what
+    // else the target asks (a lip corner drawn in also moves forward) and what the
+    // muscle pulls off-axis are both left to the FP's other axis deformers.
+    glm::dvec3 e(0.0);
+    e[axis] = target[axis] < 0.0 ? -1.0 : 1.0;
+    const double t_axis = std::abs(target[axis]);
     std::string reason;
     if (rule != "deformer" && !rule.empty()) {
       std::vector<int> fields;
@@ -500,7 +505,7 @@ struct Builder {
         // gets at least 55% of the field's peak along the axis (so the
         // calibrated muscle moves no vertex much more than the FP).
         if (along > 0.0 && cosine >= 0.4 && along >= 0.55 * peak) {
-          const double gain = t_len / along;
+          const double gain = t_axis / along;
           for (int f : fields) terms->push_back({static_cast<std::uint16_t>(f), static_cast<float>(gain)});
           char buf[96];
           std::snprintf(buf, sizeof buf, " (cos %.2f)", cosine);
@@ -550,13 +555,18 @@ struct Builder {
       const double gain = target[axis] / d[axis];
       terms->assign(1, FapTerm{static_cast<std::uint16_t>(df), static_cast<float>(gain)});
       *why = rig.fields[df].name + (reason.empty() ? "" : " [" + reason + "]");
-      // An off-axis part of the target (kCornerForward) from the FP's own axis deformers.
+      // What the deformer leaves off-axis (the forward motion the target asks of
+      // a lip corner drawn in; a relaxed deformer's turned deltas) from the FP's
+      // own axis deformers, as in the muscle path.
       const glm::dvec3 residual = target - gain * d;
       for (int a = 0; a < 3; ++a) {
         if (a == axis || std::abs(residual[a]) <= 1e-6 * t_len) continue;
         const int oa = deformer(fp, a);
         const double da = oa >= 0 ? field_delta_at(oa, mesh, vertex)[a] : 0.0;
-        if (!(da > 0.0)) continue;
+        if (!(da > 0.0)) {
+          *why += std::string(" (no ") + axis_name(a) + " deformer: off-axis motion left)";
+          continue;
+        }
         terms->push_back({static_cast<std::uint16_t>(oa), static_cast<float>(residual[a] / da)});
         *why += std::string(" + ") + rig.fields[oa].name;
       }

@@ -4,12 +4,14 @@
 // The table of choices is kFapRules in fap_mapping.cpp (one readable row per FAP).
 // Calibration (closed form, once per face): a displacement field is linear in its
 // weight, so for FAP n with FP f, axis e and sign s, target t = s·FAPU·e per FAPU
-// count. With the chosen muscle's delta d at f, the muscle gain is
+// count (fap_target_displacement; a lip corner drawn in also moves forward by
+// 0.2 of that). With the chosen muscle's delta d at f, the muscle gain is
 // g = (t·e)/(d·e) (when the muscle moves f along e at all); what remains off-axis,
-// t − g·d, is cancelled exactly by the FP's own axis deformers (delta e_x, e_y,
-// e_z at f). Without a usable muscle the FP's deformer along e carries the FAP
-// alone. Hence every FAP moves its FP by v·FAPU along its axis (exactly, for one
-// FAP acting alone). Jaw, head and eyes are joints; the tongue uses deformers on
+// t − g·d, is made exact by the FP's own axis deformers (delta e_x, e_y, e_z at
+// f). Without a usable muscle the FP's deformer along e carries the FAP, with
+// the same off-axis correction. Hence every FAP moves its FP by v·FAPU along its
+// axis (exactly, for one FAP acting alone), and off the axis only as
+// fap_target_displacement says. Jaw, head and eyes are joints; the tongue uses deformers on
 // the tongue mesh. A drive must not fold a triangle up to a quarter of the
 // FAP's range (the fold test of fba/fold_limiter.h, exact for linear fields, so
 // the player's fold limiter leaves a single FAP there alone) nor stretch an

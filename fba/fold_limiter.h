@@ -171,7 +171,8 @@ struct FoldScratch {
 };
 
 // The checked triangles of one mesh that fields move (the skin, the tongue,
-// meshes that follow the skin), with its vertex -> field table.
+// meshes that follow the skin, a mouth bag bound to the lips), with its vertex
+// -> field table.
 struct FoldMesh {
   int mesh = -1;
   // Checked triangles (fold_checked, not closes_opening), ordered by cell (a

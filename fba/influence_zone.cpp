@@ -14,19 +14,20 @@ namespace fba {
 namespace {
 
 // A piecewise-linear curve y(x) through points sorted by x; flat beyond the ends.
+double polyline_at(const std::vector<glm::dvec2>& pts, double x) {
+  if (pts.empty()) return 0.0;
+  if (x <= pts.front().x) return pts.front().y;
+  if (x >= pts.back().x) return pts.back().y;
+  for (size_t i = 1; i < pts.size(); ++i)
+    if (x <= pts[i].x) {
+      const double t = (x - pts[i - 1].x) / std::max(pts[i].x - pts[i - 1].x, 1e-12);
+      return pts[i - 1].y + t * (pts[i].y - pts[i - 1].y);
+    }
+  return pts.back().y;
+}
 struct Polyline {
   std::vector<glm::dvec2> pts;  // (x, y), ascending x
-  double at(double x) const {
-    if (pts.empty()) return 0.0;
-    if (x <= pts.front().x) return pts.front().y;
-    if (x >= pts.back().x) return pts.back().y;
-    for (size_t i = 1; i < pts.size(); ++i)
-      if (x <= pts[i].x) {
-        const double t = (x - pts[i - 1].x) / std::max(pts[i].x - pts[i - 1].x, 1e-12);
-        return pts[i - 1].y + t * (pts[i].y - pts[i - 1].y);
-      }
-    return pts.back().y;
-  }
+  double at(double x) const { return polyline_at(pts, x); }
 };
 
 Polyline make_polyline(std::vector<glm::dvec3> pts) {
@@ -160,6 +161,8 @@ const char* to_string(Region r) {
   return "?";
 }
 
+double mouth_line_y(const FaceRegions& regions, double x) { return polyline_at(regions.mouth_line, x); }
+
 // Based on: the mouth and eye lines described in influence_zone.h. Labels come
 // from FP lines rather than from the opening loops alone because closed meshes
 // (MediaPipe's triangulated mouth and eyes, cgal-head's closed mouth) have no
@@ -226,6 +229,7 @@ Status compute_face_regions(const Face& face, int skin, const MeshTopology& topo
         line = make_polyline(mid);
       }
     }
+    r.mouth_line = line.pts;
     double x_min = std::min(face.fp_position(k24).x, face.fp_position(k25).x);
     double x_max = std::max(face.fp_position(k24).x, face.fp_position(k25).x);
     for (FpId c : {FpId{8, 3}, FpId{8, 4}})

@@ -29,6 +29,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include <glm/vec3.hpp>
 
 #include "fba/face.h"
@@ -60,9 +62,16 @@ struct FaceRegions {
   int eye_loop_l = -1;
   int eye_loop_r = -1;
   bool has_mouth = false;  // the inner-lip FPs needed for the mouth line exist
+  // The line that tells the lips apart, (x, y) model units, ascending x: midway
+  // between the loop's two lips when the mesh has a mouth opening, else through
+  // 2.4, 2.5 and the inner-lip FP pairs; empty without has_mouth.
+  std::vector<glm::dvec2> mouth_line;
   bool has_eye_l = false;  // 3.7, 3.11 (+ 3.1/3.3 when present)
   bool has_eye_r = false;  // 3.12, 3.8 (+ 3.2/3.4)
 };
+
+// Height of the mouth line at x (model units; flat beyond its ends, 0 when empty).
+double mouth_line_y(const FaceRegions& regions, double x);
 
 // Labels the vertices of face.meshes[skin]. Needs FAPU (for band sizes). Never
 // fails for a face with a skin mesh: regions whose FPs are missing are left

@@ -16,6 +16,7 @@ InteriorChecker::InteriorChecker(const Face& face, const Rig& rig, double tolera
   if (rig.skin_mesh < 0) return;
   skin_ = rig.neutral[rig.skin_mesh];
   build_grid();
+  cell_tris_.reserve(2 * cell_tris_.size());
   for (size_t m = 0; m < rig.neutral.size(); ++m) {
     // Meshes that follow the skin (lashes, brows) are shaped to lie on it.
     const bool follows_skin = m < rig.skin_followers.size() && !rig.skin_followers[m].empty();
@@ -37,27 +38,34 @@ InteriorChecker::InteriorChecker(const Face& face, const Rig& rig, double tolera
 // on average; each triangle is listed in every cell its XY box touches.
 void InteriorChecker::build_grid() {
   const auto& tris = rig_.triangles[rig_.skin_mesh];
+  auto finite = [](const glm::vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
   glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
-  for (const glm::vec3& p : skin_) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
+  for (const glm::vec3& p : skin_)
+    if (finite(p)) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
   if (grid_n_ == 0) grid_n_ = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(tris.size()) / 2.0)));
   const float n = static_cast<float>(grid_n_);
-  lo_ = lo;
-  cell_ = glm::max((hi - lo) / n, glm::vec3(1e-12f));
+  lo_ = finite(lo) ? lo : glm::vec3(0.0f);
+  cell_ = finite(hi) ? glm::max((hi - lo_) / n, glm::vec3(1e-12f)) : glm::vec3(1.0f);
+  // Cell of a coordinate, clamped in float before the cast (a far or
+  // exploded vertex must not overflow the int).
+  auto cell_of = [&](float q) { return q > 0.0f ? static_cast<int>(std::min(q, n - 1.0f)) : 0; };
   auto cell_range = [&](const glm::uvec3& t, int* x0, int* x1, int* y0, int* y1) {
     const glm::vec3 a = skin_[t.x], b = skin_[t.y], c = skin_[t.z];
+    if (!finite(a) || !finite(b) || !finite(c)) return false;
     const glm::vec3 tl = glm::min(a, glm::min(b, c)), th = glm::max(a, glm::max(b, c));
-    *x0 = std::clamp(static_cast<int>((tl.x - lo_.x) / cell_.x), 0, grid_n_ - 1);
-    *x1 = std::clamp(static_cast<int>((th.x - lo_.x) / cell_.x), 0, grid_n_ - 1);
-    *y0 = std::clamp(static_cast<int>((tl.y - lo_.y) / cell_.y), 0, grid_n_ - 1);
-    *y1 = std::clamp(static_cast<int>((th.y - lo_.y) / cell_.y), 0, grid_n_ - 1);
+    *x0 = cell_of((tl.x - lo_.x) / cell_.x);
+    *x1 = cell_of((th.x - lo_.x) / cell_.x);
+    *y0 = cell_of((tl.y - lo_.y) / cell_.y);
+    *y1 = cell_of((th.y - lo_.y) / cell_.y);
+    return true;
   };
   cell_start_.assign(static_cast<size_t>(grid_n_) * grid_n_ + 1, 0);
   for (const glm::uvec3& t : tris) {
     int x0, x1, y0, y1;
-    cell_range(t, &x0, &x1, &y0, &y1);
+    if (!cell_range(t, &x0, &x1, &y0, &y1)) continue;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) ++cell_start_[static_cast<size_t>(y) * grid_n_ + x + 1];
   }
@@ -66,7 +74,7 @@ void InteriorChecker::build_grid() {
   // Fill with a moving cursor per cell (cell_start_ shifted back afterwards).
   for (size_t ti = 0; ti < tris.size(); ++ti) {
     int x0, x1, y0, y1;
-    cell_range(tris[ti], &x0, &x1, &y0, &y1);
+    if (!cell_range(tris[ti], &x0, &x1, &y0, &y1)) continue;
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) cell_tris_[cell_start_[static_cast<size_t>(y) * grid_n_ + x]++] = static_cast<std::uint32_t>(ti);
   }
@@ -77,9 +85,9 @@ void InteriorChecker::build_grid() {
 InteriorChecker::ZLine InteriorChecker::z_line(const glm::vec3& p) const {
   ZLine zl;
   if (grid_n_ == 0 || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return zl;
-  const int x = static_cast<int>(std::floor((p.x - lo_.x) / cell_.x));
-  const int y = static_cast<int>(std::floor((p.y - lo_.y) / cell_.y));
-  if (x < 0 || y < 0 || x >= grid_n_ || y >= grid_n_) return zl;
+  const float qx = (p.x - lo_.x) / cell_.x, qy = (p.y - lo_.y) / cell_.y;
+  if (!(qx >= 0.0f && qy >= 0.0f && qx < static_cast<float>(grid_n_) && qy < static_cast<float>(grid_n_))) return zl;
+  const int x = static_cast<int>(qx), y = static_cast<int>(qy);
   const size_t c = static_cast<size_t>(y) * grid_n_ + x;
   const auto& tris = rig_.triangles[rig_.skin_mesh];
   double nearest = std::numeric_limits<double>::infinity();
@@ -104,14 +112,6 @@ InteriorChecker::ZLine InteriorChecker::z_line(const glm::vec3& p) const {
     zl.triangle = static_cast<int>(cell_tris_[k]);
   }
   return zl;
-}
-
-bool InteriorChecker::depth_inside(const glm::vec3& p, double* depth, int* triangle) const {
-  const ZLine zl = z_line(p);
-  if (!zl.hit) return false;
-  *depth = zl.depth;
-  *triangle = zl.triangle;
-  return true;
 }
 
 // Even-odd rule on the loop's XY projection (head frame).
@@ -145,11 +145,12 @@ const InteriorReport& InteriorChecker::check(const Pose& pose, const MeshPositio
     for (std::uint32_t v : checked_[m]) {
       ++r.checked;
       const glm::vec3 p = head_frame(positions[m][v]);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
       const ZLine zl = z_line(p);
       // Covered by skin in front (beyond the tolerance), or seen through the
       // mouth or an eye: fine.
       if (zl.front > tolerance_ || in_opening(p)) continue;
-      const double out = std::isfinite(zl.behind) ? zl.behind : 0.0;
+      const double out = zl.front <= 0.0 && std::isfinite(zl.behind) ? zl.behind : 0.0;
       ++r.outside;
       ++r.outside_per_mesh[m];
       if (r.worst_mesh < 0 || out > r.max_depth) {

@@ -40,7 +40,8 @@ namespace fba {
 struct InteriorReport {
   int checked = 0;           // vertices inside the skin at neutral
   int outside = 0;           // of those, showing through the skin in the pose
-  double max_depth = 0.0;    // largest distance in front of the skin behind it (along Z, model units)
+  double max_depth = 0.0;    // largest height of a showing vertex above the skin behind it (along Z,
+                             // model units; 0 when skin lies in front of it within the tolerance)
   int worst_mesh = -1;       // mesh and vertex of max_depth (-1: none outside)
   int worst_vertex = -1;
   std::vector<int> outside_per_mesh;  // per mesh of the rig (the skin's entry stays 0)
@@ -48,26 +49,25 @@ struct InteriorReport {
 
 class InteriorChecker {
  public:
-  // tolerance: model units (the check ignores pokes up to this depth, and
-  // vertices less deep than this inside at neutral). rig (built from face) must
-  // outlive the checker; face is read here only (mesh roles).
+  // tolerance: model units. A vertex counts as covered only when skin lies in
+  // front of it by more than this (closer skin z-fights with it on screen), and
+  // only vertices inside and covered by more than this at neutral are checked.
+  // rig (built from face) must outlive the checker; face is read here only
+  // (mesh roles).
   InteriorChecker(const Face& face, const Rig& rig, double tolerance);
 
-  // Checks posed positions (from evaluate()/animate() with `pose`). Allocates
-  // nothing after the first call.
+  // Checks posed positions (from evaluate()/animate() with `pose`). Non-finite
+  // vertices are not counted (FrameChecker reports them), nor are skin
+  // triangles with a non-finite corner. Allocates only when a pose's triangles
+  // cover more grid cells than any earlier one did (the list starts with room
+  // for twice the neutral's).
   const InteriorReport& check(const Pose& pose, const MeshPositions& positions);
-
-  // Signed depth of a point inside the skin (head frame, positive inside,
-  // negative outside, model units) and the skin triangle it is measured to;
-  // false when its Z line meets no skin triangle. Uses the skin of the last
-  // check() (or the neutral skin before).
-  bool depth_inside(const glm::vec3& p, double* depth, int* triangle) const;
 
  private:
   // The skin crossings on the Z line through p (head frame, model units).
   struct ZLine {
     bool hit = false;
-    double depth = 0.0;  // signed depth inside the nearest crossing (see depth_inside)
+    double depth = 0.0;  // signed depth inside the nearest crossing (> 0: on its inner side)
     int triangle = -1;   // that crossing's skin triangle
     double front = -std::numeric_limits<double>::infinity();  // farthest crossing in front of p (> 0)
     double behind = std::numeric_limits<double>::infinity();  // nearest crossing behind p (> 0)

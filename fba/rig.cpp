@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "fba/fap_mapping.h"
+#include "fba/lip_binding.h"
 
 namespace fba {
 namespace {
@@ -38,82 +39,6 @@ std::vector<std::vector<int>> skin_followers(const Face& face, int skin) {
       follow[m][v] = nearest_vertex(face.meshes[skin], mesh.positions[v]);
   }
   return follow;
-}
-
-// For meshes inside the mouth that move with the head (a mouth bag): the rim
-// near the lips follows the lip it lies beside. A vertex within kReach of a lip
-// vertex on its own side of the mouth line (the polyline through 2.5, the
-// inner-lip midpoints and 2.4, flat beyond the corners) follows with weight 1
-// up to kFull, fading by smoothstep to 0 at kReach. It takes the mean motion of
-// that lip's vertices within kSpread beyond the nearest one (weights falling
-// quadratically to 0 there): a mouth bag is coarser than the lips, and one lip
-// vertex's motion, next to a neighbour's that stays, folds its triangles
-// (Song's bag, rim edges ~2.8 model units = 0.3 MNS0: with the nearest lip
-// vertex alone, puff_l_cheek at -225 folded a rim triangle; with kSpread 0.35
-// MNS0, viseme ou folded two and the limiter held the lips back).
-// Binding across the line would stretch the bag over the opening when the
-// mouth opens (the upper rim bound to the lower lip). Meshes with no vertex in
-// reach are left rigid with the head (hair, a neck).
-// Based on: issue 6's look at Song's visemes oh/ou, where the rigid bag's rim
-// showed through the cheeks beside the narrowed mouth corners.
-constexpr double kFull = 0.25, kReach = 0.5, kSpread = 0.7;  // MNS0
-std::vector<LipBinding> bind_to_lips(const Face& face, const Rig& rig) {
-  std::vector<LipBinding> out(face.meshes.size());
-  const FpId line_fps[][2] = {{{2, 5}, {2, 5}}, {{2, 7}, {2, 9}}, {{2, 2}, {2, 3}}, {{2, 6}, {2, 8}}, {{2, 4}, {2, 4}}};
-  std::vector<glm::vec2> line;  // (x, y), ascending x
-  for (const auto& pair : line_fps)
-    if (face.has_fp(pair[0]) && face.has_fp(pair[1])) {
-      const glm::vec3 p = 0.5f * (face.fp_position(pair[0]) + face.fp_position(pair[1]));
-      line.push_back(glm::vec2(p.x, p.y));
-    }
-  if (line.size() < 2 || rig.fapu.mns0 <= 0.0) return out;
-  std::sort(line.begin(), line.end(), [](const glm::vec2& a, const glm::vec2& b) { return a.x < b.x; });
-  auto line_y = [&](float x) {
-    if (x <= line.front().x) return line.front().y;
-    for (size_t i = 1; i < line.size(); ++i)
-      if (x <= line[i].x) {
-        const float t = line[i].x > line[i - 1].x ? (x - line[i - 1].x) / (line[i].x - line[i - 1].x) : 1.0f;
-        return line[i - 1].y + t * (line[i].y - line[i - 1].y);
-      }
-    return line.back().y;
-  };
-  const float full = static_cast<float>(kFull * rig.fapu.mns0), reach = static_cast<float>(kReach * rig.fapu.mns0);
-  const float spread = static_cast<float>(kSpread * rig.fapu.mns0);
-  const Mesh& skin = face.meshes[rig.skin_mesh];
-  std::vector<std::uint32_t> lips[2];  // 0: upper, 1: lower
-  for (size_t v = 0; v < skin.positions.size(); ++v) {
-    if (rig.regions.label[v] == Region::kUpperLip) lips[0].push_back(static_cast<std::uint32_t>(v));
-    if (rig.regions.label[v] == Region::kLowerLip) lips[1].push_back(static_cast<std::uint32_t>(v));
-  }
-  for (size_t m = 0; m < face.meshes.size(); ++m) {
-    const Mesh& mesh = face.meshes[m];
-    if (mesh.role != MeshRole::kOther || mesh.follows != Attachment::kHead) continue;
-    LipBinding b;
-    b.start.push_back(0);
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-      const glm::vec3 p = mesh.positions[v];
-      const auto& cand = lips[p.y >= line_y(p.x) ? 0 : 1];
-      float nearest = std::numeric_limits<float>::infinity();
-      for (std::uint32_t s : cand) nearest = std::min(nearest, glm::length(skin.positions[s] - p));
-      if (nearest < reach) {
-        const float t = std::clamp((reach - nearest) / (reach - full), 0.0f, 1.0f);
-        const float follow = t * t * (3.0f - 2.0f * t);
-        const size_t first = b.skin.size();
-        double sum = 0.0;
-        for (std::uint32_t s : cand) {
-          const float u = 1.0f - (glm::length(skin.positions[s] - p) - nearest) / spread;
-          if (u <= 0.0f) continue;
-          b.skin.push_back(s);
-          b.weight.push_back(u * u);
-          sum += u * u;
-        }
-        for (size_t k = first; k < b.weight.size(); ++k) b.weight[k] = static_cast<float>(follow * b.weight[k] / sum);
-      }
-      b.start.push_back(static_cast<std::uint32_t>(b.skin.size()));
-    }
-    if (!b.skin.empty()) out[m] = std::move(b);
-  }
-  return out;
 }
 
 glm::vec3 mesh_centre(const Mesh& mesh) {
@@ -223,8 +148,7 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   }
 
   rig.skin_followers = skin_followers(face, rig.skin_mesh);
-  rig.lip_bindings = bind_to_lips(face, rig);
-  rig.lip_bindings.resize(face.meshes.size());
+  rig.lip_bindings = bind_to_lips(face, rig.skin_mesh, rig.regions, rig.fapu);
   const auto& followers = rig.skin_followers;
   const FpLookup lookup = face.fp_lookup();
   const auto& table = muscle_table(options.variant);

@@ -36,6 +36,7 @@
 #include "fba/fap_table.h"
 #include "fba/fapu.h"
 #include "fba/influence_zone.h"
+#include "fba/lip_binding.h"
 #include "fba/jaw.h"
 #include "fba/linear_muscle.h"
 #include "fba/mesh_topology.h"
@@ -149,16 +150,6 @@ struct MuscleInstance {
   std::vector<std::uint32_t> paper_zone;  // skin vertices passing the paper's conditions only
 };
 
-// Vertex v of a mesh follows skin[k] with weight weight[k] for k in
-// [start[v], start[v + 1]); the weights of a vertex sum to 0..1 (0: rigid with
-// the head, 1: moves with the lips). start is empty when the mesh is not bound.
-struct LipBinding {
-  std::vector<std::uint32_t> start;  // per vertex, plus one past the end
-  std::vector<std::uint32_t> skin;   // skin vertices
-  std::vector<float> weight;
-  bool empty() const { return start.empty(); }
-};
-
 struct Rig {
   std::vector<std::vector<glm::vec3>> neutral;  // per mesh, copy of Face::meshes[m].positions
   int skin_mesh = -1;                           // index of the skin mesh
@@ -184,10 +175,10 @@ struct Rig {
   // Per mesh that follows the skin (kOther + Attachment::kSkin): the nearest skin
   // vertex of each of its vertices; empty for other meshes.
   std::vector<std::vector<int>> skin_followers;
-  // Per mesh inside the mouth that moves with the head (kOther + kHead, a mouth
-  // bag): its vertices near the lips take a weighted share of the motion of
-  // the lip vertices around them (field deltas and jaw weight); empty for other
-  // meshes (rig.cpp bind_to_lips).
+  // Per mesh that moves with the head (kOther + kHead) and comes within 0.5 MNS0
+  // of the lips (a mouth bag): its vertices near the lips take a weighted share
+  // of the motion of the lip vertices around them (field deltas and jaw
+  // weight); empty for other meshes (fba/lip_binding.h).
   std::vector<LipBinding> lip_bindings;
   std::vector<std::string> notes;  // what the build decided (closed mouth, estimated 7.1, ...)
 
@@ -229,7 +220,8 @@ struct RigOptions {
 Status build_rig(const Face& face, const RigOptions& options, Rig* out);
 
 // Appends a field (its first part on the skin mesh) to the rig, copying the
-// skin deltas to the meshes that follow the skin. Returns its index.
+// skin deltas to the meshes that follow the skin and their weighted means to
+// the lip-bound vertices (Rig::lip_bindings). Returns its index.
 int add_field(Rig* rig, DisplacementField field);
 
 // World skinning matrices M_j of a pose (see the header comment).

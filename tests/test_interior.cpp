@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "fba/animate.h"
+#include "fba/fap_fidelity.h"
+#include "fba/fold_limiter.h"
 #include "fba/high_level_faps.h"
 #include "tests/eval/eval_faces.h"
 
@@ -81,6 +83,43 @@ TEST(InteriorCheck, HeadRotationIsNotAPoke) {
   EXPECT_EQ(r.outside, 0);
 }
 
+TEST(InteriorCheck, SeenThroughTheMouthIsNotAPoke) {
+  // A skin box whose front face (z = 1) is a ring around a square mouth opening
+  // |x|, |y| < 0.5, and a small inner box behind the ring's lower band.
+  Rig rig = box_rig(0.1f, glm::vec3(0.0f, -0.75f, 0.0f));
+  std::vector<glm::vec3>& skin = rig.neutral[0];
+  std::vector<glm::uvec3>& tris = rig.triangles[0];
+  tris.erase(tris.begin() + 2, tris.begin() + 4);  // the front quad {4, 5, 7, 6}
+  for (glm::vec2 q : {glm::vec2(-0.5f, -0.5f), glm::vec2(0.5f, -0.5f), glm::vec2(0.5f, 0.5f), glm::vec2(-0.5f, 0.5f)})
+    skin.push_back(glm::vec3(q, 1.0f));  // 8..11, counter-clockwise seen from +Z
+  const std::uint32_t outer[4] = {4, 5, 7, 6}, inner[4] = {8, 9, 10, 11};
+  for (int k = 0; k < 4; ++k) {
+    const int k1 = (k + 1) % 4;
+    tris.push_back(glm::uvec3(outer[k], outer[k1], inner[k1]));
+    tris.push_back(glm::uvec3(outer[k], inner[k1], inner[k]));
+  }
+  Mesh mesh;
+  mesh.positions = skin;
+  mesh.triangles = tris;
+  ASSERT_TRUE(build_topology(mesh, &rig.skin_topology));
+  for (size_t l = 0; l < rig.skin_topology.boundary_loops.size(); ++l)
+    if (rig.skin_topology.boundary_loops[l].vertices.size() == 4) rig.regions.mouth_loop = static_cast<int>(l);
+  ASSERT_GE(rig.regions.mouth_loop, 0);
+  InteriorChecker checker(Face{}, rig, 1e-3);
+  const Pose pose = make_pose(rig);
+  MeshPositions pos = rig.neutral;
+  EXPECT_EQ(checker.check(pose, pos).checked, 8);
+  // Moved up behind the opening: seen through the mouth, as meant.
+  for (glm::vec3& p : pos[1]) p.y += 0.75f;
+  EXPECT_EQ(checker.check(pose, pos).outside, 0);
+  // Moved out in front of the ring (z 1.1..1.3): every vertex shows over the skin.
+  pos = rig.neutral;
+  for (glm::vec3& p : pos[1]) p.z += 1.2f;
+  const InteriorReport& r = checker.check(pose, pos);
+  EXPECT_EQ(r.outside, 8);
+  EXPECT_NEAR(r.max_depth, 0.3, 1e-6);
+}
+
 TEST(InteriorCheck, OnOrOutsideTheSkinIsNotChecked) {
   // An inner box wider than the skin in X: its corners' Z lines meet no skin.
   const Rig rig = box_rig(1.5f, glm::vec3(0.0f));
@@ -93,7 +132,8 @@ class InteriorFaces : public ::testing::TestWithParam<std::string> {};
 // Every default expression (intensity 63) and viseme (blend 63), as the player
 // shows them (animate() with the fold limiter): no vertex of the meshes inside
 // the mouth (Song: the mouth bag and the teeth) shows through the skin, with a
-// tolerance of 1% of MNS0 (MediaPipe and cgal-head have no inner meshes).
+// tolerance of 1% of MNS0 (MediaPipe and cgal-head have no inner meshes), and
+// the lip-bound mouth bag folds no triangle even with the fold limiter off.
 TEST_P(InteriorFaces, ExpressionsAndVisemesKeepInnerMeshesInside) {
   FBA_REQUIRE_SAMPLE_FACES();
   Face face;
@@ -101,10 +141,26 @@ TEST_P(InteriorFaces, ExpressionsAndVisemesKeepInnerMeshesInside) {
   Rig rig;
   ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
   InteriorChecker checker(face, rig, 0.01 * rig.fapu.mns0);
-  RigFrame frame = make_frame(rig);
+  RigFrame frame = make_frame(rig), raw = make_frame(rig);
+  raw.limit_folds = false;
+  bool teeth = false;
+  for (const Mesh& m : face.meshes) teeth = teeth || m.role == MeshRole::kTeethUpper || m.role == MeshRole::kTeethLower;
   auto run = [&](const char* label, const FapValues& values) {
     animate(rig, values, &frame);
     const InteriorReport& r = checker.check(frame.pose, frame.positions);
+    if (teeth) {
+      EXPECT_GT(r.checked, 0) << GetParam() << " " << label;
+    }
+    // A mouth bag bound to the lips (fba/lip_binding.h) folds nowhere, even
+    // without the fold limiter.
+    animate(rig, values, &raw);
+    for (size_t m = 0; m < rig.lip_bindings.size(); ++m) {
+      if (rig.lip_bindings[m].empty()) continue;
+      EXPECT_EQ(count_flipped_skinned(rig, raw.pose, static_cast<int>(m), raw.positions[m], rig.triangles[m],
+                                      fold_min_edge(rig.neutral[m], rig.triangles[m])),
+                0)
+          << GetParam() << " " << label << ": " << face.meshes[m].name << " folds";
+    }
     std::string per_mesh;
     for (size_t m = 0; m < r.outside_per_mesh.size(); ++m)
       if (r.outside_per_mesh[m]) per_mesh += " " + face.meshes[m].name + ":" + std::to_string(r.outside_per_mesh[m]);

@@ -1,0 +1,46 @@
+// Lip binding: a mesh inside the mouth that moves with the head (a mouth bag,
+// role kOther following the head) takes, near the lips, a share of the lips'
+// motion, so its rim stays behind the lips when they narrow, open or push.
+//
+// Each vertex within kReach (0.5 MNS0) of a skin vertex labelled with the lip on
+// its own side of the mouth line (FaceRegions::mouth_line) follows with weight
+// 1 up to kFull (0.25 MNS0), fading by smoothstep to 0 at kReach. It takes the
+// mean motion of that lip's vertices within kSpread (0.7 MNS0) beyond the
+// nearest one, weighted (1 - excess/kSpread)^2: a mouth bag is coarser than the
+// lips, and one lip vertex's motion next to a neighbour's that stays folds its
+// triangles. Measured on Song's bag (rim edges ~2.8 model units = 0.3 MNS0): bound
+// to the nearest lip vertex alone, puff_l_cheek at -225 folded a rim triangle;
+// with kSpread 0.35 MNS0, viseme ou folded two and the fold limiter held the
+// lips back; bound across the mouth line, the bag stretched over the opening in
+// viseme oh (its upper rim bound to the lower lip). Any such mesh with a vertex
+// in reach is bound (a mouth bag; hair and necks are out of reach).
+//
+// The rig (fba/rig.h) copies the weighted skin deltas of every field to the
+// bound vertices (add_field) and gives them the weighted jaw weight.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fba/face.h"
+#include "fba/fapu.h"
+#include "fba/influence_zone.h"
+
+namespace fba {
+
+// Vertex v of a mesh follows skin[k] with weight weight[k] for k in
+// [start[v], start[v + 1]); the weights of a vertex sum to 0..1 (0: rigid with
+// the head, 1: moves with the lips). start is empty when the mesh is not bound.
+struct LipBinding {
+  std::vector<std::uint32_t> start;  // per vertex, plus one past the end
+  std::vector<std::uint32_t> skin;   // skin vertices
+  std::vector<float> weight;
+  bool empty() const { return start.empty(); }
+};
+
+// One entry per mesh of the face; bindings for the kOther meshes that follow
+// the head and come within reach of the lips, empty entries for the rest (and
+// for every mesh when the face has no mouth line or MNS0). Never fails.
+std::vector<LipBinding> bind_to_lips(const Face& face, int skin_mesh, const FaceRegions& regions, const Fapu& fapu);
+
+}  // namespace fba
