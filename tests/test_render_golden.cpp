@@ -119,7 +119,9 @@ TEST_P(RenderGolden, MatchesGolden) {
   const Image im = render_pose(*l, pose_values(pose));
   const std::string file = face_name + "_" + pose + ".png";
   const fs::path golden = fba::test::source_dir() / "tests" / "data" / "render" / file;
-  if (std::getenv("FBA_UPDATE_GOLDENS")) {
+  // Only FBA_UPDATE_GOLDENS=1 rewrites (=0 or empty used to rewrite too).
+  const char* update = std::getenv("FBA_UPDATE_GOLDENS");
+  if (update && std::string(update) == "1") {
     fs::create_directories(golden.parent_path());
     ASSERT_TRUE(write_png(golden.string(), im).ok());
     std::printf("updated %s\n", golden.string().c_str());
