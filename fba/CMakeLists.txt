@@ -21,7 +21,7 @@ add_library(fba_core
   influence_zone.cpp
   jaw.cpp
   mouth_cut.cpp
-  lip_binding.cpp
+  skin_binding.cpp
   rig.cpp
   fap_mapping.cpp
   fap_joint_solve.cpp

@@ -33,7 +33,7 @@ enum class MeshRole : std::uint8_t {
 
 // What a kOther mesh moves with.
 enum class Attachment : std::uint8_t {
-  kHead,  // rigidly with the head (hair, throat; a mouth bag's rim follows the lips, fba/lip_binding.h)
+  kHead,  // rigidly with the head (hair, throat; a mouth bag's rim follows the lips, fba/skin_binding.h)
   kSkin,  // with the nearest skin surface (eyebrow meshes)
 };
 

@@ -19,7 +19,8 @@ InteriorChecker::InteriorChecker(const Face& face, const Rig& rig, double tolera
   cell_tris_.reserve(2 * cell_tris_.size());
   for (size_t m = 0; m < rig.neutral.size(); ++m) {
     // Meshes that follow the skin (lashes, brows) are shaped to lie on it.
-    const bool follows_skin = m < rig.skin_followers.size() && !rig.skin_followers[m].empty();
+    const bool follows_skin = m < face.meshes.size() && face.meshes[m].role == MeshRole::kOther &&
+                              face.meshes[m].follows == Attachment::kSkin;
     if (static_cast<int>(m) == rig.skin_mesh || follows_skin) continue;
     // The tongue is thrust out of the mouth on purpose (FAPs 43-47, viseme TH).
     // An eyeball uncovered by a raised lid lies in front of the lid's inner
@@ -109,7 +110,6 @@ InteriorChecker::ZLine InteriorChecker::z_line(const glm::vec3& p) const {
     // det > 0: counter-clockwise in XY, so the outward normal has +Z (front
     // facing); p is inside when it lies on the side the normal points away from.
     zl.depth = det > 0.0 ? dz : -dz;
-    zl.triangle = static_cast<int>(cell_tris_[k]);
   }
   return zl;
 }

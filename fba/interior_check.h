@@ -68,7 +68,6 @@ class InteriorChecker {
   struct ZLine {
     bool hit = false;
     double depth = 0.0;  // signed depth inside the nearest crossing (> 0: on its inner side)
-    int triangle = -1;   // that crossing's skin triangle
     double front = -std::numeric_limits<double>::infinity();  // farthest crossing in front of p (> 0)
     double behind = std::numeric_limits<double>::infinity();  // nearest crossing behind p (> 0)
   };

@@ -9,7 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "fba/fap_mapping.h"
-#include "fba/lip_binding.h"
+#include "fba/skin_binding.h"
 
 namespace fba {
 namespace {
@@ -28,15 +28,23 @@ int nearest_vertex(const Mesh& mesh, const glm::vec3& p) {
   return best;
 }
 
-// For meshes that follow the skin (eyebrows): the nearest skin vertex of each vertex.
-std::vector<std::vector<int>> skin_followers(const Face& face, int skin) {
-  std::vector<std::vector<int>> follow(face.meshes.size());
+// For meshes that follow the skin (eyebrows): each vertex bound to its nearest
+// skin vertex with weight 1. Other meshes get empty entries.
+std::vector<SkinBinding> skin_followers(const Face& face, int skin) {
+  std::vector<SkinBinding> follow(face.meshes.size());
   for (size_t m = 0; m < face.meshes.size(); ++m) {
     const Mesh& mesh = face.meshes[m];
     if (mesh.role != MeshRole::kOther || mesh.follows != Attachment::kSkin) continue;
-    follow[m].resize(mesh.positions.size());
-    for (size_t v = 0; v < mesh.positions.size(); ++v)
-      follow[m][v] = nearest_vertex(face.meshes[skin], mesh.positions[v]);
+    SkinBinding& b = follow[m];
+    b.start.push_back(0);
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const int s = nearest_vertex(face.meshes[skin], mesh.positions[v]);
+      if (s >= 0) {
+        b.skin.push_back(static_cast<std::uint32_t>(s));
+        b.weight.push_back(1.0f);
+      }
+      b.start.push_back(static_cast<std::uint32_t>(b.skin.size()));
+    }
   }
   return follow;
 }
@@ -72,25 +80,12 @@ void reset_pose(Pose* pose) {
 MeshPositions make_positions(const Rig& rig) { return rig.neutral; }
 
 int add_field(Rig* rig, DisplacementField field) {
-  const auto& followers = rig->skin_followers;
   if (!field.parts.empty() && field.parts[0].mesh == rig->skin_mesh) {
     const FieldPart skin_part = field.parts[0];  // a copy: field.parts grows below
     std::vector<int> slot(rig->neutral[rig->skin_mesh].size(), -1);
     for (size_t i = 0; i < skin_part.vertices.size(); ++i) slot[skin_part.vertices[i]] = static_cast<int>(i);
-    for (size_t m = 0; m < followers.size(); ++m) {
-      if (followers[m].empty()) continue;
-      FieldPart part;
-      part.mesh = static_cast<int>(m);
-      for (size_t v = 0; v < followers[m].size(); ++v) {
-        const int s = followers[m][v] >= 0 ? slot[followers[m][v]] : -1;
-        if (s < 0) continue;
-        part.vertices.push_back(static_cast<std::uint32_t>(v));
-        part.deltas.push_back(skin_part.deltas[s]);
-      }
-      if (!part.vertices.empty()) field.parts.push_back(std::move(part));
-    }
-    for (size_t m = 0; m < rig->lip_bindings.size(); ++m) {
-      const LipBinding& b = rig->lip_bindings[m];
+    for (size_t m = 0; m < rig->skin_bindings.size(); ++m) {
+      const SkinBinding& b = rig->skin_bindings[m];
       if (b.empty()) continue;
       FieldPart part;
       part.mesh = static_cast<int>(m);
@@ -147,9 +142,13 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
     }
   }
 
-  rig.skin_followers = skin_followers(face, rig.skin_mesh);
-  rig.lip_bindings = bind_to_lips(face, rig.skin_mesh, rig.regions, rig.fapu);
-  const auto& followers = rig.skin_followers;
+  // Brows and lashes follow the skin, a mouth bag the lips (disjoint: by attachment).
+  rig.skin_bindings = skin_followers(face, rig.skin_mesh);
+  {
+    std::vector<SkinBinding> lips = bind_to_lips(face, rig.skin_mesh, rig.regions, rig.fapu);
+    for (size_t m = 0; m < lips.size(); ++m)
+      if (!lips[m].empty()) rig.skin_bindings[m] = std::move(lips[m]);
+  }
   const FpLookup lookup = face.fp_lookup();
   const auto& table = muscle_table(options.variant);
 
@@ -333,19 +332,14 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
       case MeshRole::kTongue: sk.single_joint = kJointJaw; break;
       case MeshRole::kTeethUpper: sk.single_joint = kJointHead; break;
       case MeshRole::kOther:
-        if (!followers[m].empty() || !rig.lip_bindings[m].empty()) {
+        if (!rig.skin_bindings[m].empty()) {
           sk.single_joint = -1;
           sk.influences.resize(face.meshes[m].positions.size());
-          const LipBinding& b = rig.lip_bindings[m];
+          const SkinBinding& b = rig.skin_bindings[m];
           for (size_t v = 0; v < sk.influences.size(); ++v) {
             float w = 0.0f;
-            if (!followers[m].empty()) {
-              const int s = followers[m][v];
-              w = s >= 0 ? rig.jaw.weight[s] : 0.0f;
-            } else {
-              for (std::uint32_t k = b.start[v]; k < b.start[v + 1]; ++k) w += b.weight[k] * rig.jaw.weight[b.skin[k]];
-              w = std::clamp(w, 0.0f, 1.0f);  // the sum may round past 1
-            }
+            for (std::uint32_t k = b.start[v]; k < b.start[v + 1]; ++k) w += b.weight[k] * rig.jaw.weight[b.skin[k]];
+            w = std::clamp(w, 0.0f, 1.0f);  // a weighted sum may round past 1
             sk.influences[v].joint = {static_cast<std::uint8_t>(kJointHead), static_cast<std::uint8_t>(kJointJaw), 0, 0};
             sk.influences[v].weight = glm::vec4(1.0f - w, w, 0.0f, 0.0f);
           }

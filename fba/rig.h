@@ -36,7 +36,7 @@
 #include "fba/fap_table.h"
 #include "fba/fapu.h"
 #include "fba/influence_zone.h"
-#include "fba/lip_binding.h"
+#include "fba/skin_binding.h"
 #include "fba/jaw.h"
 #include "fba/linear_muscle.h"
 #include "fba/mesh_topology.h"
@@ -172,14 +172,12 @@ struct Rig {
   JawDetection jaw;
   std::vector<int> fp_vertex;           // per fp_dense_index: vertex of the FP on its mesh, -1
   std::vector<int> fp_mesh;             // per fp_dense_index: mesh of that vertex, -1
-  // Per mesh that follows the skin (kOther + Attachment::kSkin): the nearest skin
-  // vertex of each of its vertices; empty for other meshes.
-  std::vector<std::vector<int>> skin_followers;
-  // Per mesh that moves with the head (kOther + kHead) and comes within 0.5 MNS0
-  // of the lips (a mouth bag): its vertices near the lips take a weighted share
-  // of the motion of the lip vertices around them (field deltas and jaw
-  // weight); empty for other meshes (fba/lip_binding.h).
-  std::vector<LipBinding> lip_bindings;
+  // Per mesh, how it takes the skin's motion (fba/skin_binding.h): a mesh that
+  // follows the skin (kOther + Attachment::kSkin) its nearest skin vertex per
+  // vertex; a mesh that moves with the head (kOther + kHead) and comes within
+  // 0.5 MNS0 of the lips (a mouth bag) a weighted share of the lips' motion near
+  // them; empty for other meshes.
+  std::vector<SkinBinding> skin_bindings;
   std::vector<std::string> notes;  // what the build decided (closed mouth, estimated 7.1, ...)
 
   // Index of a field by name, or -1.
@@ -220,8 +218,8 @@ struct RigOptions {
 Status build_rig(const Face& face, const RigOptions& options, Rig* out);
 
 // Appends a field (its first part on the skin mesh) to the rig, copying the
-// skin deltas to the meshes that follow the skin and their weighted means to
-// the lip-bound vertices (Rig::lip_bindings). Returns its index.
+// skin deltas, weighted, to the meshes bound to the skin (Rig::skin_bindings).
+// Returns its index.
 int add_field(Rig* rig, DisplacementField field);
 
 // World skinning matrices M_j of a pose (see the header comment).

@@ -151,11 +151,11 @@ TEST_P(InteriorFaces, ExpressionsAndVisemesKeepInnerMeshesInside) {
     if (teeth) {
       EXPECT_GT(r.checked, 0) << GetParam() << " " << label;
     }
-    // A mouth bag bound to the lips (fba/lip_binding.h) folds nowhere, even
+    // A mouth bag bound to the lips (fba/skin_binding.h) folds nowhere, even
     // without the fold limiter.
     animate(rig, values, &raw);
-    for (size_t m = 0; m < rig.lip_bindings.size(); ++m) {
-      if (rig.lip_bindings[m].empty()) continue;
+    for (size_t m = 0; m < rig.skin_bindings.size(); ++m) {
+      if (rig.skin_bindings[m].empty() || face.meshes[m].follows != Attachment::kHead) continue;
       EXPECT_EQ(count_flipped_skinned(rig, raw.pose, static_cast<int>(m), raw.positions[m], rig.triangles[m],
                                       fold_min_edge(rig.neutral[m], rig.triangles[m])),
                 0)

@@ -224,9 +224,8 @@ void check_field(const Face& face, const Rig& rig, const MuscleDef& def, int fie
   const std::array<bool, kNumRegions> no = forbidden(def, field.name);
   for (size_t m = 0; m < rig.neutral.size(); ++m) {
     // Meshes that follow the skin move with it: brows and lashes, and the rim
-    // of a mouth bag next to the lips (Rig::skin_followers, Rig::lip_bindings).
-    const bool follower = (m < rig.skin_followers.size() && !rig.skin_followers[m].empty()) ||
-                          (m < rig.lip_bindings.size() && !rig.lip_bindings[m].empty());
+    // of a mouth bag next to the lips (Rig::skin_bindings).
+    const bool follower = m < rig.skin_bindings.size() && !rig.skin_bindings[m].empty();
     for (size_t v = 0; v < rig.neutral[m].size(); ++v) {
       const glm::dvec3 p0(rig.neutral[m][v]), p1(frame->positions[m][v]);
       const glm::dvec3 d = p1 - p0;

@@ -1,4 +1,4 @@
-#include "fba/lip_binding.h"
+#include "fba/skin_binding.h"
 
 #include <algorithm>
 #include <limits>
@@ -14,8 +14,8 @@ namespace {
 constexpr double kFull = 0.25, kReach = 0.5, kSpread = 0.7;  // MNS0
 }  // namespace
 
-std::vector<LipBinding> bind_to_lips(const Face& face, int skin_mesh, const FaceRegions& regions, const Fapu& fapu) {
-  std::vector<LipBinding> out(face.meshes.size());
+std::vector<SkinBinding> bind_to_lips(const Face& face, int skin_mesh, const FaceRegions& regions, const Fapu& fapu) {
+  std::vector<SkinBinding> out(face.meshes.size());
   if (skin_mesh < 0 || skin_mesh >= static_cast<int>(face.meshes.size()) || regions.mouth_line.empty() ||
       !(fapu.mns0 > 0.0))
     return out;
@@ -30,7 +30,7 @@ std::vector<LipBinding> bind_to_lips(const Face& face, int skin_mesh, const Face
   for (size_t m = 0; m < face.meshes.size(); ++m) {
     const Mesh& mesh = face.meshes[m];
     if (mesh.role != MeshRole::kOther || mesh.follows != Attachment::kHead) continue;
-    LipBinding b;
+    SkinBinding b;
     b.start.push_back(0);
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
       const glm::vec3 p = mesh.positions[v];

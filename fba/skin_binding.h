@@ -1,6 +1,11 @@
-// Lip binding: a mesh inside the mouth that moves with the head (a mouth bag,
-// role kOther following the head) takes, near the lips, a share of the lips'
-// motion, so its rim stays behind the lips when they narrow, open or push.
+// Skin binding: how a non-skin mesh takes the skin's motion (field deltas and
+// jaw weight; the rig, fba/rig.h, copies them in add_field and the skinning).
+//  - A mesh that follows the skin (kOther + Attachment::kSkin: brows, lashes):
+//    each vertex follows its nearest skin vertex with weight 1 (rig.cpp).
+//  - A mesh inside the mouth that moves with the head (a mouth bag, kOther
+//    following the head): near the lips it takes a share of the lips' motion,
+//    so its rim stays behind the lips when they narrow, open or push
+//    (bind_to_lips, below).
 //
 // Each vertex within kReach (0.5 MNS0) of a skin vertex labelled with the lip on
 // its own side of the mouth line (FaceRegions::mouth_line) follows with weight
@@ -15,8 +20,6 @@
 // viseme oh (its upper rim bound to the lower lip). Any such mesh with a vertex
 // in reach is bound (a mouth bag; hair and necks are out of reach).
 //
-// The rig (fba/rig.h) copies the weighted skin deltas of every field to the
-// bound vertices (add_field) and gives them the weighted jaw weight.
 #pragma once
 
 #include <cstdint>
@@ -30,8 +33,8 @@ namespace fba {
 
 // Vertex v of a mesh follows skin[k] with weight weight[k] for k in
 // [start[v], start[v + 1]); the weights of a vertex sum to 0..1 (0: rigid with
-// the head, 1: moves with the lips). start is empty when the mesh is not bound.
-struct LipBinding {
+// the head, 1: moves with the skin). start is empty when the mesh is not bound.
+struct SkinBinding {
   std::vector<std::uint32_t> start;  // per vertex, plus one past the end
   std::vector<std::uint32_t> skin;   // skin vertices
   std::vector<float> weight;
@@ -41,6 +44,6 @@ struct LipBinding {
 // One entry per mesh of the face; bindings for the kOther meshes that follow
 // the head and come within reach of the lips, empty entries for the rest (and
 // for every mesh when the face has no mouth line or MNS0). Never fails.
-std::vector<LipBinding> bind_to_lips(const Face& face, int skin_mesh, const FaceRegions& regions, const Fapu& fapu);
+std::vector<SkinBinding> bind_to_lips(const Face& face, int skin_mesh, const FaceRegions& regions, const Fapu& fapu);
 
 }  // namespace fba
