@@ -56,7 +56,8 @@ install(TARGETS fba_core fba_codec fba_player fba_warnings EXPORT fbaTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fba)
 install(TARGETS fbaplayer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(dir fba codec player)
-  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fba/${dir} FILES_MATCHING PATTERN "*.h")
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fba/${dir} FILES_MATCHING PATTERN "*.h"
+    PATTERN cli EXCLUDE)  # player/cli/ is the executable's, not the library's
 endforeach()
 install(EXPORT fbaTargets NAMESPACE fba:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fba)
 configure_package_config_file(cmake/fbaConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fbaConfig.cmake

@@ -1,4 +1,4 @@
-# fba_codec: streams. .fap/.bap text, the binary FBA bitstream, FDP files.
+# fba_codec: streams. .fap/.bap text, the binary FBA bitstream.
 add_library(fba_codec
   text_reader.cpp
   param_text.cpp
@@ -16,8 +16,6 @@ add_library(fba_codec
   fba_encoder.cpp
   fap_source.cpp
   stream_compare.cpp
-  fdp_json.cpp
-  xface_fdp.cpp
 )
 add_library(fba::codec ALIAS fba_codec)
 set_target_properties(fba_codec PROPERTIES EXPORT_NAME codec)

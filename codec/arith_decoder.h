@@ -21,7 +21,7 @@
 
 #include "codec/arith_model.h"
 #include "codec/bit_reader.h"
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

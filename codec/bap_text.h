@@ -13,8 +13,8 @@
 
 #include "codec/param_text.h"
 #include "codec/text_reader.h"
-#include "fba/fap_frame.h"
-#include "fba/status.h"
+#include "fba/standard/fap_frame.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -19,7 +19,7 @@
 #include <memory>
 #include <string>
 
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "fba/high_level_faps.h"
-#include "fba/status.h"
+#include "fba/standard/high_level_faps.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

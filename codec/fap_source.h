@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "codec/fba_syntax.h"
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -30,7 +30,7 @@
 #include "codec/bit_reader.h"
 #include "codec/fba_ranges.h"
 #include "codec/fba_syntax.h"
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "codec/fba_decoder.h"
-#include "fba/bap_table.h"
-#include "fba/fap_table.h"
+#include "fba/standard/bap_table.h"
+#include "fba/standard/fap_table.h"
 
 namespace fba::codec {
 namespace {

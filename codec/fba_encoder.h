@@ -34,7 +34,7 @@
 #include "codec/bit_writer.h"
 #include "codec/fba_ranges.h"
 #include "codec/fba_syntax.h"
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "fba/bap_table.h"
-#include "fba/fap_table.h"
+#include "fba/standard/bap_table.h"
+#include "fba/standard/fap_table.h"
 
 namespace fba::codec {
 namespace {

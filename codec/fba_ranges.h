@@ -15,7 +15,7 @@
 #include <cstdint>
 
 #include "codec/fba_syntax.h"
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -13,9 +13,9 @@
 #include <array>
 #include <cstdint>
 
-#include "fba/bap_table.h"
-#include "fba/fap_frame.h"
-#include "fba/fap_table.h"
+#include "fba/standard/bap_table.h"
+#include "fba/standard/fap_frame.h"
+#include "fba/standard/fap_table.h"
 
 namespace fba::codec {
 

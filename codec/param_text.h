@@ -12,7 +12,7 @@
 
 #include "codec/atomic_file.h"
 #include "codec/text_reader.h"
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

@@ -81,7 +81,7 @@ bool LineReader::next_tokens() {
       scanned = static_cast<size_t>(end_ - data_);
       if (scanned > kMaxLineBytes) {
         ++line_number_;
-        fail(Errc::kSyntax, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+        (void)fail(Errc::kSyntax, "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
         return false;
       }
       if (!fill()) break;
@@ -105,7 +105,7 @@ bool LineReader::next_tokens() {
       const char* t = p;
       while (p < stop && !is_blank(*p)) ++p;
       if (token_count_ == kMaxTokens) {
-        fail(Errc::kSyntax, "more than " + std::to_string(kMaxTokens) + " fields on one line");
+        (void)fail(Errc::kSyntax, "more than " + std::to_string(kMaxTokens) + " fields on one line");
         return false;
       }
       tokens_[token_count_++] = std::string_view(t, static_cast<size_t>(p - t));

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::codec {
 

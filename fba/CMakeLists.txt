@@ -1,33 +1,41 @@
-# fba_core: the face. Tables, FAPU, face model, muscles, jaw, rig, FAP -> rig.
-# No file formats, no printing. One concept per .h/.cpp pair; add yours here.
+# fba_core: the face (and, later, the body). No file formats, no printing.
+# Subfolders are layers; each includes only the ones before it:
+#   standard -> face -> muscles -> rig -> mapping -> eval
+# One concept per .h/.cpp pair; add yours to its layer's list.
 add_library(fba_core
-  status.cpp
-  feature_points.cpp
-  fap_table.cpp
-  bap_table.cpp
-  fapu.cpp
-  face.cpp
-  mesh_topology.cpp
-  face_check.cpp
-  fp_placement.cpp
-  fap_state.cpp
-  high_level_faps.cpp
-  face_variants.cpp
-  fap_fidelity.cpp
-  frame_check.cpp
-  muscle_table.cpp
-  linear_muscle.cpp
-  sphincter_muscle.cpp
-  influence_zone.cpp
-  jaw.cpp
-  mouth_cut.cpp
-  skin_binding.cpp
-  rig.cpp
-  fap_mapping.cpp
-  fap_joint_solve.cpp
-  animate.cpp
-  fold_limiter.cpp
-  interior_check.cpp
+  # standard/: the tables and units of ISO/IEC 14496-2 (FAPs, BAPs, FPs, FAPU), FAP state
+  standard/status.cpp
+  standard/feature_points.cpp
+  standard/fap_table.cpp
+  standard/bap_table.cpp
+  standard/fapu.cpp
+  standard/fap_state.cpp
+  standard/high_level_faps.cpp
+  # face/: a face mesh and its feature points: topology, checks, regions, FP placement, mouth cut
+  face/face.cpp
+  face/mesh_topology.cpp
+  face/face_check.cpp
+  face/face_regions.cpp
+  face/fp_placement.cpp
+  face/mouth_cut.cpp
+  # muscles/: Waters' muscles from the feature points: table, linear and sphincter fields, zones
+  muscles/muscle_table.cpp
+  muscles/linear_muscle.cpp
+  muscles/sphincter_muscle.cpp
+  muscles/influence_zone.cpp
+  # rig/: the animatable representation: fields + joints, jaw, skin bindings, fold limiter
+  rig/rig.cpp
+  rig/jaw.cpp
+  rig/skin_binding.cpp
+  rig/fold_limiter.cpp
+  # mapping/: FAPs -> rig: building and calibrating the rig, joint solve, per-frame animate
+  mapping/build_rig.cpp
+  mapping/fap_mapping.cpp
+  mapping/fap_joint_solve.cpp
+  mapping/animate.cpp
+  # eval/: checks a user runs on a face: FAP fidelity, per-frame sanity
+  eval/fap_fidelity.cpp
+  eval/frame_check.cpp
 )
 add_library(fba::core ALIAS fba_core)
 set_target_properties(fba_core PROPERTIES EXPORT_NAME core)

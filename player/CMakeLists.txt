@@ -1,42 +1,47 @@
-# fba_player: pixels and glTF. Rasterizer, PNG, glTF import/export, the command line.
+# fba_player: files and pixels. Subfolders are subsystems:
+#   io/ face files (glTF, OBJ, OFF, VRML, FDP sidecars)   render/ camera, rasterizer, PNG, video
+#   gltf/ the glTF exporter   playback/ streams -> frames, conformance runs
+#   cli/ the fbaplayer command line (the executable only, not the installed library)
 add_library(fba_player
-  cli_args.cpp
-  playback.cpp
-  cli_common.cpp
-  conform.cpp
-  png.cpp
-  camera.cpp
-  rasterizer.cpp
-  renderer.cpp
-  text_overlay.cpp
-  contact_sheet.cpp
-  video.cpp
-  image_file.cpp
-  mesh_builder.cpp
-  obj_face.cpp
-  off_face.cpp
-  vrml_face.cpp
-  gltf_face.cpp
-  face_io.cpp
-  gltf_export.cpp
+  io/image_file.cpp
+  io/mesh_builder.cpp
+  io/fdp_json.cpp
+  io/xface_fdp.cpp
+  io/obj_face.cpp
+  io/off_face.cpp
+  io/vrml_face.cpp
+  io/gltf_face.cpp
+  io/face_io.cpp
+  render/png.cpp
+  render/camera.cpp
+  render/rasterizer.cpp
+  render/renderer.cpp
+  render/text_overlay.cpp
+  render/contact_sheet.cpp
+  render/video.cpp
+  gltf/gltf_export.cpp
+  playback/playback.cpp
+  playback/conform.cpp
 )
 add_library(fba::player ALIAS fba_player)
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
 target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings ZLIB::ZLIB TinyGLTF::TinyGLTF Threads::Threads)
 
 add_executable(fbaplayer
-  main.cpp
-  cli_render.cpp
-  cli_face.cpp
-  cli_info.cpp
-  cli_convert.cpp
-  cli_conform.cpp
-  cli_eval.cpp
-  cli_sheet.cpp
-  cli_decode.cpp
-  cli_encode.cpp
-  cli_info_fba.cpp
-  cli_export.cpp
-  cli_muscles.cpp
+  cli/main.cpp
+  cli/cli_args.cpp
+  cli/cli_common.cpp
+  cli/cli_render.cpp
+  cli/cli_face.cpp
+  cli/cli_info.cpp
+  cli/cli_info_fba.cpp
+  cli/cli_convert.cpp
+  cli/cli_conform.cpp
+  cli/cli_eval.cpp
+  cli/cli_sheet.cpp
+  cli/cli_decode.cpp
+  cli/cli_encode.cpp
+  cli/cli_export.cpp
+  cli/cli_muscles.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

@@ -1,18 +1,30 @@
 # Tests: GoogleTest through CTest. Tests that need ../shared skip cleanly when
-# it is absent (see tests/shared_data.h). Each concept has its own test file;
+# it is absent (see tests/support/shared_data.h). Each concept has its own test file;
 # add yours with fba_add_test(NAME file.cpp ...).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(FBA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared reference data folder")
 
+# Test and benchmark support (face variants, interior check, evaluation faces,
+# recognition harness, shared-data and CLI helpers): not installed.
+add_library(fba_test_support STATIC
+  support/face_variants.cpp
+  support/interior_check.cpp
+  support/eval_faces.cpp
+  support/muscle_recognition.cpp
+)
+target_link_libraries(fba_test_support PUBLIC fba_player fba_codec fba_core PRIVATE fba_warnings)
+target_include_directories(fba_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(fba_test_support PUBLIC
+  FBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FBA_SHARED_DIR="${FBA_SHARED_DIR}")
+
 function(fba_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE fba_player fba_codec fba_core fba_warnings GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE fba_test_support fba_player fba_codec fba_core fba_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
-    FBA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FBA_SHARED_DIR="${FBA_SHARED_DIR}"
     FBA_BINARY_DIR="${PROJECT_BINARY_DIR}"
     FBAPLAYER_PATH="$<TARGET_FILE:fbaplayer>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -26,10 +38,10 @@ fba_add_test(test_conform test_conform.cpp)
 fba_add_test(test_fap_state test_fap_state.cpp)
 fba_add_test(test_high_level_faps test_high_level_faps.cpp)
 fba_add_test(test_face_variants test_face_variants.cpp)
-fba_add_test(test_muscle_recognition test_muscle_recognition.cpp eval/muscle_recognition.cpp eval/eval_faces.cpp)
-fba_add_test(test_fap_fidelity test_fap_fidelity.cpp eval/eval_faces.cpp)
-fba_add_test(test_real_streams test_real_streams.cpp eval/eval_faces.cpp)
-fba_add_test(test_interior test_interior.cpp eval/eval_faces.cpp)
+fba_add_test(test_muscle_recognition test_muscle_recognition.cpp)
+fba_add_test(test_fap_fidelity test_fap_fidelity.cpp)
+fba_add_test(test_real_streams test_real_streams.cpp)
+fba_add_test(test_interior test_interior.cpp)
 fba_add_test(test_png test_png.cpp)
 fba_add_test(test_rasterizer test_rasterizer.cpp)
 fba_add_test(test_contact_sheet test_contact_sheet.cpp)
@@ -44,8 +56,8 @@ fba_add_test(test_muscles test_muscles.cpp)
 fba_add_test(test_jaw test_jaw.cpp)
 fba_add_test(test_mouth_cut test_mouth_cut.cpp)
 fba_add_test(test_fap_mapping test_fap_mapping.cpp)
-fba_add_test(test_fap_joint test_fap_joint.cpp eval/eval_faces.cpp)
-fba_add_test(test_fold_limiter test_fold_limiter.cpp eval/eval_faces.cpp)
+fba_add_test(test_fap_joint test_fap_joint.cpp)
+fba_add_test(test_fold_limiter test_fold_limiter.cpp)
 fba_add_test(test_fba_conformance test_fba_conformance.cpp)
 fba_add_test(test_fba_encoder test_fba_encoder.cpp)
 fba_add_test(test_bit_io test_bit_io.cpp)

@@ -13,7 +13,7 @@
 #include "codec/fap_text.h"
 #include "codec/fba_encoder.h"
 #include "codec/fba_ranges.h"
-#include "fba/bap_table.h"
+#include "fba/standard/bap_table.h"
 
 namespace fba::test {
 namespace {

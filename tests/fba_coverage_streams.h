@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "fba/status.h"
+#include "fba/standard/status.h"
 
 namespace fba::test {
 

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "player/conform.h"
-#include "tests/cli_run.h"
-#include "tests/shared_data.h"
+#include "player/playback/conform.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/shared_data.h"
 
 namespace fs = std::filesystem;
 

@@ -1,6 +1,6 @@
 // Contact sheet frame choice and layout, bitmap text, and the ffmpeg video writer
 // (skipped where ffmpeg is not installed).
-#include "player/contact_sheet.h"
+#include "player/render/contact_sheet.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include "player/text_overlay.h"
-#include "player/video.h"
+#include "player/render/text_overlay.h"
+#include "player/render/video.h"
 
 namespace fba::player {
 namespace {

@@ -7,12 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include "codec/fdp_json.h"
-#include "codec/xface_fdp.h"
-#include "fba/face_check.h"
-#include "player/face_io.h"
-#include "player/gltf_face.h"
-#include "tests/shared_data.h"
+#include "player/io/fdp_json.h"
+#include "player/io/xface_fdp.h"
+#include "fba/face/face_check.h"
+#include "player/io/face_io.h"
+#include "player/io/gltf_face.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "fba/face_variants.h"
-#include "fba/mesh_topology.h"
+#include "tests/support/face_variants.h"
+#include "fba/face/mesh_topology.h"
 
 namespace fba {
 namespace {

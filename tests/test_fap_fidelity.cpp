@@ -11,11 +11,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "fba/fap_fidelity.h"
-#include "fba/high_level_faps.h"
-#include "fba/rig.h"
-#include "tests/eval/eval_faces.h"
-#include "tests/shared_data.h"
+#include "fba/eval/fap_fidelity.h"
+#include "fba/standard/high_level_faps.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {
@@ -84,7 +85,7 @@ TEST_P(FapFidelity, EveryFapMovesItsFeaturePointFoldFree) {
 }
 
 // Issue 6: at every FAP's range extremes no triangle flips (the fold limiter,
-// fba/fold_limiter.h, scales back fields and the jaw where they would fold the
+// fba/rig/fold_limiter.h, scales back fields and the jaw where they would fold the
 // skin or the tongue; this check is count_flipped_skinned, independent of it)
 // and no vertex moves more than 2 x the largest target displacement.
 TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {

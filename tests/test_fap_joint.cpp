@@ -1,4 +1,4 @@
-// Joint calibration of overlapping FAPs (fba/rig.h FapGroup, fap_mapping.cpp):
+// Joint calibration of overlapping FAPs (fba/rig/rig.h FapGroup, fap_mapping.cpp):
 // the lip FAPs form a group on every sample face; a FAP alone poses exactly as
 // without the joint solve; FAPs acting together (expressions, visemes, the
 // frames of the sample streams) move each FP closer to its own target than
@@ -12,13 +12,14 @@
 #include <glm/geometric.hpp>
 
 #include "codec/fap_text.h"
-#include "fba/animate.h"
-#include "fba/fap_fidelity.h"
-#include "fba/fap_state.h"
-#include "fba/high_level_faps.h"
-#include "fba/rig.h"
-#include "tests/eval/eval_faces.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/animate.h"
+#include "fba/eval/fap_fidelity.h"
+#include "fba/standard/fap_state.h"
+#include "fba/standard/high_level_faps.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

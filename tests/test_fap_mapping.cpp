@@ -12,9 +12,10 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "fba/animate.h"
-#include "fba/fap_mapping.h"
-#include "tests/rig_test_faces.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/animate.h"
+#include "fba/mapping/fap_mapping.h"
+#include "tests/support/rig_test_faces.h"
 
 namespace fba {
 namespace {
@@ -159,7 +160,7 @@ TEST(FapMapping, MusclesAloneByVariant) {
   }
 }
 
-// closes_opening (fba/fold_limiter.h): a triangle closing an opening of the mesh
+// closes_opening (fba/rig/fold_limiter.h): a triangle closing an opening of the mesh
 // must stretch (or fold) when the opening opens; not counted.
 
 bool flipped(const glm::vec3& a0, const glm::vec3& b0, const glm::vec3& c0, const glm::vec3& a1, const glm::vec3& b1,

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "fba/fap_state.h"
+#include "fba/standard/fap_state.h"
 
 namespace fba {
 namespace {

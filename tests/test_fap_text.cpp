@@ -13,7 +13,7 @@
 
 #include "codec/bap_text.h"
 #include "codec/fap_text.h"
-#include "tests/shared_data.h"
+#include "tests/support/shared_data.h"
 
 namespace fs = std::filesystem;
 

@@ -9,7 +9,7 @@
 #include "codec/bap_text.h"
 #include "codec/fap_text.h"
 #include "codec/fba_decoder.h"
-#include "tests/shared_data.h"
+#include "tests/support/shared_data.h"
 
 namespace fba::codec {
 namespace {

@@ -15,7 +15,7 @@
 #include "codec/fap_text.h"
 #include "codec/fba_decoder.h"
 #include "tests/fba_coverage_streams.h"
-#include "tests/shared_data.h"
+#include "tests/support/shared_data.h"
 
 namespace fba::test {
 namespace {

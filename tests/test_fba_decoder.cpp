@@ -16,7 +16,7 @@
 #include "codec/fap_source.h"
 #include "codec/fba_decoder.h"
 #include "codec/fba_encoder.h"
-#include "tests/shared_data.h"
+#include "tests/support/shared_data.h"
 
 namespace fba::codec {
 namespace {

@@ -14,7 +14,7 @@
 #include "codec/fba_decoder.h"
 #include "codec/fba_encoder.h"
 #include "codec/fba_ranges.h"
-#include "tests/shared_data.h"
+#include "tests/support/shared_data.h"
 
 namespace fba::codec {
 namespace {

@@ -1,8 +1,8 @@
-// The fold limiter's cell bound (fba/fold_limiter.h): it never clears a cell
+// The fold limiter's cell bound (fba/rig/fold_limiter.h): it never clears a cell
 // that folds. Checked on random triangles, skin weights, joint transforms and
 // displacements against the lemma it rests on (N0'·N1 ≥ |N0'|² (1 − 2Q − Q²)),
 // and on random Song poses (fields, jaw, head, eyes) against the independent
-// fold count of fba/fap_fidelity.h.
+// fold count of fba/eval/fap_fidelity.h.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,11 +14,12 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "fba/animate.h"
-#include "fba/fap_fidelity.h"
-#include "fba/fold_limiter.h"
-#include "tests/eval/eval_faces.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/animate.h"
+#include "fba/eval/fap_fidelity.h"
+#include "fba/rig/fold_limiter.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

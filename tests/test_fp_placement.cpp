@@ -1,6 +1,6 @@
 // FP placement: the reusable pieces on synthetic meshes, and the whole
 // placement on the MediaPipe face against its hand-made reference.
-#include "fba/fp_placement.h"
+#include "fba/face/fp_placement.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,9 +11,9 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "fba/face_check.h"
-#include "player/face_io.h"
-#include "tests/shared_data.h"
+#include "fba/face/face_check.h"
+#include "player/io/face_io.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

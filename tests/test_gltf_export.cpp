@@ -28,14 +28,15 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
-#include "fba/animate.h"
-#include "fba/fap_mapping.h"
-#include "fba/rig.h"
-#include "player/gltf_export.h"
-#include "player/gltf_face.h"
-#include "player/playback.h"
-#include "tests/rig_test_faces.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/animate.h"
+#include "fba/mapping/fap_mapping.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/gltf/gltf_export.h"
+#include "player/io/gltf_face.h"
+#include "player/playback/playback.h"
+#include "tests/support/rig_test_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

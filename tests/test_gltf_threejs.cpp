@@ -28,16 +28,17 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fba/animate.h"
-#include "fba/fap_mapping.h"
-#include "fba/rig.h"
-#include "player/camera.h"
-#include "player/gltf_export.h"
-#include "player/image_file.h"
-#include "player/png.h"
-#include "player/renderer.h"
-#include "tests/rig_test_faces.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/animate.h"
+#include "fba/mapping/fap_mapping.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/render/camera.h"
+#include "player/gltf/gltf_export.h"
+#include "player/io/image_file.h"
+#include "player/render/png.h"
+#include "player/render/renderer.h"
+#include "tests/support/rig_test_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {
@@ -260,9 +261,9 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
                 frames[i] / 25.0, iou);
     EXPECT_GT(iou, 0.95) << "frame " << frames[i];
     if (std::getenv("FBA_KEEP_THREEJS")) {
-      player::write_png((dir / ("ours_" + std::to_string(frames[i]) + ".png")).string(), ours);
-      player::write_png((dir / ("threejs_" + std::to_string(frames[i]) + ".png")).string(), theirs);
-      player::write_png((dir / ("diff_" + std::to_string(frames[i]) + ".png")).string(), diff);
+      (void)player::write_png((dir / ("ours_" + std::to_string(frames[i]) + ".png")).string(), ours);
+      (void)player::write_png((dir / ("threejs_" + std::to_string(frames[i]) + ".png")).string(), theirs);
+      (void)player::write_png((dir / ("diff_" + std::to_string(frames[i]) + ".png")).string(), diff);
     }
   }
   if (std::getenv("FBA_KEEP_THREEJS"))

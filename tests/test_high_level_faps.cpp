@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "codec/fap_profiles.h"
-#include "fba/high_level_faps.h"
-#include "tests/shared_data.h"
+#include "fba/standard/high_level_faps.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

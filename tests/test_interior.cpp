@@ -1,19 +1,20 @@
-// Inner meshes stay inside the skin (fba/interior_check.h): the checker itself
+// Inner meshes stay inside the skin (tests/support/interior_check.h): the checker itself
 // on a synthetic head, then every default expression and viseme on every
 // sample face (found by looking at Song's visemes oh and ou, where the mouth bag
 // and the upper teeth showed through the cheeks; the real streams are checked
 // in test_real_streams.cpp).
-#include "fba/interior_check.h"
+#include "tests/support/interior_check.h"
 
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
-#include "fba/animate.h"
-#include "fba/fap_fidelity.h"
-#include "fba/fold_limiter.h"
-#include "fba/high_level_faps.h"
-#include "tests/eval/eval_faces.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/animate.h"
+#include "fba/eval/fap_fidelity.h"
+#include "fba/rig/fold_limiter.h"
+#include "fba/standard/high_level_faps.h"
+#include "tests/support/eval_faces.h"
 
 namespace fba {
 namespace {
@@ -151,7 +152,7 @@ TEST_P(InteriorFaces, ExpressionsAndVisemesKeepInnerMeshesInside) {
     if (teeth) {
       EXPECT_GT(r.checked, 0) << GetParam() << " " << label;
     }
-    // A mouth bag bound to the lips (fba/skin_binding.h) folds nowhere, even
+    // A mouth bag bound to the lips (fba/rig/skin_binding.h) folds nowhere, even
     // without the fold limiter.
     animate(rig, values, &raw);
     for (size_t m = 0; m < rig.skin_bindings.size(); ++m) {

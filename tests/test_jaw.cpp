@@ -6,9 +6,10 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "fba/animate.h"
-#include "fba/jaw.h"
-#include "tests/rig_test_faces.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/animate.h"
+#include "fba/rig/jaw.h"
+#include "tests/support/rig_test_faces.h"
 
 namespace fba {
 namespace {
@@ -74,7 +75,7 @@ void check_opening(const std::string& name, const Face& face, bool expect_walk) 
 TEST(Jaw, OpeningMovesChinAndLowerLipOnly) {
   FBA_REQUIRE_SHARED();
   // Every sample face walks the paper's contour: cgal-head's closed mouth is
-  // cut open when it is loaded (fba/mouth_cut.h).
+  // cut open when it is loaded (fba/face/mouth_cut.h).
   for (const auto& [name, face] : test::rig_test_faces()) check_opening(name, face, true);
 }
 

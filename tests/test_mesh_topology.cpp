@@ -1,5 +1,5 @@
 // Tests of fba/mesh_topology: edges, neighbours, boundary loops, components, defects.
-#include "fba/mesh_topology.h"
+#include "fba/face/mesh_topology.h"
 
 #include <algorithm>
 #include <set>

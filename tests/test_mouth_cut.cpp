@@ -1,4 +1,4 @@
-// Mouth cut (fba/mouth_cut.h): a closed mouth is cut open along its mouth line.
+// Mouth cut (fba/face/mouth_cut.h): a closed mouth is cut open along its mouth line.
 // A synthetic closed-mouth grid (with a UV seam crossing the mouth) checks the
 // cut exactly; cgal-head (closed mouth, samples/faces) checks the whole
 // pipeline: load_face cuts it, a glTF round trip keeps the cut, the variants
@@ -12,17 +12,18 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "fba/animate.h"
-#include "fba/face_variants.h"
-#include "fba/fapu.h"
-#include "fba/influence_zone.h"
-#include "fba/mesh_topology.h"
-#include "fba/mouth_cut.h"
-#include "fba/rig.h"
-#include "player/face_io.h"
-#include "player/gltf_face.h"
-#include "tests/rig_test_faces.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/animate.h"
+#include "tests/support/face_variants.h"
+#include "fba/standard/fapu.h"
+#include "fba/muscles/influence_zone.h"
+#include "fba/face/mesh_topology.h"
+#include "fba/face/mouth_cut.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
+#include "player/io/gltf_face.h"
+#include "tests/support/rig_test_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "fba/face_variants.h"
-#include "tests/eval/eval_faces.h"
-#include "tests/shared_data.h"
-#include "tests/eval/muscle_recognition.h"
+#include "tests/support/face_variants.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/shared_data.h"
+#include "tests/support/muscle_recognition.h"
 
 namespace fba {
 namespace {
@@ -82,7 +82,7 @@ TEST(MuscleRecognition, CorrectedTableRecognisesEveryMuscleInEveryClass) {
     if (f.find(": jaw:") == std::string::npos && shown++ < 60) ADD_FAILURE() << f;
 }
 
-// cgal-head's closed mouth is cut open when it is loaded (fba/mouth_cut.h), so
+// cgal-head's closed mouth is cut open when it is loaded (fba/face/mouth_cut.h), so
 // its jaw opens the lips like the other faces'.
 TEST(MuscleRecognition, JawOpensTheLowerFaceOnly) {
   FBA_REQUIRE_SAMPLE_FACES();

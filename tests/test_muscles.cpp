@@ -9,15 +9,16 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "fba/animate.h"
-#include "fba/face_variants.h"
-#include "fba/influence_zone.h"
-#include "fba/linear_muscle.h"
-#include "fba/mesh_topology.h"
-#include "fba/muscle_table.h"
-#include "fba/rig.h"
-#include "fba/sphincter_muscle.h"
-#include "tests/rig_test_faces.h"
+#include "fba/mapping/animate.h"
+#include "tests/support/face_variants.h"
+#include "fba/muscles/influence_zone.h"
+#include "fba/muscles/linear_muscle.h"
+#include "fba/face/mesh_topology.h"
+#include "fba/muscles/muscle_table.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "fba/muscles/sphincter_muscle.h"
+#include "tests/support/rig_test_faces.h"
 
 namespace fba {
 namespace {

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "codec/stream_compare.h"
-#include "player/playback.h"
-#include "tests/shared_data.h"
+#include "player/playback/playback.h"
+#include "tests/support/shared_data.h"
 
 namespace fs = std::filesystem;
 

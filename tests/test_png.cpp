@@ -1,7 +1,7 @@
 // PNG writer: chunk layout, CRC-32 and Adler-32 checked by independent code
 // (bitwise CRC, plain Adler sums), pixels round-tripped through zlib inflate and
 // PNG unfiltering, pngcheck on written files when it is installed.
-#include "player/png.h"
+#include "player/render/png.h"
 
 #include <cstdio>
 #include <cstdlib>

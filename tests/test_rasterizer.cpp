@@ -1,7 +1,7 @@
 // Rasterizer: exact coverage of shared edges (every sample of a tiled area
 // covered exactly once), depth test order independence, perspective-correct
 // interpolation, projection conventions; camera framing.
-#include "player/rasterizer.h"
+#include "player/render/rasterizer.h"
 
 #include <cstdio>
 #include <random>
@@ -11,7 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "player/camera.h"
+#include "player/render/camera.h"
 
 namespace fba::player {
 namespace {

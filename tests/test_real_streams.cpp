@@ -1,8 +1,8 @@
 // Real streams (issue 6): every .fap under shared/data/fap and the reference
 // decodes in shared/conformance/fba/expected animate every sample face without
 // a flipped skin triangle (beyond its skinning), an exploded vertex
-// (fba/frame_check.h) or an inner-mouth vertex showing through the skin
-// (fba/interior_check.h); the decoded yes_0 stream nods (head pitch dominates
+// (fba/eval/frame_check.h) or an inner-mouth vertex showing through the skin
+// (tests/support/interior_check.h); the decoded yes_0 stream nods (head pitch dominates
 // head yaw).
 #include <gtest/gtest.h>
 
@@ -13,14 +13,15 @@
 #include <glm/geometric.hpp>
 
 #include "codec/fap_text.h"
-#include "fba/animate.h"
-#include "fba/face_variants.h"
-#include "fba/fap_state.h"
-#include "fba/frame_check.h"
-#include "fba/high_level_faps.h"
-#include "fba/interior_check.h"
-#include "tests/eval/eval_faces.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/animate.h"
+#include "tests/support/face_variants.h"
+#include "fba/standard/fap_state.h"
+#include "fba/eval/frame_check.h"
+#include "fba/standard/high_level_faps.h"
+#include "tests/support/interior_check.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {
@@ -41,7 +42,7 @@ std::vector<fs::path> real_streams() {
 struct StreamResult {
   std::int64_t frames = 0;
   int flipped_frames = 0, exploded_frames = 0;
-  int poke_frames = 0, worst_pokes = 0;  // frames with an inner-mouth vertex showing through the skin (fba/interior_check.h)
+  int poke_frames = 0, worst_pokes = 0;  // frames with an inner-mouth vertex showing through the skin (tests/support/interior_check.h)
   int worst_flips = 0;
   double worst_ratio = 0;  // max move / bound
   std::int64_t first_bad_frame = -1;
@@ -84,7 +85,7 @@ Status play(const Face& face, const Rig& rig, const fs::path& path, StreamResult
 
 class RealStreams : public ::testing::TestWithParam<std::string> {};
 
-// Frames that would fold the skin are limited by animate() (fba/fold_limiter.h);
+// Frames that would fold the skin are limited by animate() (fba/rig/fold_limiter.h);
 // the check here is independent of the limiter (count_flipped_skinned).
 TEST_P(RealStreams, AnimateWithoutFlipsOrExplosions) {
   FBA_REQUIRE_SHARED();

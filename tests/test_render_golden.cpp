@@ -29,14 +29,15 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "fba/animate.h"
-#include "fba/high_level_faps.h"
-#include "fba/rig.h"
-#include "player/face_io.h"
-#include "player/image_file.h"
-#include "player/png.h"
-#include "player/renderer.h"
-#include "shared_data.h"
+#include "fba/mapping/animate.h"
+#include "fba/standard/high_level_faps.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
+#include "player/io/image_file.h"
+#include "player/render/png.h"
+#include "player/render/renderer.h"
+#include "tests/support/shared_data.h"
 
 namespace fba::player {
 namespace {
@@ -146,7 +147,7 @@ TEST_P(RenderGolden, MatchesGolden) {
   const double pixels = static_cast<double>(im.width) * im.height;
   const double mean = sum / (pixels * 3);
   const bool ok = off <= 0.005 * pixels && mean < 1.5;
-  if (!ok) write_png((fs::path(FBA_BINARY_DIR) / ("render_actual_" + file)).string(), im);
+  if (!ok) (void)write_png((fs::path(FBA_BINARY_DIR) / ("render_actual_" + file)).string(), im);
   EXPECT_TRUE(ok) << file << ": " << off << " pixels off by > 16, mean abs difference " << mean
                   << " (actual written to " << FBA_BINARY_DIR << "/render_actual_" << file << ")";
 }

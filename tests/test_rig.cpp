@@ -9,9 +9,10 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "fba/animate.h"
-#include "fba/rig.h"
-#include "tests/rig_test_faces.h"
+#include "fba/mapping/animate.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "tests/support/rig_test_faces.h"
 
 namespace fba {
 namespace {

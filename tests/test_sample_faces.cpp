@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "fba/face_check.h"
-#include "fba/fp_placement.h"
-#include "player/face_io.h"
-#include "tests/shared_data.h"
+#include "fba/face/face_check.h"
+#include "fba/face/fp_placement.h"
+#include "player/io/face_io.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

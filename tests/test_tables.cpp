@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "fba/fap_table.h"
-#include "fba/fapu.h"
-#include "fba/feature_points.h"
+#include "fba/standard/fap_table.h"
+#include "fba/standard/fapu.h"
+#include "fba/standard/feature_points.h"
 
 namespace fba {
 namespace {

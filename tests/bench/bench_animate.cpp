@@ -13,10 +13,11 @@
 #include <cstdio>
 
 #include "codec/fap_text.h"
-#include "fba/animate.h"
-#include "fba/fap_state.h"
-#include "fba/high_level_faps.h"
-#include "tests/eval/eval_faces.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/animate.h"
+#include "fba/standard/fap_state.h"
+#include "fba/standard/high_level_faps.h"
+#include "tests/support/eval_faces.h"
 
 namespace {
 

@@ -128,7 +128,7 @@ void BM_Encode100kFrames68Faps(benchmark::State& state) {
   {
     FbaDecoder d;
     const auto& b = long_stream();
-    d.open_memory(b.data(), b.size(), "bench");
+    if (!d.open_memory(b.data(), b.size(), "bench").ok()) state.SkipWithError("open_memory failed");
     StreamFrame f;
     while (d.next_frame(&f)) frames.push_back(f);
   }

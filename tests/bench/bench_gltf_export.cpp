@@ -21,11 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "fba/fap_mapping.h"
-#include "fba/rig.h"
-#include "player/face_io.h"
-#include "player/gltf_export.h"
-#include "player/playback.h"
+#include "fba/mapping/fap_mapping.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
+#include "player/gltf/gltf_export.h"
+#include "player/playback/playback.h"
 
 namespace {
 

@@ -14,11 +14,12 @@
 #include <string>
 #include <thread>
 
-#include "fba/animate.h"
-#include "fba/rig.h"
-#include "player/face_io.h"
-#include "player/png.h"
-#include "player/renderer.h"
+#include "fba/mapping/animate.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
+#include "player/render/png.h"
+#include "player/render/renderer.h"
 
 namespace {
 
@@ -83,7 +84,7 @@ void BM_Render(benchmark::State& state) {
   animate(sc.rig, v, &frame);
   Image im;
   for (auto _ : state) {
-    r.render(frame.positions, &im);
+    if (!r.render(frame.positions, &im).ok()) state.SkipWithError("render failed");
     benchmark::DoNotOptimize(im.rgba.data());
   }
   state.SetItemsProcessed(state.iterations());
@@ -102,7 +103,7 @@ void BM_AnimateRender(benchmark::State& state) {
   for (auto _ : state) {
     pose(i++, &v);
     animate(sc.rig, v, &frame);
-    r.render(frame.positions, &im);
+    if (!r.render(frame.positions, &im).ok()) state.SkipWithError("render failed");
     benchmark::DoNotOptimize(im.rgba.data());
   }
   state.SetItemsProcessed(state.iterations());
@@ -133,14 +134,14 @@ void BM_EncodePng(benchmark::State& state) {
   pose(10, &v);
   animate(sc.rig, v, &frame);
   Image im;
-  r.render(frame.positions, &im);
+  if (!r.render(frame.positions, &im).ok()) state.SkipWithError("render failed");
   player::PngOptions po;
   po.fast = state.range(0) < 0;
   po.compression_level = po.fast ? 6 : static_cast<int>(state.range(0));
   std::vector<std::uint8_t> png;
   player::PngEncoder encoder;
   for (auto _ : state) {
-    encoder.encode(im, po, &png);
+    if (!encoder.encode(im, po, &png).ok()) state.SkipWithError("encode failed");
     benchmark::DoNotOptimize(png.data());
   }
   state.counters["bytes"] = static_cast<double>(png.size());
@@ -164,8 +165,8 @@ void BM_EndToEnd(benchmark::State& state) {
   for (auto _ : state) {
     pose(i++, &v);
     animate(sc.rig, v, &frame);
-    r.render(frame.positions, &im);
-    png.write(path, im);
+    if (!r.render(frame.positions, &im).ok()) state.SkipWithError("render failed");
+    if (!png.write(path, im).ok()) state.SkipWithError("write failed");
   }
   std::remove(path.c_str());
   state.SetItemsProcessed(state.iterations());

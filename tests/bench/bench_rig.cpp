@@ -8,10 +8,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "fba/animate.h"
-#include "fba/face_variants.h"
-#include "fba/rig.h"
-#include "player/face_io.h"
+#include "fba/mapping/animate.h"
+#include "tests/support/face_variants.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
 
 namespace fba {
 namespace {

@@ -12,7 +12,7 @@
 #include <cstdlib>
 
 #include "codec/fap_text.h"
-#include "fba/fap_table.h"
+#include "fba/standard/fap_table.h"
 
 int main(int argc, char** argv) {
   if (argc < 3) {

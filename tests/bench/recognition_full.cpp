@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "fba/face_variants.h"
-#include "tests/eval/eval_faces.h"
-#include "tests/eval/muscle_recognition.h"
+#include "tests/support/face_variants.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/muscle_recognition.h"
 
 int main(int argc, char** argv) {
   const int per_class = argc > 1 ? std::atoi(argv[1]) : 6;

@@ -1,13 +1,13 @@
-// libFuzzer harness for the FDP readers: the sidecar JSON (codec/fdp_json.h)
-// and Xface .fdp XML (codec/xface_fdp.h). Both get every input; a parsed
+// libFuzzer harness for the FDP readers: the sidecar JSON (player/io/fdp_json.h)
+// and Xface .fdp XML (player/io/xface_fdp.h). Both get every input; a parsed
 // sidecar is also applied to a small face (bindings, roles, index checks).
 // Seeds: scripts/faces/*.json, ../shared/data/faces/song/song.fdp, ../shared/data/fdp/alice.fdp.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
-#include "codec/fdp_json.h"
-#include "codec/xface_fdp.h"
+#include "player/io/fdp_json.h"
+#include "player/io/xface_fdp.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "codec/fap_text.h"
-#include "fba/fap_table.h"
+#include "fba/standard/fap_table.h"
 
 int main() {
   std::string mask;

@@ -1,0 +1,307 @@
+#include "fba/mapping/build_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "fba/mapping/fap_mapping.h"
+#include "fba/rig/skin_binding.h"
+
+namespace fba {
+namespace {
+
+int nearest_vertex(const Mesh& mesh, const glm::vec3& p) {
+  int best = -1;
+  float best_d = std::numeric_limits<float>::infinity();
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::vec3 d = mesh.positions[v] - p;
+    const float dd = glm::dot(d, d);
+    if (dd < best_d) {
+      best_d = dd;
+      best = static_cast<int>(v);
+    }
+  }
+  return best;
+}
+
+// For meshes that follow the skin (eyebrows): each vertex bound to its nearest
+// skin vertex with weight 1. Other meshes get empty entries.
+std::vector<SkinBinding> skin_followers(const Face& face, int skin) {
+  std::vector<SkinBinding> follow(face.meshes.size());
+  for (size_t m = 0; m < face.meshes.size(); ++m) {
+    const Mesh& mesh = face.meshes[m];
+    if (mesh.role != MeshRole::kOther || mesh.follows != Attachment::kSkin) continue;
+    SkinBinding& b = follow[m];
+    b.start.push_back(0);
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      const int s = nearest_vertex(face.meshes[skin], mesh.positions[v]);
+      if (s >= 0) {
+        b.skin.push_back(static_cast<std::uint32_t>(s));
+        b.weight.push_back(1.0f);
+      }
+      b.start.push_back(static_cast<std::uint32_t>(b.skin.size()));
+    }
+  }
+  return follow;
+}
+
+glm::vec3 mesh_centre(const Mesh& mesh) {
+  glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  for (const glm::vec3& p : mesh.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return 0.5f * (lo + hi);
+}
+
+}  // namespace
+
+// Based on: DESIGN.md "The face rig" (Wang summation: every muscle is its field
+// on the neutral mesh) and paper §4.2-4.3; joint placement as stated in rig.h.
+Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
+  Rig rig;
+  rig.variant = options.variant;
+  rig.skin_mesh = face.find_mesh(MeshRole::kSkin);
+  if (rig.skin_mesh < 0) return Status::error(Errc::kInvalidArgument, "face '" + face.name + "' has no skin mesh");
+  for (const Mesh& m : face.meshes) rig.neutral.push_back(m.positions);
+  if (Status s = compute_fapu(face.fp_lookup(), &rig.fapu); !s) return s;
+  const Mesh& skin = face.meshes[rig.skin_mesh];
+  if (Status s = build_topology(skin, &rig.skin_topology); !s) return s;
+  for (const Mesh& m : face.meshes) rig.triangles.push_back(m.triangles);
+  if (Status s = compute_face_regions(face, rig.skin_mesh, rig.skin_topology, rig.fapu, &rig.regions); !s) return s;
+  if (!rig.regions.has_mouth) rig.notes.push_back("no inner-lip FPs: zones are not cut at the mouth");
+  if (rig.regions.mouth_loop < 0 && rig.regions.has_mouth)
+    rig.notes.push_back("mouth closed in the mesh: the mouth line cuts the zones");
+
+  // Feature point vertices.
+  rig.fp_vertex.assign(kNumFeaturePoints, -1);
+  rig.fp_mesh.assign(kNumFeaturePoints, -1);
+  for (int d = 0; d < kNumFeaturePoints; ++d) {
+    const auto& fp = face.fps[d];
+    if (!fp) continue;
+    if (fp->mesh >= 0 && fp->mesh < static_cast<int>(face.meshes.size()) && fp->vertex >= 0 &&
+        fp->vertex < static_cast<int>(face.meshes[fp->mesh].positions.size())) {
+      rig.fp_mesh[d] = fp->mesh;
+      rig.fp_vertex[d] = fp->vertex;
+    } else {
+      rig.fp_mesh[d] = rig.skin_mesh;
+      rig.fp_vertex[d] = nearest_vertex(skin, fp->position);
+    }
+  }
+
+  // Brows and lashes follow the skin, a mouth bag the lips (disjoint: by attachment).
+  rig.skin_bindings = skin_followers(face, rig.skin_mesh);
+  {
+    std::vector<SkinBinding> lips = bind_to_lips(face, rig.skin_mesh, rig.regions, rig.fapu);
+    for (size_t m = 0; m < lips.size(); ++m)
+      if (!lips[m].empty()) rig.skin_bindings[m] = std::move(lips[m]);
+  }
+  const FpLookup lookup = face.fp_lookup();
+  const auto& table = muscle_table(options.variant);
+
+  // Muscles. Full contraction: a muscle shortens by up to a quarter of its
+  // length (a sphincter closes by a quarter of its semi-minor axis), the
+  // recognition criterion (tests/support/muscle_recognition.h). A linear field is
+  // faded towards its cuts (fade_field_at_cuts); otherwise the fields keep
+  // their analytic falloff, which reaches 0 at the zone's edge (the cone, Rf,
+  // the ellipsoid's rim): a Laplacian smoothing of the deltas folded the skin
+  // of irregular meshes and turned sphincter deltas near the epicentre away
+  // from it. Every field is relaxed until no triangle folds up to kFoldMargin
+  // times full contraction (relax_field_folds).
+  constexpr double kFullContraction = 0.25;
+  constexpr double kFoldMargin = 1.25;
+  constexpr double kFadeWidth = 2.0;
+  constexpr int kFoldIterations = 400;
+  for (int mi = 0; mi < kNumMuscles; ++mi) {
+    const MuscleDef& def = table[mi];
+    glm::dvec3 k[3];
+    bool ok = true;
+    for (int i = 0; i < 3 && ok; ++i) {
+      const Status s = evaluate(def.key[i], lookup, &k[i]);
+      if (!s) {
+        rig.notes.push_back(std::string(def.name) + ": left out, " + s.message);
+        ok = false;
+      }
+    }
+    if (!ok) continue;
+    if (def.kind == MuscleKind::kLinear) {
+      MuscleInstance inst;
+      inst.def = mi;
+      inst.kind = def.kind;
+      inst.linear = make_linear_muscle(k[0], k[1], k[2]);
+      inst.paper_zone = paper_zone(skin, inst.linear);
+      DisplacementField f;
+      f.name = def.name;
+      f.kind = FieldKind::kMuscle;
+      f.muscle = mi;
+      FieldPart part;
+      part.mesh = rig.skin_mesh;
+      for (std::uint32_t v : compute_zone(skin, rig.skin_topology, rig.regions, inst.linear, def.cut, def.side)) {
+        const glm::dvec3 d = displacement(inst.linear, glm::dvec3(skin.positions[v]));
+        if (glm::length(d) <= 0.0) continue;
+        part.vertices.push_back(v);
+        part.deltas.push_back(glm::vec3(d));
+      }
+      if (part.vertices.empty()) rig.notes.push_back(std::string(def.name) + ": empty zone");
+      {
+        // The cut: vertices of the paper's zone that the muscle's zone leaves out.
+        // The fade is kFadeWidth times as wide as the largest of them would move
+        // at full contraction: a raised-cosine ramp of width W has slope at most
+        // π/(2W), so skin pulled towards the cut compresses by at most π/4 < 1
+        // and cannot fold.
+        std::vector<char> in(skin.positions.size(), 0);
+        for (std::uint32_t v : part.vertices) in[rig.skin_topology.canon(v)] = 1;
+        std::vector<std::uint32_t> cut;
+        double cut_max = 0.0, zone_max = 0.0;
+        for (const glm::vec3& d : part.deltas) zone_max = std::max(zone_max, static_cast<double>(glm::length(d)));
+        for (std::uint32_t v : inst.paper_zone)
+          if (!in[rig.skin_topology.canon(v)]) {
+            cut.push_back(v);
+            cut_max = std::max(cut_max, glm::length(displacement(inst.linear, glm::dvec3(skin.positions[v]))));
+          }
+        if (zone_max > 0.0 && cut_max > 0.0) {
+          const double width = kFadeWidth * kFullContraction * glm::length(k[1] - k[0]) * cut_max / zone_max;
+          fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, width, &part.deltas);
+        }
+      }
+      relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
+                        kFullContraction * glm::length(k[1] - k[0]), kFoldMargin, kFoldIterations, &part.deltas);
+      f.parts.push_back(std::move(part));
+      inst.field = static_cast<int>(rig.fields.size());
+      add_field(&rig, std::move(f));
+      rig.muscles.push_back(std::move(inst));
+    } else {
+      const bool split = def.cut == ZoneCut::kEyelids;
+      const SphincterMuscle sm = make_sphincter_muscle(k[0], k[1], k[2]);
+      for (SphincterHalf half : split ? std::vector<SphincterHalf>{SphincterHalf::kUpper, SphincterHalf::kLower}
+                                      : std::vector<SphincterHalf>{SphincterHalf::kWhole}) {
+        MuscleInstance inst;
+        inst.def = mi;
+        inst.kind = def.kind;
+        inst.half = half;
+        inst.sphincter = sm;
+        inst.paper_zone = paper_zone(skin, sm);
+        DisplacementField f;
+        f.name = def.name;
+        if (half != SphincterHalf::kWhole) {
+          // "orbicularis_oculi_l" -> "orbicularis_oculi_upper_l"
+          const std::string base(def.name);
+          const size_t cut = base.rfind('_');
+          f.name = base.substr(0, cut) + (half == SphincterHalf::kUpper ? "_upper" : "_lower") + base.substr(cut);
+        }
+        f.kind = FieldKind::kMuscle;
+        f.muscle = mi;
+        FieldPart part;
+        part.mesh = rig.skin_mesh;
+        for (std::uint32_t v : compute_zone(skin, rig.skin_topology, rig.regions, sm, half, def.cut, def.side)) {
+          const glm::dvec3 d = displacement(sm, glm::dvec3(skin.positions[v]), half);
+          if (glm::length(d) <= 0.0) continue;
+          part.vertices.push_back(v);
+          part.deltas.push_back(glm::vec3(d));
+        }
+        if (part.vertices.empty()) rig.notes.push_back(f.name + ": empty zone");
+        relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, kFullContraction * sm.b,
+                          kFoldMargin, kFoldIterations, &part.deltas);
+        f.parts.push_back(std::move(part));
+        inst.field = static_cast<int>(rig.fields.size());
+        add_field(&rig, std::move(f));
+        rig.muscles.push_back(std::move(inst));
+      }
+    }
+  }
+
+  // Jaw.
+  std::string jaw_note;
+  bool have_jaw = false;
+  if (Status s = detect_jaw(face, rig.skin_mesh, rig.skin_topology, rig.regions, rig.fapu, &rig.jaw, &jaw_note); s) {
+    have_jaw = true;
+    if (!jaw_note.empty()) rig.notes.push_back(jaw_note);
+  } else {
+    rig.notes.push_back("no jaw: " + s.message);
+    rig.jaw.weight.assign(skin.positions.size(), 0.0f);
+  }
+
+  // Joints.
+  glm::vec3 head_pivot(0.0f);
+  if (face.has_fp({7, 1})) {
+    head_pivot = face.fp_position({7, 1});
+  } else {
+    // Top of the spine: on the midline at the height of the chin, as deep as the
+    // ear lobes (or half a mouth width behind the jaw corners).
+    float y = face.has_fp({2, 1}) ? face.fp_position({2, 1}).y : mesh_centre(skin).y;
+    float z = mesh_centre(skin).z;
+    if (face.has_fp({10, 7}) && face.has_fp({10, 8}))
+      z = 0.5f * (face.fp_position({10, 7}).z + face.fp_position({10, 8}).z);
+    else if (face.has_fp({2, 13}) && face.has_fp({2, 14}))
+      z = 0.5f * (face.fp_position({2, 13}).z + face.fp_position({2, 14}).z) - 0.5f * static_cast<float>(rig.fapu.mw0);
+    head_pivot = glm::vec3(0.0f, y, z);
+    rig.notes.push_back("7.1 estimated on the midline at chin height, ear-lobe depth");
+  }
+  rig.joints[kJointHead] = Joint{"head", -1, head_pivot};
+  rig.joints[kJointJaw] = Joint{"jaw", kJointHead, glm::vec3(0.0f, rig.jaw.pivot.y, rig.jaw.pivot.z)};
+  const FpId pupils[2] = {{3, 5}, {3, 6}};
+  const MeshRole eye_roles[2] = {MeshRole::kEyeLeft, MeshRole::kEyeRight};
+  for (int e = 0; e < 2; ++e) {
+    glm::vec3 c(0.0f);
+    const int em = face.find_mesh(eye_roles[e]);
+    if (em >= 0 && !face.meshes[em].positions.empty())
+      c = mesh_centre(face.meshes[em]);
+    else if (face.has_fp(pupils[e]))
+      c = face.fp_position(pupils[e]) - glm::vec3(0.0f, 0.0f, 0.19f * static_cast<float>(rig.fapu.es0));
+    rig.joints[kJointEyeL + e] = Joint{e == 0 ? "eye_l" : "eye_r", kJointHead, c};
+  }
+  if (have_jaw && face.has_fp({2, 1})) {
+    const glm::vec3 chin = face.fp_position({2, 1});
+    rig.jaw_chin_yz = glm::vec2(chin.y - rig.joints[kJointJaw].pivot.y, chin.z - rig.joints[kJointJaw].pivot.z);
+    const int d21 = fp_dense_index({2, 1});
+    if (rig.fp_mesh[d21] == rig.skin_mesh) rig.jaw_chin_weight = rig.jaw.weight[rig.fp_vertex[d21]];
+  }
+
+  // Skins.
+  rig.skins.resize(face.meshes.size());
+  for (size_t m = 0; m < face.meshes.size(); ++m) {
+    MeshSkin& sk = rig.skins[m];
+    switch (face.meshes[m].role) {
+      case MeshRole::kSkin: {
+        sk.single_joint = -1;
+        sk.influences.resize(face.meshes[m].positions.size());
+        for (size_t v = 0; v < sk.influences.size(); ++v) {
+          const float w = static_cast<int>(m) == rig.skin_mesh ? rig.jaw.weight[v] : 0.0f;
+          SkinInfluence& in = sk.influences[v];
+          in.joint = {static_cast<std::uint8_t>(kJointHead), static_cast<std::uint8_t>(kJointJaw), 0, 0};
+          in.weight = glm::vec4(1.0f - w, w, 0.0f, 0.0f);
+        }
+        break;
+      }
+      case MeshRole::kEyeLeft: sk.single_joint = kJointEyeL; break;
+      case MeshRole::kEyeRight: sk.single_joint = kJointEyeR; break;
+      case MeshRole::kTeethLower:
+      case MeshRole::kTongue: sk.single_joint = kJointJaw; break;
+      case MeshRole::kTeethUpper: sk.single_joint = kJointHead; break;
+      case MeshRole::kOther:
+        if (!rig.skin_bindings[m].empty()) {
+          sk.single_joint = -1;
+          sk.influences.resize(face.meshes[m].positions.size());
+          const SkinBinding& b = rig.skin_bindings[m];
+          for (size_t v = 0; v < sk.influences.size(); ++v) {
+            float w = 0.0f;
+            for (std::uint32_t k = b.start[v]; k < b.start[v + 1]; ++k) w += b.weight[k] * rig.jaw.weight[b.skin[k]];
+            w = std::clamp(w, 0.0f, 1.0f);  // a weighted sum may round past 1
+            sk.influences[v].joint = {static_cast<std::uint8_t>(kJointHead), static_cast<std::uint8_t>(kJointJaw), 0, 0};
+            sk.influences[v].weight = glm::vec4(1.0f - w, w, 0.0f, 0.0f);
+          }
+        } else {
+          sk.single_joint = kJointHead;
+        }
+        break;
+    }
+  }
+
+  if (Status s = calibrate_fap_mapping(face, options, &rig); !s) return s;
+  *out = std::move(rig);
+  return Status::success();
+}
+
+}  // namespace fba

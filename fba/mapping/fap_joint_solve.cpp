@@ -1,0 +1,303 @@
+#include "fba/mapping/fap_joint_solve.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <glm/mat3x3.hpp>
+
+namespace fba {
+namespace {
+
+// Joint calibration, frame side. Over the FPs of the group's non-zero FAPs
+// (rows: x, y, z of each), unknowns: each non-zero FAP's effective value u_j
+// (its response column of the side of u_j) and the corrector deformer of every
+// row that no non-zero FAP targets; targets: v_i·FAPU along FAP i's axis (plus
+// the forward motion of a lip corner drawn in, FapGroup::forward), 0 on
+// the other rows. Solved as regularised least squares (AᵀA + λI)x = Aᵀt
+// (Cholesky, fixed-size arrays, no allocation). When u_j comes out against the
+// side its column assumed, the column switches to the other side once; a
+// second disagreement fixes u_j at 0 (active set) and the rest is re-solved.
+// Based on: Lawson & Hanson, "Solving Least Squares Problems" (1974), ch. 23
+// (active-set least squares with sign constraints); Tikhonov regularisation.
+// λ: rows and FAP columns are in FAPU-sized units (a FAP moves its own row by
+// ~1 per count), so λ = 0.003 damps directions the FPs cannot tell apart
+// (singular values below ~0.05: Song's inner and outer mid lower lip, 2.3 and
+// 8.2, under overlapping widened deformers) and shrinks the others by < 0.3%.
+// Measured on the sample faces (tests/test_fap_joint.cpp): 1e-4 lets Song's
+// lower lip FAPs reach ±2000 counts against each other; 0.03 leaves more FPs
+// off their targets.
+constexpr double kJointRegularisation = 0.003;
+constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-conditioned systems)
+
+// Cost: A is sparse (on Song's lip group ~93% of the FAP and corrector
+// responses are exactly 0: a field moves only the FPs near it), so the normal
+// equations are built from each row's non-zero entries (Σ_r nnz_r² instead of
+// k²·nr) and the Cholesky factorisation is right-looking, skipping zero
+// multipliers (skipping a zero product changes no bit). The correctors are
+// eliminated before the FAPs (less fill-in; the only change of rounding
+// against the dense solve in FAP-then-corrector order: measured within 1e-9
+// FAPU counts on every stream and sample face). The normal equations are kept
+// across the active-set passes; a pass redoes only the columns that changed.
+// Measured (callgrind, Song, the 204 frames of angry_0 with and without
+// visemes and expressions): 54M instructions against 231M for the dense
+// per-pass solve.
+// Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
+// (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
+void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
+                 std::array<double, kNumFaps>* eff, float* w, size_t nw, JointSolveScratch* s) {
+  int nf = 0;
+  std::array<int, kMaxFapGroup> fj{};  // group slots of the non-zero FAPs
+  std::array<double, kMaxFapGroup> v{};
+  std::array<char, kMaxGroupFps> fp_on{};
+  std::array<char, kMaxGroupRows> row_targeted{};
+  for (int k = 0; k < g.size; ++k) {
+    const double x = (*eff)[g.fap[k] - 1];
+    if (x == 0.0) continue;
+    fj[nf] = k;
+    v[nf] = x;
+    ++nf;
+    fp_on[g.row[k] / 3] = 1;
+    row_targeted[g.row[k]] = 1;
+  }
+  if (nf < 2) return;
+  // Rows and targets.
+  std::array<int, kMaxGroupRows> rows{};
+  std::array<double, kMaxGroupRows> t{};
+  int nr = 0;
+  for (int f = 0; f < g.num_fps; ++f)
+    if (fp_on[f])
+      for (int a = 0; a < 3; ++a) rows[nr++] = 3 * f + a;
+  // Each FP's field displacement reaches the world through its skinning's
+  // linear part (the lips ride on the jaw): L_f = Σ_j weight_j · M_j.
+  std::array<glm::dmat3, kMaxGroupFps> frame{};
+  for (int r = 0; r < nr; r += 3) {
+    const int f = rows[r] / 3;
+    const MeshSkin& skin = rig.skins[g.fp_mesh[f]];
+    glm::dmat3 l(0.0);
+    if (skin.single_joint >= 0) {
+      l = glm::dmat3(glm::mat3(mats[skin.single_joint]));
+    } else {
+      const SkinInfluence& inf = skin.influences[g.fp_vertex[f]];
+      for (int k = 0; k < 4; ++k)
+        if (inf.weight[k] != 0.0f) l += static_cast<double>(inf.weight[k]) * glm::dmat3(glm::mat3(mats[inf.joint[k]]));
+    }
+    frame[f] = l;
+  }
+  std::array<int, kMaxGroupRows> trow{};  // the rows with a non-zero target, ascending
+  int nt = 0;
+  for (int r = 0; r < nr; ++r) {
+    t[r] = 0.0;
+    for (int a = 0; a < nf; ++a) {
+      if (g.row[fj[a]] == rows[r]) t[r] += g.target[fj[a]] * v[a];
+      // A corner drawn in also moves forward (its Z row keeps its corrector free).
+      if (v[a] < 0.0 && g.forward[fj[a]] != 0.0f && 3 * (g.row[fj[a]] / 3) + 2 == rows[r]) t[r] -= g.forward[fj[a]] * v[a];
+    }
+    if (t[r] != 0.0) trow[nt++] = r;
+  }
+  // Unknowns: nf FAPs, then the correctors of the rows (on for the rows no
+  // FAP targets; a targeted row's corrector stands in when its FAP drops out).
+  std::array<int, kMaxGroupRows> corr{};
+  int nc = 0;
+  for (int r = 0; r < nr; ++r)
+    if (g.corrector[rows[r]] >= 0) corr[nc++] = rows[r];
+  const int n = nf + nc;
+  std::array<int, kMaxFapGroup> side{}, switched{};
+  std::array<char, kMaxJointUnknowns> on{};
+  for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
+  for (int a = 0; a < n; ++a) on[a] = a < nf || !row_targeted[corr[a - nf]];
+  std::array<double, kMaxJointUnknowns> rhs{}, x{}, vals, bt;  // bt: Aᵀt by unknown
+  std::array<char, kMaxJointUnknowns> dirty{};  // column changed or came on since the last pass
+  auto& gram = s->gram;
+  std::array<int, kMaxJointUnknowns + 1> col_start;
+  auto& at = s->at;
+  double* m = s->m.data();
+  auto column = [&](int a) {
+    const float* resp = a < nf ? g.fap_response[side[a]][fj[a]].data() : g.corrector_response[corr[a - nf]].data();
+    for (int r = 0; r < nr; r += 3) {
+      const int q = rows[r];
+      if (resp[q] == 0.0f && resp[q + 1] == 0.0f && resp[q + 2] == 0.0f) {
+        for (int k = 0; k < 3; ++k) at[r + k][a] = 0.0;
+        continue;
+      }
+      const glm::dvec3 d = frame[q / 3] * glm::dvec3(resp[q], resp[q + 1], resp[q + 2]);
+      for (int k = 0; k < 3; ++k) at[r + k][a] = d[k];
+    }
+  };
+  for (int a = 0; a < n; ++a) column(a);
+  for (int pass = 0; pass < 2 * nf + 1; ++pass) {
+    // Normal equations over the active unknowns, compacted to k x k (lower
+    // triangle, stride k); correctors first, FAPs last (a FAP's column spans
+    // several FPs: eliminated first it would fill in the correctors' block;
+    // last, the fill-in stays in the FAP block). AᵀA and Aᵀt live by unknown
+    // across passes: the first pass builds them from the non-zeros of each
+    // row, later passes redo only the unknowns whose column changed side or
+    // that came on.
+    std::array<int, kMaxJointUnknowns> act;
+    int k = 0;
+    for (int a = nf; a < n; ++a)
+      if (on[a]) act[k++] = a;
+    const int kc = k;  // correctors
+    for (int a = 0; a < nf; ++a)
+      if (on[a]) act[k++] = a;
+    std::uint8_t* nz = s->nz.data();
+    if (pass == 0) {
+      for (int p = 0; p < k; ++p) {
+        for (int q = 0; q <= p; ++q) gram[act[p]][act[q]] = 0.0;
+        bt[act[p]] = 0.0;
+      }
+      for (int r = 0; r < nr; ++r) {
+        const std::array<double, kMaxJointUnknowns>& ar = at[r];
+        int c = 0;
+        for (int p = 0; p < k; ++p) {
+          const double value = ar[act[p]];
+          if (value == 0.0) continue;
+          nz[c] = static_cast<std::uint8_t>(act[p]);
+          vals[c++] = value;
+        }
+        for (int i = 0; i < c; ++i) {
+          const double vp = vals[i];
+          std::array<double, kMaxJointUnknowns>& gp = gram[nz[i]];
+          for (int j = 0; j <= i; ++j) gp[nz[j]] += vp * vals[j];
+        }
+        if (t[r] != 0.0)
+          for (int i = 0; i < c; ++i) bt[nz[i]] += vals[i] * t[r];
+      }
+      for (int p = 0; p < k; ++p)
+        for (int q = 0; q < p; ++q) gram[act[q]][act[p]] = gram[act[p]][act[q]];
+    } else {
+      for (int a = 0; a < n; ++a) {
+        if (!dirty[a] || !on[a]) continue;
+        dirty[a] = 0;
+        // Row a against every active unknown, rows ascending (as the first pass sums them).
+        std::array<double, kMaxJointUnknowns>& ga = gram[a];
+        for (int q = 0; q < k; ++q) ga[act[q]] = 0.0;
+        double b = 0.0;
+        for (int r = 0; r < nr; ++r) {
+          const std::array<double, kMaxJointUnknowns>& ar = at[r];
+          const double va = ar[a];
+          if (va == 0.0) continue;
+          for (int q = 0; q < k; ++q) {
+            const double vq = ar[act[q]];
+            if (vq != 0.0) ga[act[q]] += va * vq;
+          }
+          if (t[r] != 0.0) b += va * t[r];
+        }
+        bt[a] = b;
+        for (int q = 0; q < k; ++q) gram[act[q]][a] = ga[act[q]];
+      }
+    }
+    for (int p = 0; p < k; ++p) {
+      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+      double* mp = m + p * k;
+      for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
+      rhs[p] = bt[act[p]];
+    }
+    for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
+    // Cholesky (lower triangle in place), right-looking, with the forward
+    // solve L·y = rhs folded in; each column's non-zeros are kept for the
+    // backward solve Lᵀ·x = y.
+    std::array<double, kMaxJointUnknowns>& y = rhs;
+    int nnz = 0;
+    for (int i = 0; i < k; ++i) {
+      const double d = m[i * k + i];
+      if (!(d > 0.0)) return;  // cannot happen with λ > 0; keep the values as given
+      const double lii = std::sqrt(d);
+      m[i * k + i] = lii;
+      y[i] /= lii;
+      col_start[i] = nnz;
+      int c = 0;
+      for (int p = i + 1; p < k; ++p) {
+        double& l = m[p * k + i];
+        if (l == 0.0) continue;
+        l /= lii;
+        nz[c] = static_cast<std::uint8_t>(p);
+        vals[c++] = l;
+        s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
+        y[p] -= l * y[i];
+      }
+      if (i < kc) {
+        for (int a = 0; a < c; ++a) {
+          const double lpi = vals[a];
+          double* mp = m + nz[a] * k;
+          for (int b = 0; b <= a; ++b) mp[nz[b]] -= lpi * vals[b];
+        }
+      } else {
+        // The FAP block is dense after fill-in: column i into vals by row
+        // (zeros included; subtracting 0 changes no entry), contiguous updates.
+        for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
+        for (int p = i + 1; p < k; ++p) {
+          const double lpi = vals[p];
+          if (lpi == 0.0) continue;
+          double* mp = m + p * k;
+          for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
+        }
+      }
+    }
+    col_start[k] = nnz;
+    for (int p = k - 1; p >= 0; --p) {
+      double sum = y[p];
+      for (int e = col_start[p]; e < col_start[p + 1]; ++e) {
+        const int i = s->col_nz[e];
+        sum -= m[i * k + p] * y[i];
+      }
+      y[p] = sum / m[p * k + p];
+    }
+    for (int a = 0; a < n; ++a) x[a] = 0.0;
+    for (int p = 0; p < k; ++p) x[act[p]] = y[p];
+    bool changed = false;
+    for (int a = 0; a < nf; ++a) {
+      if (!on[a]) continue;
+      const bool against = side[a] == 0 ? x[a] < 0.0 : x[a] > 0.0;
+      if (!against) continue;
+      changed = true;
+      if (!switched[a]) {
+        switched[a] = 1;
+        side[a] = 1 - side[a];
+        column(a);
+        dirty[a] = 1;
+      } else {
+        on[a] = 0;
+        x[a] = 0.0;
+        for (int c = 0; c < nc; ++c)
+          if (corr[c] == g.row[fj[a]] && !on[nf + c]) on[nf + c] = dirty[nf + c] = 1;
+      }
+    }
+    if (!changed) break;
+  }
+  double vmax = 0.0;
+  for (int a = 0; a < nf; ++a) {
+    const double cap = kMaxEffectiveGain * std::abs(v[a]);
+    vmax = std::max(vmax, cap);
+    (*eff)[g.fap[fj[a]] - 1] = on[a] ? std::clamp(x[a], -cap, cap) : 0.0;
+  }
+  for (int c = 0; c < nc; ++c) {
+    if (!on[nf + c]) continue;
+    const int field = g.corrector[corr[c]];
+    // Row units are g.scale model units; the corrector responds per unit weight in model units.
+    const double weight = std::clamp(x[nf + c], -vmax, vmax) * g.scale;
+    if (field >= 0 && static_cast<size_t>(field) < nw) w[field] += static_cast<float>(weight);
+  }
+}
+
+}  // namespace
+
+JointSolveWorkspace make_joint_solve_workspace(const Rig& rig) {
+  JointSolveWorkspace w;
+  if (!rig.fap_groups.empty()) w.scratch.resize(1);
+  return w;
+}
+
+void solve_fap_groups(const Rig& rig, const Pose& pose, std::array<double, kNumFaps>* eff, float* weights,
+                      std::size_t num_weights, JointSolveWorkspace* workspace) {
+  if (rig.fap_groups.empty()) return;
+  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
+  if (workspace && !workspace->scratch.empty()) {
+    for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, eff, weights, num_weights, &workspace->scratch[0]);
+    return;
+  }
+  JointSolveScratch s;  // uninitialised: every entry read is written first
+  for (const FapGroup& g : rig.fap_groups) solve_group(rig, g, mats, eff, weights, num_weights, &s);
+}
+
+}  // namespace fba

@@ -1,0 +1,388 @@
+#include "fba/muscles/influence_zone.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+#include <cstdio>
+#include <cstdlib>
+
+#include <glm/geometric.hpp>
+
+namespace fba {
+namespace {
+
+// Seeded flood fill over canonical vertices: keeps the candidates connected to a seed.
+std::vector<std::uint32_t> connected_zone(const MeshTopology& topo, const std::vector<char>& candidate,
+                                          const std::vector<std::uint32_t>& seeds) {
+  const std::uint32_t n = topo.num_vertices;
+  std::vector<char> cand_c(n, 0), reached(n, 0);
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (candidate[v]) cand_c[topo.canon(v)] = 1;
+  std::vector<std::uint32_t> stack;
+  for (std::uint32_t s : seeds) {
+    const std::uint32_t c = topo.canon(s);
+    if (cand_c[c] && !reached[c]) {
+      reached[c] = 1;
+      stack.push_back(c);
+    }
+  }
+  while (!stack.empty()) {
+    const std::uint32_t c = stack.back();
+    stack.pop_back();
+    for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
+      if (cand_c[*it] && !reached[*it]) {
+        reached[*it] = 1;
+        stack.push_back(*it);
+      }
+  }
+  std::vector<std::uint32_t> zone;
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (candidate[v] && reached[topo.canon(v)]) zone.push_back(v);
+  return zone;
+}
+
+bool is_lid(Region r) {
+  return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
+}
+
+}  // namespace
+
+bool region_allowed(ZoneCut cut, Side side, Region r) {
+  // Only the orbicularis oculi moves an eyelid: every other muscle that reaches
+  // one would open or close the eye.
+  switch (cut) {
+    case ZoneCut::kNone: return !is_lid(r);
+    case ZoneCut::kAboveMouth: return r != Region::kLowerLip && !is_lid(r);
+    case ZoneCut::kBelowMouth: return r != Region::kUpperLip && !is_lid(r);
+    case ZoneCut::kAboveEyes: return !is_lid(r);
+    case ZoneCut::kBelowEyes: return !is_lid(r) && r != Region::kUpperLip && r != Region::kLowerLip;
+    case ZoneCut::kEyelids:
+      if (side == Side::kLeft) return r == Region::kUpperLidL || r == Region::kLowerLidL;
+      if (side == Side::kRight) return r == Region::kUpperLidR || r == Region::kLowerLidR;
+      return is_lid(r);
+  }
+  return true;
+}
+
+std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
+                                        const LinearMuscle& m, ZoneCut cut, Side side) {
+  const size_t n = skin.positions.size();
+  std::vector<char> cand(n, 0);
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t v = 0; v < n; ++v) {
+    const glm::dvec3 p = skin.positions[v];
+    if (topo.component[v] < 0) continue;  // used by no triangle: not skin (a seed by distance alone)
+    if (!in_zone(m, p) || !region_allowed(cut, side, regions.label[v])) continue;
+    cand[v] = 1;
+    best = std::min(best, glm::length(p - m.insertion));
+  }
+  // Seeds: the candidates near the insertion point (the skin the muscle pulls).
+  std::vector<std::uint32_t> seeds;
+  const double seed_radius = std::max(1.01 * best, 0.25 * m.rs);
+  for (size_t v = 0; v < n; ++v)
+    if (cand[v] && glm::length(glm::dvec3(skin.positions[v]) - m.insertion) <= seed_radius)
+      seeds.push_back(static_cast<std::uint32_t>(v));
+  return connected_zone(topo, cand, seeds);
+}
+
+std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
+                                        const SphincterMuscle& m, SphincterHalf half, ZoneCut cut, Side side) {
+  const size_t n = skin.positions.size();
+  const bool eye_labels = side == Side::kLeft ? regions.has_eye_l : side == Side::kRight ? regions.has_eye_r : true;
+  std::vector<char> cand(n, 0);
+  for (size_t v = 0; v < n; ++v) {
+    const glm::dvec3 p = skin.positions[v];
+    if (topo.component[v] < 0) continue;  // used by no triangle
+    if (!in_zone(m, p, half)) continue;
+    const Region r = regions.label[v];
+    if (cut == ZoneCut::kEyelids && eye_labels) {
+      if (!region_allowed(cut, side, r)) continue;
+      const bool upper = r == Region::kUpperLidL || r == Region::kUpperLidR;
+      if (half == SphincterHalf::kUpper && !upper) continue;
+      if (half == SphincterHalf::kLower && upper) continue;
+    } else if (cut != ZoneCut::kEyelids && !region_allowed(cut, side, r)) {
+      continue;
+    }
+    cand[v] = 1;
+  }
+  // Seeds: the candidates nearest to the ring points of the ellipse (EP ± a·u, EP ± b·v).
+  std::vector<glm::dvec3> ring = {m.epicenter + m.a * m.u, m.epicenter - m.a * m.u};
+  if (half != SphincterHalf::kUpper) ring.push_back(m.epicenter + m.b * m.v);
+  if (half != SphincterHalf::kLower) ring.push_back(m.epicenter - m.b * m.v);
+  std::vector<std::uint32_t> seeds;
+  for (const glm::dvec3& q : ring) {
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t arg = 0;
+    bool found = false;
+    for (size_t v = 0; v < n; ++v)
+      if (cand[v]) {
+        const double d = glm::length(glm::dvec3(skin.positions[v]) - q);
+        if (d < best) {
+          best = d;
+          arg = static_cast<std::uint32_t>(v);
+          found = true;
+        }
+      }
+    if (found) seeds.push_back(arg);
+  }
+  return connected_zone(topo, cand, seeds);
+}
+
+namespace {
+// The distinct canonical ids of `vertices`, in first-seen order, and per
+// canonical id its index in that list (-1 when absent).
+void canonical_slots(const MeshTopology& topo, const std::vector<std::uint32_t>& vertices, std::vector<int>* slot,
+                     std::vector<std::uint32_t>* canon_ids) {
+  slot->assign(topo.num_vertices, -1);
+  canon_ids->clear();
+  for (std::uint32_t v : vertices) {
+    const std::uint32_t c = topo.canon(v);
+    if ((*slot)[c] < 0) {
+      (*slot)[c] = static_cast<int>(canon_ids->size());
+      canon_ids->push_back(c);
+    }
+  }
+}
+
+// Multi-source Dijkstra over the canonical vertices (see geodesic_distances).
+std::vector<double> geodesic_from(const std::vector<glm::vec3>& positions, const MeshTopology& topo,
+                                  const std::vector<char>& allowed, const std::vector<std::uint32_t>& seeds,
+                                  double max_distance) {
+  std::vector<double> g(topo.num_vertices, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::uint32_t c : seeds) {
+    if (g[c] == 0.0) continue;
+    g[c] = 0.0;
+    queue.push({0.0, c});
+  }
+  while (!queue.empty()) {
+    const auto [d, c] = queue.top();
+    queue.pop();
+    if (d > g[c] || d >= max_distance) continue;
+    for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
+      if (!allowed[*nb]) continue;
+      const double nd = d + glm::length(glm::dvec3(positions[*nb]) - glm::dvec3(positions[c]));
+      if (nd < g[*nb]) {
+        g[*nb] = nd;
+        queue.push({nd, *nb});
+      }
+    }
+  }
+  return g;
+}
+}  // namespace
+
+// Based on: Dijkstra's shortest paths over the mesh edges (multi-source).
+std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& topo, const std::vector<char>& allowed,
+                                       const std::vector<std::uint32_t>& seeds, double max_distance) {
+  return geodesic_from(skin.positions, topo, allowed, seeds, max_distance);
+}
+
+// Based on: geodesic_distances from the cut vertices and a raised-cosine ramp
+// of the field over `width`.
+void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas) {
+  if (vertices.empty() || cut.empty() || !(width > 0.0)) return;
+  std::vector<char> in_zone_c(topo.num_vertices, 0);
+  for (std::uint32_t v : vertices) in_zone_c[topo.canon(v)] = 1;
+  std::vector<std::uint32_t> seeds;
+  for (std::uint32_t v : cut)
+    if (!in_zone_c[topo.canon(v)]) seeds.push_back(topo.canon(v));
+  const std::vector<double> g = geodesic_distances(skin, topo, in_zone_c, seeds, width);
+  constexpr double kPi = 3.14159265358979323846;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const double t = std::min(g[topo.canon(vertices[i])] / width, 1.0);
+    (*deltas)[i] *= static_cast<float>(0.5 * (1.0 - std::cos(kPi * t)));
+  }
+}
+
+namespace {
+// Whether the triangle (neutral corners p0..p2, deltas d0..d2) folds at some
+// weight in (0, k_max]: n(k) = (e1 + k·f1) × (e2 + k·f2), so
+// n0 · n(k) = A + B·k + C·k² with A = |n0|² > 0; it folds where that turns negative.
+bool folds_within(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& d0,
+                  const glm::dvec3& d1, const glm::dvec3& d2, double k_max) {
+  const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0, f1 = d1 - d0, f2 = d2 - d0;
+  const glm::dvec3 n0 = glm::cross(e1, e2);
+  const double A = glm::dot(n0, n0);
+  if (!(A > 0.0)) return false;
+  const double B = glm::dot(n0, glm::cross(e1, f2) + glm::cross(f1, e2));
+  const double C = glm::dot(n0, glm::cross(f1, f2));
+  auto f = [&](double k) { return A + k * (B + k * C); };
+  if (f(k_max) < 0.0) return true;
+  if (C > 0.0) {
+    const double k_min = -B / (2.0 * C);
+    if (k_min > 0.0 && k_min < k_max && f(k_min) < 0.0) return true;
+  }
+  return false;
+}
+}  // namespace
+
+// Based on: the fold condition of a linearly moved triangle (its normal is
+// quadratic in the weight, folds_within) and a smooth scalar mask. The field is
+// scaled down around the folding triangles by a raised-cosine dip of depth
+// kDip whose geodesic radius R is kDipWidth times what the dip's centre moves
+// at k_max: the mask's slope is at most kDip·π/(2R), so the compression it adds
+// (displacement times slope) stays under kDip·π/4 and the dip cannot fold a
+// triangle itself (the fade_field_at_cuts argument). Directions are kept and
+// nothing outside the dips changes. (A Laplacian smoothing of the deltas, the
+// former method, is not geometry-aware: on irregular meshes, slivers and
+// subdivided faces, it moves each delta towards its neighbours' centroid,
+// which folds triangles the analytic field does not.) Folds left by a single
+// moving vertex are then undone by turning that vertex's delta (below).
+int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& triangles,
+                      const std::vector<glm::vec3>& neutral, const std::vector<std::uint32_t>& vertices,
+                      double full_displacement, double margin, int max_iterations,
+                      std::vector<glm::vec3>* deltas) {
+  if (vertices.empty() || !(full_displacement > 0.0)) return 0;
+  constexpr double kDip = 0.2;
+  constexpr double kDipWidth = 2.0;
+  // The relaxation must not wipe out the muscle: it stops before the peak
+  // falls below kMinPeak of its start.
+  constexpr double kMinPeak = 0.3;
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<int> slot;  // canonical id -> index into canon_ids
+  std::vector<std::uint32_t> canon_ids;
+  canonical_slots(topo, vertices, &slot, &canon_ids);
+  const size_t ns = canon_ids.size();
+  std::vector<glm::dvec3> base(ns, glm::dvec3(0.0));
+  for (size_t i = 0; i < vertices.size(); ++i) base[slot[topo.canon(vertices[i])]] = glm::dvec3((*deltas)[i]);
+  std::vector<double> mask(ns, 1.0), saved;
+  std::vector<char> in_zone_c(topo.num_vertices, 0);
+  for (std::uint32_t c : canon_ids) in_zone_c[c] = 1;
+  auto delta_of = [&](std::uint32_t v) {
+    const int s = slot[topo.canon(v)];
+    return s < 0 ? glm::dvec3(0.0) : mask[s] * base[s];
+  };
+  auto peak = [&] {
+    double m = 0.0;
+    for (size_t k = 0; k < ns; ++k) m = std::max(m, mask[k] * glm::length(base[k]));
+    return m;
+  };
+  const double start_peak = peak();
+  if (!(start_peak > 0.0)) return 0;
+  double k_max = margin * full_displacement / start_peak;
+  std::vector<char> tri_seen(triangles.size(), 0);
+  std::vector<std::uint32_t> zone_tris;
+  for (std::uint32_t c : canon_ids)
+    for (std::uint32_t k = topo.vertex_face_offsets[c]; k < topo.vertex_face_offsets[c + 1]; ++k) {
+      const std::uint32_t t = topo.vertex_faces[k];
+      if (t < triangles.size() && !tri_seen[t]) {
+        tri_seen[t] = 1;
+        zone_tris.push_back(t);
+      }
+    }
+  auto folds = [&](std::uint32_t t) {
+    const glm::uvec3& tr = triangles[t];
+    return folds_within(glm::dvec3(neutral[tr.x]), glm::dvec3(neutral[tr.y]), glm::dvec3(neutral[tr.z]),
+                        delta_of(tr.x), delta_of(tr.y), delta_of(tr.z), k_max);
+  };
+  std::vector<std::uint32_t> bad, seeds;
+  auto find_bad = [&] {
+    bad.clear();
+    for (std::uint32_t t : zone_tris)
+      if (folds(t)) bad.push_back(t);
+  };
+  find_bad();
+  for (int pass = 0; pass < max_iterations && !bad.empty(); ++pass) {
+    seeds.clear();
+    double moved = 0.0;  // the largest displacement of a dip centre at k_max
+    for (std::uint32_t t : bad)
+      for (std::uint32_t v : {triangles[t].x, triangles[t].y, triangles[t].z}) {
+        const std::uint32_t c = topo.canon(v);
+        if (slot[c] < 0) continue;
+        seeds.push_back(c);
+        moved = std::max(moved, k_max * glm::length(delta_of(v)));
+      }
+    const double radius = kDipWidth * moved;
+    if (seeds.empty() || !(radius > 0.0)) break;
+    const std::vector<double> g = geodesic_from(neutral, topo, in_zone_c, seeds, radius);
+    saved = mask;
+    for (size_t k = 0; k < ns; ++k) {
+      const double d = g[canon_ids[k]];
+      if (!(d < radius)) continue;
+      mask[k] *= 1.0 - kDip * 0.5 * (1.0 + std::cos(kPi * d / radius));
+    }
+    const double p = peak();
+    if (!(p > kMinPeak * start_peak)) {
+      mask.swap(saved);
+      k_max = margin * full_displacement / peak();
+      find_bad();
+      break;
+    }
+    k_max = margin * full_displacement / p;
+    find_bad();
+  }
+  // What a dip cannot undo: a triangle folded by one moving vertex, typically
+  // the peak of a zone of a few vertices on a coarse mesh (scaling it only
+  // raises the weight of full contraction). Such a fold is linear in that
+  // vertex's delta d: n0 · n(k) = A + k·(d · w), w = n0 × (b − a) for the
+  // triangle (a, b, d's vertex), so it folds at k_max exactly when the unit
+  // direction u = d/|d| has u · ŵ < t = −A/(k_max·|d|·|w|). The delta is turned
+  // (its length kept, so k_max stays) in the plane of u and ŵ until u · ŵ = t
+  // with a margin, by at most kMaxTilt; the pull stays within kMaxTilt of
+  // Waters' direction towards AP.
+  constexpr double kMaxTilt = 20.0 * kPi / 180.0;
+  constexpr double kTiltMargin = 0.95;  // aim at 95% of the allowed crossing
+  if (!bad.empty()) {
+    const std::vector<glm::dvec3> untilted = base;
+    const size_t folds_before = bad.size();
+    for (std::uint32_t t : bad) {
+      const glm::uvec3& tr = triangles[t];
+      const std::uint32_t vs[3] = {tr.x, tr.y, tr.z};
+      int mover = -1, moving = 0;
+      for (int j = 0; j < 3; ++j)
+        if (glm::length(delta_of(vs[j])) > 0.0) {
+          ++moving;
+          mover = j;
+        }
+      if (moving != 1) continue;
+      const int s = slot[topo.canon(vs[mover])];
+      const glm::dvec3 a(neutral[vs[(mover + 1) % 3]]), b(neutral[vs[(mover + 2) % 3]]), c(neutral[vs[mover]]);
+      const glm::dvec3 n0 = glm::cross(b - a, c - a);
+      const glm::dvec3 w = glm::cross(n0, b - a);
+      const glm::dvec3 d = mask[s] * base[s];
+      const double len = glm::length(d), wl = glm::length(w);
+      if (!(len > 0.0) || !(wl > 0.0)) continue;
+      const glm::dvec3 u = d / len, wh = w / wl;
+      const double cu = glm::dot(u, wh);
+      const double target = -kTiltMargin * glm::dot(n0, n0) / (k_max * len * wl);
+      if (cu >= target || target <= -1.0) continue;
+      const glm::dvec3 perp = u - cu * wh;
+      const double pl = glm::length(perp);
+      if (!(pl > 0.0)) continue;
+      if (std::acos(std::clamp(cu, -1.0, 1.0)) - std::acos(std::clamp(target, -1.0, 1.0)) > kMaxTilt) continue;
+      const glm::dvec3 u2 = target * wh + std::sqrt(1.0 - target * target) * (perp / pl);
+      base[s] = (len / mask[s]) * u2;
+    }
+    find_bad();
+    if (bad.size() >= folds_before) {  // the turn folded a neighbour instead: undone
+      base = untilted;
+      find_bad();
+    }
+  }
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const int s = slot[topo.canon(vertices[i])];
+    (*deltas)[i] = glm::vec3(mask[s] * base[s]);
+  }
+  return static_cast<int>(bad.size());
+}
+
+std::vector<std::uint32_t> paper_zone(const Mesh& skin, const LinearMuscle& m) {
+  std::vector<std::uint32_t> z;
+  for (size_t v = 0; v < skin.positions.size(); ++v)
+    if (in_zone(m, glm::dvec3(skin.positions[v]))) z.push_back(static_cast<std::uint32_t>(v));
+  return z;
+}
+
+std::vector<std::uint32_t> paper_zone(const Mesh& skin, const SphincterMuscle& m) {
+  std::vector<std::uint32_t> z;
+  for (size_t v = 0; v < skin.positions.size(); ++v)
+    if (in_zone(m, glm::dvec3(skin.positions[v]))) z.push_back(static_cast<std::uint32_t>(v));
+  return z;
+}
+
+}  // namespace fba

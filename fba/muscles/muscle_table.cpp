@@ -1,0 +1,161 @@
+#include "fba/muscles/muscle_table.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+namespace fba {
+namespace {
+
+constexpr MuscleKind L = MuscleKind::kLinear;
+constexpr MuscleKind S = MuscleKind::kSphincter;
+constexpr Side kR = Side::kRight;
+constexpr Side kL = Side::kLeft;
+constexpr Side kC = Side::kCenter;
+
+// Cheek muscles: Table 1 defines K from the left cheek; the right rows mirror it.
+constexpr FpCombination kKInfL = P(5, 1) + (P(5, 1) - P(8, 2));
+constexpr FpCombination kKInfR = P(5, 2) + (P(5, 2) - P(8, 2));
+constexpr FpCombination kKSupL = P(5, 1) + (P(5, 1) - P(8, 3));
+constexpr FpCombination kKSupR = P(5, 2) + (P(5, 2) - P(8, 4));
+
+// clang-format off
+// Tables 1 and 2 of the paper, exactly as printed: per row name, paper label,
+// kind, side, zone cut, then {AP, IP, RP} (linear) or {SJ, SN, EP} (sphincter).
+const std::array<MuscleDef, kNumMuscles> kPaper = {{
+  {"frontalis_inner_r", "Frontalis Inner", L, kR, ZoneCut::kAboveEyes,
+     {P(11,1) + (P(11,2) - P(11,1)) / 6, P(4,2), P(4,2) + (P(4,4) - P(4,2)) / 2}},
+  {"frontalis_inner_l", "Frontalis Inner", L, kL, ZoneCut::kAboveEyes,
+     {P(11,1) + (P(11,3) - P(11,1)) / 6, P(4,1), P(4,1) + (P(4,3) - P(4,1)) / 2}},
+  {"frontalis_major_r", "Frontalis Major", L, kR, ZoneCut::kAboveEyes,
+     {P(11,1) + 2 * (P(11,2) - P(11,1)) / 3, P(4,2) + (P(4,6) - P(4,2)) / 2, P(4,6)}},
+  {"frontalis_major_l", "Frontalis Major", L, kL, ZoneCut::kAboveEyes,
+     {P(11,1) + 2 * (P(11,3) - P(11,1)) / 3, P(4,1) + (P(4,5) - P(4,1)) / 2, P(4,5)}},
+  {"frontalis_outer_r", "Frontalis Outer", L, kR, ZoneCut::kAboveEyes, {P(11,2), P(4,6), P(4,4)}},
+  {"frontalis_outer_l", "Frontalis Outer", L, kL, ZoneCut::kAboveEyes, {P(11,3), P(4,5), P(4,3)}},
+  {"corrugator_supercilii_r", "C.S", L, kR, ZoneCut::kAboveEyes,
+     {P(4,2) + (P(4,2) - P(4,4)) / 2, P(4,4), P(4,2) + (P(4,2) - P(3,8)) / 2}},
+  {"corrugator_supercilii_l", "C.S", L, kL, ZoneCut::kAboveEyes,
+     {P(4,1) + (P(4,1) - P(4,3)) / 2, P(4,3), P(4,1) + (P(4,1) - P(3,11)) / 2}},
+  {"nasalis_r", "Nasalis", L, kR, ZoneCut::kAboveMouth, {P(9,6), P(9,2), P(9,3)}},
+  {"nasalis_l", "Nasalis", L, kL, ZoneCut::kAboveMouth, {P(9,7), P(9,1), P(9,3)}},
+  {"levator_labii_superioris_r", "Levator Labii Superioris", L, kR, ZoneCut::kAboveMouth,
+     {P(3,10), P(2,7), P(8,9) + (P(8,6) - P(8,9)) / 3}},
+  {"levator_labii_superioris_l", "Levator Labii Superioris", L, kL, ZoneCut::kAboveMouth,
+     {P(3,9), P(2,6), P(8,10) + (P(8,5) - P(8,10)) / 3}},
+  {"zygomaticus_minor_r", "Z. Minor", L, kR, ZoneCut::kAboveMouth, {P(9,2), P(2,7), P(8,4)}},
+  {"zygomaticus_minor_l", "Z. Minor", L, kL, ZoneCut::kAboveMouth, {P(9,1), P(2,6), P(8,3)}},
+  {"zygomaticus_major_r", "Z. Major", L, kR, ZoneCut::kAboveMouth, {P(5,4), P(2,9), P(9,15)}},
+  {"zygomaticus_major_l", "Z. Major", L, kL, ZoneCut::kAboveMouth, {P(5,3), P(2,8), P(9,15)}},
+  {"risorius_r", "Risoris", L, kR, ZoneCut::kNone, {P(5,2), P(2,5), P(2,5) + (P(2,5) - P(9,2)) / 3}},
+  {"risorius_l", "Risoris", L, kL, ZoneCut::kNone, {P(5,1), P(2,4), P(2,4) + (P(2,4) - P(9,1)) / 3}},
+  {"depressor_anguli_oris_r", "Depressor Anguli Oris", L, kR, ZoneCut::kBelowMouth,
+     {P(8,4) + (P(8,4) - P(8,6)), P(8,6), P(8,8)}},
+  {"depressor_anguli_oris_l", "Depressor Anguli Oris", L, kL, ZoneCut::kBelowMouth,
+     {P(8,3) + (P(8,3) - P(8,5)), P(8,5), P(8,7)}},
+  {"mentalis_r", "Mentalis", L, kR, ZoneCut::kBelowMouth, {P(2,1) + (P(2,1) - P(2,12)) / 2, P(2,9), P(8,2)}},
+  {"mentalis_l", "Mentalis", L, kL, ZoneCut::kBelowMouth, {P(2,1) + (P(2,1) - P(2,11)) / 2, P(2,8), P(8,2)}},
+  // Cheek muscles: printed for the left side; right = mirror (5.1->5.2, 2.11->2.12, 2.13->2.14, 8.3->8.4, 5.3->5.4).
+  {"cheek_inf_r", "Cheek Inf", L, kR, ZoneCut::kBelowEyes, {kKInfR + (kKInfR - P(2,12)) / 2, kKInfR, P(5,2)}},
+  {"cheek_inf_l", "Cheek Inf", L, kL, ZoneCut::kBelowEyes, {kKInfL + (kKInfL - P(2,11)) / 2, kKInfL, P(5,1)}},
+  {"cheek_center_r", "Cheek Center", L, kR, ZoneCut::kBelowEyes, {kKInfR + (kKInfR - P(2,14)) / 2, kKInfR, P(5,2)}},
+  {"cheek_center_l", "Cheek Center", L, kL, ZoneCut::kBelowEyes, {kKInfL + (kKInfL - P(2,13)) / 2, kKInfL, P(5,1)}},
+  {"cheek_sup_r", "Cheek Sup", L, kR, ZoneCut::kBelowEyes, {kKSupR + (kKSupR - P(2,12)) / 2, kKSupR, P(5,4)}},
+  {"cheek_sup_l", "Cheek Sup", L, kL, ZoneCut::kBelowEyes, {kKSupL + (kKSupL - P(2,11)) / 2, kKSupL, P(5,3)}},
+  // Table 2: {semi-major point, semi-minor point, epicentre}.
+  {"orbicularis_oculi_r", "Orbicularis Oculi", S, kR, ZoneCut::kEyelids, {P(3,12), P(3,10), (P(3,8) + P(3,12)) / 2}},
+  {"orbicularis_oculi_l", "Orbicularis Oculi", S, kL, ZoneCut::kEyelids, {P(3,7), P(3,9), (P(3,7) + P(3,11)) / 2}},
+  {"orbicularis_oris", "Orbicularis Oris", S, kC, ZoneCut::kNone, {P(8,3), P(8,2), (P(8,3) + P(8,4)) / 2}},
+}};
+// clang-format on
+
+std::array<MuscleDef, kNumMuscles> make_corrected() {
+  std::array<MuscleDef, kNumMuscles> t = kPaper;
+  auto row = [&t](const char* name) -> MuscleDef& {
+    for (MuscleDef& m : t)
+      if (std::strcmp(m.name, name) == 0) return m;
+    return t[0];  // unreachable: names are fixed above
+  };
+  // Zygomaticus major inserts at the modiolus (lip corner), not at the lower
+  // inner lip midpoint 2.8/2.9: as printed it lifts the whole mouth.
+  row("zygomaticus_major_r").key[1] = P(8, 4);
+  row("zygomaticus_major_l").key[1] = P(8, 3);
+  // Depressor anguli oris: from the jaw below the corner (corner + the lip-to-chin
+  // corner offset 2.12 - 8.8) to the lip corner; as printed (8.4 + (8.4 - 8.6) ->
+  // 8.6) it pulls the upper lip sideways.
+  row("depressor_anguli_oris_r").key = {P(8, 4) + (P(2, 12) - P(8, 8)), P(8, 4), P(8, 8)};
+  row("depressor_anguli_oris_l").key = {P(8, 3) + (P(2, 11) - P(8, 7)), P(8, 3), P(8, 7)};
+  // Mentalis: the printed 2.1 + ½(2.1 - 2.12) puts the right muscle's attachment
+  // on the left of the chin (a sign slip): mirror it to its own side.
+  row("mentalis_r").key[0] = P(2, 1) + (P(2, 12) - P(2, 1)) / 2;
+  row("mentalis_l").key[0] = P(2, 1) + (P(2, 11) - P(2, 1)) / 2;
+  // Cheek muscles: the printed insertion K = 5.1 + (5.1 - 8.2) lies outside the
+  // face (about 3 cm on MediaPipe), so r peaks in the air and the face gets the
+  // tail of the falloff only. Corrected: attachment at K (outside, away from the
+  // mouth), insertion on the cheek (Inf/Center at 5.1, Sup halfway 5.1 -> 5.3),
+  // the printed attachment anchors (2.11, 2.13, 5.3) as reference points: the
+  // cheek bulges outwards, as the paper's Fig. 9 shows.
+  row("cheek_inf_r").key = {kKInfR, P(5, 2), P(2, 12)};
+  row("cheek_inf_l").key = {kKInfL, P(5, 1), P(2, 11)};
+  row("cheek_center_r").key = {kKInfR, P(5, 2), P(2, 14)};
+  row("cheek_center_l").key = {kKInfL, P(5, 1), P(2, 13)};
+  row("cheek_sup_r").key = {kKSupR, P(5, 2) + (P(5, 4) - P(5, 2)) / 2, P(5, 4)};
+  row("cheek_sup_l").key = {kKSupL, P(5, 1) + (P(5, 3) - P(5, 1)) / 2, P(5, 3)};
+  return t;
+}
+
+const std::array<MuscleDef, kNumMuscles> kCorrected = make_corrected();
+
+}  // namespace
+
+Status evaluate(const FpCombination& c, const FpLookup& lookup, glm::dvec3* out) {
+  glm::dvec3 sum(0.0);
+  std::string missing;
+  for (int i = 0; i < c.count; ++i) {
+    const auto p = lookup(c.fp[i]);
+    if (!p) {
+      missing += (missing.empty() ? "" : ", ") + to_string(c.fp[i]);
+      continue;
+    }
+    sum += c.coef[i] * *p;
+  }
+  if (!missing.empty())
+    return Status::error(Errc::kMissingFeaturePoint, "needs feature points " + missing);
+  *out = sum;
+  return Status::success();
+}
+
+std::string to_string(const FpCombination& c) {
+  std::string s;
+  for (int i = 0; i < c.count; ++i) {
+    if (std::abs(c.coef[i]) < 1e-12) continue;
+    char buf[48];
+    const double a = std::abs(c.coef[i]);
+    const bool neg = c.coef[i] < 0;
+    if (std::abs(a - 1.0) < 1e-12)
+      std::snprintf(buf, sizeof buf, "%s", to_string(c.fp[i]).c_str());
+    else
+      std::snprintf(buf, sizeof buf, "%.4g*%s", a, to_string(c.fp[i]).c_str());
+    if (s.empty())
+      s = std::string(neg ? "-" : "") + buf;
+    else
+      s += std::string(neg ? " - " : " + ") + buf;
+  }
+  return s.empty() ? "0" : s;
+}
+
+const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant) {
+  return variant == MuscleVariant::kPaper ? kPaper : kCorrected;
+}
+
+int find_muscle(const char* name) {
+  for (int i = 0; i < kNumMuscles; ++i)
+    if (std::strcmp(kPaper[i].name, name) == 0) return i;
+  return -1;
+}
+
+const char* to_string(MuscleVariant variant) {
+  return variant == MuscleVariant::kPaper ? "paper" : "corrected";
+}
+
+}  // namespace fba

@@ -1,0 +1,119 @@
+// The paper's muscle table: key points of the 31 muscles as combinations of
+// MPEG-4 feature points, in two variants (the paper as printed, and corrected).
+//
+// Based on: Bouzid, El Ghoul, Jemni, "Synthesizing Facial Expressions for Sign
+// Language Avatars" (shared/seed), §4.2 Table 1 (linear muscles: attachment AP,
+// insertion IP, reference RP; rows right then left) and Table 2 (sphincters:
+// semi-major point SJ, semi-minor point SN, epicentre EP). Table 1 prints the
+// three cheek muscles for the left side only; the right rows are the mirror
+// (odd FP index = left, even = right).
+//
+// Variant kPaper is the table exactly as printed. Variant kCorrected changes only
+// the key points that DESIGN.md's prototype (and our measurements, see README)
+// found wrong; each change is commented at its row in muscle_table.cpp.
+//
+// Every muscle has the same index and name in both variants, so results can be
+// compared row by row. Names are snake_case with a side suffix ("_l" = face's
+// left = +X, "_r" = right); the orbicularis oris has no suffix.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "fba/standard/fapu.h"
+#include "fba/standard/feature_points.h"
+#include "fba/standard/status.h"
+
+namespace fba {
+
+// An affine combination of feature points, Σ coef_i · FP_i (Σ coef_i = 1), written
+// in the table as the paper prints it, e.g. P(11,1) + (P(11,2) - P(11,1)) / 6.
+struct FpCombination {
+  static constexpr int kMaxTerms = 8;
+  std::array<FpId, kMaxTerms> fp{};
+  std::array<double, kMaxTerms> coef{};
+  int count = 0;
+};
+
+// The point FP g.i.
+constexpr FpCombination P(int group, int index) {
+  FpCombination c;
+  c.fp[0] = FpId{static_cast<std::uint8_t>(group), static_cast<std::uint8_t>(index)};
+  c.coef[0] = 1.0;
+  c.count = 1;
+  return c;
+}
+constexpr FpCombination operator*(double s, FpCombination c) {
+  for (int i = 0; i < c.count; ++i) c.coef[i] *= s;
+  return c;
+}
+constexpr FpCombination operator/(FpCombination c, double s) { return (1.0 / s) * c; }
+// Terms naming the same FP are merged; more than kMaxTerms distinct FPs is a
+// table-authoring error (static_assert-checked by the table's own tests).
+constexpr FpCombination operator+(FpCombination a, const FpCombination& b) {
+  for (int j = 0; j < b.count; ++j) {
+    int i = 0;
+    while (i < a.count && a.fp[i] != b.fp[j]) ++i;
+    if (i == a.count) {
+      if (a.count == FpCombination::kMaxTerms) continue;
+      a.fp[i] = b.fp[j];
+      a.coef[i] = 0.0;
+      ++a.count;
+    }
+    a.coef[i] += b.coef[j];
+  }
+  return a;
+}
+constexpr FpCombination operator-(FpCombination a, const FpCombination& b) { return a + (-1.0) * b; }
+
+// Position of the combination (model units). Errors: kMissingFeaturePoint naming
+// every FP of the combination the face lacks ("needs feature points 11.2, 11.1").
+Status evaluate(const FpCombination& c, const FpLookup& lookup, glm::dvec3* out);
+
+// Readable form, e.g. "0.833*11.1 + 0.167*11.2" (or "9.3" for a plain point).
+std::string to_string(const FpCombination& c);
+
+enum class MuscleKind : std::uint8_t { kLinear, kSphincter };
+
+enum class MuscleVariant : std::uint8_t {
+  kPaper,      // Tables 1-2 exactly as printed
+  kCorrected,  // the default: corrected key points where they measure better
+};
+
+// Which part of the face a muscle may move: the zone is cut with the mouth and
+// eye openings (fba/muscles/influence_zone.h) according to this. No cut but kEyelids
+// lets a muscle move an eyelid.
+enum class ZoneCut : std::uint8_t {
+  kNone,          // no cut (risorius at the lip corner, orbicularis oris)
+  kAboveMouth,    // never the lower lip (levator labii, zygomatici, nasalis)
+  kBelowMouth,    // never the upper lip (depressor anguli oris, mentalis)
+  kAboveEyes,     // never an eyelid (frontalis, corrugator)
+  kBelowEyes,     // never an eyelid nor a lip (cheek muscles)
+  kEyelids,       // only the eyelids of its eye (orbicularis oculi, split upper/lower)
+};
+
+struct MuscleDef {
+  const char* name;        // "zygomaticus_major_l"
+  const char* paper_name;  // the paper's row label, "Z. Major"
+  MuscleKind kind;
+  Side side;               // kCenter for the orbicularis oris
+  ZoneCut cut;
+  // Linear: key[0] = attachment AP, key[1] = insertion IP, key[2] = reference RP.
+  // Sphincter: key[0] = semi-major point SJ, key[1] = semi-minor point SN, key[2] = epicentre EP.
+  std::array<FpCombination, 3> key;
+};
+
+constexpr int kNumMuscles = 31;
+
+// The 31 muscles: 22 paired linear (11 pairs, right then left as in Table 1),
+// 6 cheek (3 per side), 3 sphincters (oculi right, oculi left, oris).
+const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant);
+
+// Index of a muscle by name in muscle_table(), or -1.
+int find_muscle(const char* name);
+
+const char* to_string(MuscleVariant variant);  // "paper", "corrected"
+
+}  // namespace fba

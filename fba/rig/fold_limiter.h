@@ -1,0 +1,235 @@
+// Fold limiter: a frame's field weights never fold the skin.
+//
+// A FAP frame can ask for more than a face can show: lids closing past each
+// other at the eye corners, a lip corner pulled across a sliver triangle, a
+// brow pressed into a lid at the range extremes. Then a skin triangle's normal
+// turns by more than 90 degrees from its (skinned) neutral normal: the surface
+// folds. After evaluate(), limit_folds() finds the folded skin triangles and
+// scales back, step by step, the weights of the fields that fold them (those
+// whose growth turns the triangle's normal further away), until no triangle
+// folds or those fields are at 0. The frame then shows less than the FAPs ask
+// in that region only; the pose weights are changed, so every consumer of the
+// pose (the player, the glTF exporter) shows the same limited frame.
+//
+// Fold test (the one of fba/eval/fap_fidelity.h count_flipped_skinned): triangle
+// (a, b, c) folds when dot(N0', N1) < 0, N1 = (b − a) × (c − a) of the posed
+// positions and N0' the neutral normal carried by the mean linear part of its
+// vertices' skinning. Folds the fields cannot undo come from the jaw's skin
+// blending (a jaw shifted or thrust far past the upper lip): then the jaw's
+// rotation and translation are scaled back the same way. Triangles far below the mesh's
+// resolution (longest edge under kFoldMinEdgeShare of the median edge: Song
+// has 4, at its mouth corners, under 0.23 model units against a median of
+// 2.35) are not checked: their orientation is invisible and they would stop
+// whole muscles for nothing; nor are triangles that close an opening
+// (closes_opening below).
+//
+// Based on: issue 6 ("no triangle flips ... at every FAP's range extremes",
+// "real streams animate without a flipped triangle"); the limit is a
+// saturation, like a real face's: muscles cannot pull skin through itself.
+// Cost: per frame, the bound of every cell (below; a few flops per field and
+// cell it touches), then the fold test of the triangles of the cells the bound
+// cannot clear (a triangle every vertex of which no field moves and one joint
+// carries rigidly cannot fold: never checked); frames that fold add, per step,
+// an incremental update of the limited fields' vertices and a re-check of
+// their triangles. No allocation.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "fba/rig/rig.h"
+
+namespace fba {
+
+constexpr double kFoldMinEdgeShare = 0.1;
+
+// kFoldMinEdgeShare x the median edge length of the triangles (model units): a
+// triangle whose longest edge is shorter is not checked for folds. Allocates.
+double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles);
+
+// Whether skin triangle t joins the upper and the lower lip, or the upper and
+// the lower lid of one eye (Rig::regions): it closes an opening of the mesh
+// (Song's lip strip, MediaPipe's closed eyes) and must stretch and turn when
+// the opening opens, so it is not fold-checked either.
+bool closes_opening(const Rig& rig, const glm::uvec3& t);
+
+// Whether the fold test applies to triangle t at rest (non-degenerate, longest edge >= min_edge).
+bool fold_checked(const std::vector<glm::vec3>& positions, const glm::uvec3& t, double min_edge);
+
+// Cells that cannot fold: the bound. Based on: the derivation below (tested by
+// tests/test_fold_limiter.cpp on random triangles, skins and joints, and on
+// random Song poses).
+//
+// Triangle (v_0, v_1, v_2) at rest p_i, edges a_k = p_k − p_0 (k = 1, 2),
+// n0 = a_1 × a_2, ℓ its longest edge, h = |n0| / ℓ (model units). Morph
+// y_i = p_i + d_i, d_i = Σ_f w_f D_f(v_i); skin P_i = Σ_j ω_ij M_j y_i (M_j
+// affine, linear part L_j; ω_ij ≥ 0, s_i = Σ_j ω_ij ≈ 1). With the mean
+// weights ω̄_j, s̄ = Σ_j ω̄_j and L̄ = Σ_j ω̄_j L_j, the fold test's reference
+// normal is N0' ∝ cof(L̄) n0 = (L̄ a_1) × (L̄ a_2). For any joint K, with
+// A_j = M_j − M_K (A_j y = Λ_j y + t_j − t_K, Λ_j = L_j − L_K):
+//   P_k − P_0 = L̄ a_k + δ_k,
+//   δ_k = L̄ (d_k − d_0) + Σ_{j≠K} [(ω_kj − ω_0j) A_j y_k + (ω_0j − ω̄_j) Λ_j (y_k − y_0)]
+//         + (s_k − s̄) M_K y_k − (s_0 − s̄) M_K y_0.
+// Lemma: edges a, b with |a|, |b| ≤ ℓ', n = a × b, h' = |n| / ℓ', perturbed by
+// |δa|, |δb| ≤ Q h': n · ((a + δa) × (b + δb)) ≥ |n|² (1 − 2Q − Q²) (triangle
+// inequality; h'² ≤ |n|), > 0 for Q < √2 − 1. Here ℓ' ≤ σ⁺ ℓ and
+// |N0'| ≥ σ⁻² |n0| (σ⁺ ≥ σ_max(L̄), σ⁻ ≤ σ_min(L̄); the smallest singular
+// value of cof(L̄) is σ_2 σ_3 ≥ σ_3²), so h' ≥ h σ⁻² / σ⁺ and it suffices
+// that κ max_k |δ_k| / h ≤ Q, κ = σ⁺ / σ⁻². Term by term:
+//   |d_k − d_0| ≤ h S_q,  S_q = Σ_f |w_f| q_f,  q_f = max_k |D_f(v_k) − D_f(v_0)| / h
+//   |d_i| ≤ S_m,          S_m = Σ_f |w_f| m_f,  m_f = max_i |D_f(v_i)|
+//   |A_j y_k| ≤ λ_j (r + S_m) + α_j  (r ≥ |p_i − c| about a centre c, α_j = |A_j c|, λ_j = ‖Λ_j‖_F)
+//   |M_K y_i| ≤ σ̂ (r + S_m + |c|) + |t_K|,   |y_k − y_0| ≤ ℓ + h S_q
+//   σ⁺ = s̄ σ̂, σ̂ = max_j √(1 + ε_j), ε_j = ‖L_jᵀ L_j − I‖_F
+//   σ⁻ = s̄ √(1 − ε_K) − Σ_{j≠K} ω̄_j λ_j   (Weyl: σ_min(X + Y) ≥ σ_min(X) − ‖Y‖)
+// hence
+//   Q = κ [σ⁺ S_q + Σ_{j≠K} (λ_j (G_j (r + S_m) + BL_j + B_j S_q) + G_j α_j) + 2 U (σ̂ (r + S_m + |c|) + |t_K|)]
+// with G_j = max_k |ω_kj − ω_0j| / h, B_j = |ω_0j − ω̄_j|, BL_j = B_j ℓ / h,
+// U = max_i |s_i − s̄| / h. A cell keeps the largest of every per-triangle
+// factor (q_f, m_f, G_j, B_j, BL_j, U, ω̄_j, s̄; the smallest s̄ for σ⁻) and r
+// about its centre, so its Q bounds every triangle's: it is skipped when
+// Q < kFoldFreeBound. Without joint motion (λ = α = ε = 0) Q is the plain
+// Σ_f |w_f| q_f; in a cell whose triangles one joint carries rigidly only the
+// field term is left; blended cells (the jaw's skin blending) add the jaw's
+// motion relative to K, in proportion to the weight gradient. Float rounding
+// is covered by the margin between kFoldFreeBound and √2 − 1 (at Q = 0.35,
+// N0'·N1 ≥ 0.18 |N0'|²).
+struct FoldCell {
+  glm::vec3 centre{0.0f};   // c: centre of the bounding box of the cell's vertices (model units)
+  float radius = 0.0f;      // r: largest |p_i − c| (model units)
+  std::int8_t ref = 0;      // K: the joint of the largest mean weight
+  std::int8_t other = -1;   // the one other joint with a weight in the cell, -1 (none or several)
+  bool always = false;      // a negative weight or weights far from summing to 1: always checked
+  bool blended = false;     // some triangle has weights on more than one joint, or U > 0
+  float sum_lo = 1.0f, sum_hi = 1.0f;           // smallest / largest s̄
+  float rigid_scale = 1.0f;                     // (sum_hi / sum_lo)²
+  float centre_norm = 0.0f;                     // |c| (model units)
+  float sum_dev = 0.0f;                         // U, 1 / model units
+  std::array<float, kNumJoints> grad{};         // G_j, 1 / model units
+  std::array<float, kNumJoints> base{};         // B_j
+  std::array<float, kNumJoints> base_aspect{};  // BL_j
+  std::array<float, kNumJoints> mean{};         // largest ω̄_j
+};
+
+// One triangle as the bound sees it: rest positions and per-vertex joint weights.
+struct FoldTriangleSkin {
+  std::array<glm::vec3, 3> p{};
+  std::array<std::array<float, kNumJoints>, 3> w{};
+};
+
+// The cell factors of n ≥ 1 triangles (each with |n0| > 0).
+FoldCell make_fold_cell(const FoldTriangleSkin* triangles, std::size_t n);
+
+// Per-frame joint quantities of the bound.
+struct FoldJoints {
+  std::array<glm::mat4, kNumJoints> m{};                           // M_j (joint_matrices)
+  std::array<float, kNumJoints> eps{};                             // ε_j
+  std::array<float, kNumJoints> sigma_lo{};                        // √(1 − ε_j), 0 when ε_j ≥ 1
+  float sigma = 1.0f;                                              // σ̂
+  std::array<std::array<float, kNumJoints>, kNumJoints> lambda{};  // ‖L_j − L_k‖_F
+  std::array<float, kNumJoints> rigid{};    // (σ̂ / √(1 − ε_K))² (+inf when ε_K ≥ 1): Q / S_q of a one-joint cell
+  std::array<float, kNumJoints> shift{};    // |t_j| (model units)
+  std::array<bool, kNumJoints> apart{};     // some other joint's M_j differs from M_K
+  std::array<std::array<glm::mat4, kNumJoints>, kNumJoints> apart_m{};  // M_j − M_k
+};
+FoldJoints make_fold_joints(const std::array<glm::mat4, kNumJoints>& m);
+
+// Q of a cell for the field sums s_q = Σ_f |w_f| q_f and s_m = Σ_f |w_f| m_f
+// (q_f, m_f the cell's largest); +infinity when the bound does not apply
+// (cell.always, σ⁻ ≤ 0). Q < kFoldFreeBound: no triangle of the cell folds.
+float fold_cell_q(const FoldCell& cell, const FoldJoints& joints, float s_q, float s_m);
+
+// A field's factors on one cell (FoldMesh::field_cells).
+struct FoldFieldCell {
+  std::uint32_t cell = 0;
+  float q = 0.0f;  // largest q_f over the cell's triangles
+  float m = 0.0f;  // largest m_f, model units per unit weight
+};
+
+// The skip threshold of the bound above (< √2 − 1 ≈ 0.414, with margin).
+constexpr float kFoldFreeBound = 0.35f;
+
+// Largest number of cells per axis of the grid the checked triangles of a mesh are grouped in.
+constexpr int kFoldGrid = 12;
+
+// Skin class of a triangle whose vertices use more than two joints (mean of the vertex matrices).
+constexpr std::uint8_t kFoldClassGeneral = 16;
+
+// Per-frame scratch of a FoldMesh's fold test (sized once): the triangles to
+// test, bucketed by skin class, and their data gathered into float arrays.
+struct FoldScratch {
+  std::vector<std::uint8_t> classes;         // the skin classes of the mesh's triangles
+  std::vector<std::uint32_t> class_offsets;  // bucket of classes[k]: todo[class_offsets[k], class_fill[k])
+  std::vector<std::uint32_t> class_fill;
+  std::vector<std::uint32_t> todo;
+  std::vector<std::uint8_t> cell_checked;    // per cell: not cleared by the bound in the last pass
+  std::vector<float> e1x, e1y, e1z, e2x, e2y, e2z, nx, ny, nz, w, d;
+};
+
+// The checked triangles of one mesh that fields move (the skin, the tongue,
+// meshes that follow the skin, a mouth bag bound to the lips), with its vertex
+// -> field table.
+struct FoldMesh {
+  int mesh = -1;
+  // Checked triangles (fold_checked, not closes_opening), ordered by cell (a
+  // grid of at most kFoldGrid³ over their rest centroids), then by skin class.
+  std::vector<glm::uvec3> triangles;
+  std::vector<glm::vec3> neutral_normal;    // (b − a) × (c − a) at rest, model units²
+  // Skin class per triangle: 4·j0 + j1 when its vertices use joints j0 ≤ j1
+  // only (j0 = j1: that joint carries it rigidly), the mean skinning matrix
+  // then being (1 − w)·M_j0 + w·M_j1 (w = blend_w); else kFoldClassGeneral.
+  std::vector<std::uint8_t> skin_class;
+  std::vector<float> blend_w;
+  std::vector<std::uint8_t> class_slot;     // per triangle: index of its class in scratch.classes
+  std::vector<std::uint32_t> triangle_cell; // per triangle: its cell
+  std::vector<std::uint32_t> vertex_field_offsets, vertex_fields;  // vertex -> fields with a delta there (CSR)
+  std::vector<std::uint32_t> vertex_slots;  // same order: index of the vertex in the field's part on this mesh
+  std::vector<int> part;                    // per field: index of its part on this mesh, -1
+  std::vector<std::uint32_t> vertex_triangle_offsets, vertex_triangles;  // vertex -> checked triangles (CSR)
+  std::vector<std::uint8_t> affected;       // scratch per triangle: re-checked in this step
+  std::vector<std::uint32_t> cell_offsets;  // cell c: triangles [cell_offsets[c], cell_offsets[c + 1])
+  std::vector<FoldCell> cells;
+  std::vector<std::uint32_t> field_cell_offsets;  // field -> field_cells (CSR, size fields + 1)
+  std::vector<FoldFieldCell> field_cells;
+  std::vector<std::uint32_t> field_triangle_offsets, field_triangles;  // field -> checked triangles it moves (CSR)
+  std::vector<glm::vec2> cell_sum;          // scratch per cell: (S_q, S_m)
+  FoldScratch scratch;
+};
+
+struct FoldedTriangle {
+  std::uint32_t slot = 0;      // index into FoldLimiter::meshes
+  std::uint32_t triangle = 0;  // index into that FoldMesh's triangles
+};
+
+// Per-rig tables plus per-frame scratch. Build with make_fold_limiter(rig);
+// then use it only with that rig.
+struct FoldLimiter {
+  std::vector<FoldMesh> meshes;             // the skin first
+  // Scratch (sized once):
+  std::vector<float> scale;                 // per field: limit factor of this frame, 1 = untouched
+  std::vector<FoldedTriangle> folded;       // folded triangles of the current pass (after limit_folds: those left)
+  std::vector<std::uint32_t> limited;       // fields scaled this frame
+  std::vector<std::uint8_t> mark;           // per field: in `step` (1) / in `limited` (2)
+  std::vector<std::uint32_t> step;          // fields to scale in the current step
+};
+
+FoldLimiter make_fold_limiter(const Rig& rig);
+
+struct FoldReport {
+  int folded = 0;         // triangles (skin, tongue, ...) folded before limiting
+  int remaining = 0;      // still folded after (joint-caused folds)
+  int fields_limited = 0; // fields whose weight was scaled back
+  float min_scale = 1.0f; // smallest factor applied to a field (1: none)
+  float jaw_scale = 1.0f; // factor applied to the jaw's rotation and translation (1: none)
+};
+
+// Scales back the fields folding the skin in *pose / *positions (which must
+// come from evaluate(rig, *pose, positions)) and updates both consistently.
+// No allocation.
+FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPositions* positions);
+
+}  // namespace fba

@@ -1,0 +1,45 @@
+// The fbaplayer sub-commands. Each lives in its own player/cli_<name>.cpp and
+// returns the process exit code: 0 success, 2 bad input (bad file, bad option),
+// 1 any other failure (e.g. cannot write output). Only these functions print.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fba/standard/status.h"
+
+namespace fba::player {
+
+using Args = std::vector<std::string>;  // arguments after the sub-command name
+
+struct Command {
+  const char* name;
+  const char* summary;  // one line for `fbaplayer --help`
+  int (*run)(const Args& args);
+};
+
+// All sub-commands, in help order (player/cli/main.cpp).
+const std::vector<Command>& commands();
+
+int cli_render(const Args& args);
+int cli_info(const Args& args);
+int cli_convert(const Args& args);
+int cli_conform(const Args& args);
+int cli_eval(const Args& args);
+int cli_sheet(const Args& args);
+int cli_decode(const Args& args);
+int cli_encode(const Args& args);
+// `info` for a binary .fba stream (player/cli/cli_info_fba.cpp).
+int cli_info_fba(const std::string& path);
+int cli_export(const Args& args);
+int cli_muscles(const Args& args);
+int cli_face(const Args& args);
+
+// Prints "error: <message>" to stderr and returns the exit code for `s`
+// (1 for kIoError, 2 for everything else).
+int report_error(const Status& s);
+
+// Warnings go to stderr as "warning: <message>".
+void report_warning(const std::string& message);
+
+}  // namespace fba::player

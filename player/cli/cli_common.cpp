@@ -1,0 +1,71 @@
+#include "player/cli/cli_common.h"
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "player/cli/cli.h"
+
+namespace fba::player {
+
+bool parse_command(const std::vector<std::string>& args, const std::vector<OptionSpec>& specs, const char* usage,
+                   std::size_t min_positional, std::size_t max_positional, const std::vector<std::string>& required,
+                   ParsedArgs* out, int* exit_code) {
+  if (Status s = parse_args(args, specs, out); !s) {
+    *exit_code = report_error(s);
+    std::fputs(usage, stderr);
+    return false;
+  }
+  if (out->has("help")) {
+    std::fputs(usage, stdout);
+    *exit_code = 0;
+    return false;
+  }
+  bool ok = out->positional.size() >= min_positional && out->positional.size() <= max_positional;
+  for (const std::string& name : required) ok = ok && out->has(name);
+  if (!ok) {
+    std::fputs(usage, stderr);
+    *exit_code = 2;
+    return false;
+  }
+  return true;
+}
+
+std::string default_face_path() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (fs::path dir = exe.parent_path(); !dir.empty(); dir = dir.parent_path()) {
+      for (const fs::path& candidate : {dir / "share/fba/faces/song.glb", dir / "samples/faces/song.glb"})
+        if (fs::is_regular_file(candidate, ec)) return candidate.string();
+      if (dir == dir.root_path()) break;
+    }
+  }
+  return "samples/faces/song.glb";
+}
+
+Status parse_frame_range(const std::string& text, std::int64_t* first, std::int64_t* last) {
+  const Status bad = Status::error(Errc::kInvalidArgument,
+                                   "--frames needs A:B (inclusive frame numbers, A <= B), got '" + text + "'");
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) return bad;
+  auto number = [](const std::string& s, std::int64_t fallback, std::int64_t* out) {
+    if (s.empty()) {
+      *out = fallback;
+      return true;
+    }
+    auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+    return r.ec == std::errc() && r.ptr == s.data() + s.size() && *out >= 0;
+  };
+  std::int64_t a = 0, b = 0;
+  if (!number(text.substr(0, colon), 0, &a) ||
+      !number(text.substr(colon + 1), std::numeric_limits<std::int64_t>::max(), &b) || a > b)
+    return bad;
+  *first = a;
+  *last = b;
+  return Status::success();
+}
+
+}  // namespace fba::player

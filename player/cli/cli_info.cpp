@@ -1,0 +1,137 @@
+// fbaplayer info FILE: what a stream holds (frames, rate, duration, FAPs used and their ranges).
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cstdio>
+#include <fstream>
+
+#include "codec/bap_text.h"
+#include "codec/fap_source.h"
+#include "codec/fap_text.h"
+#include "player/cli/cli.h"
+#include "player/cli/cli_args.h"
+#include "player/cli/cli_common.h"
+
+namespace fba::player {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: fbaplayer info FILE\n"
+    "  Prints version, name, frame rate, frame count, duration, the FAP groups and\n"
+    "  FAPs used (or BAPs) and each one's value range. FILE: .fap, .bap or .fba.\n";
+
+struct Range {
+  long long min = LLONG_MAX, max = LLONG_MIN;
+  long long frames = 0;
+  void add(long long v) {
+    min = std::min(min, v);
+    max = std::max(max, v);
+    ++frames;
+  }
+};
+
+void print_header(const codec::ParamFileHeader& h, long long frames, long long last_frame_number,
+                  const char* kind) {
+  std::printf("file:        %s %s\n", kind, h.version.c_str());
+  std::printf("name:        %s\n", h.name.c_str());
+  std::printf("frame rate:  %s fps\n", codec::format_rate(h.frame_rate).c_str());
+  std::printf("frames:      %lld (last frame number %lld)\n", frames, last_frame_number);
+  std::printf("duration:    %.3f s\n", frames ? (last_frame_number + 1) / h.frame_rate : 0.0);
+}
+
+int info_fap(const std::string& path) {
+  codec::FapTextReader reader;
+  if (Status s = reader.open(path); !s.ok()) return report_error(s);
+  std::array<Range, kNumFaps + 6> ranges;  // FAP 3..68 at n-1; viseme/expression fields after
+  FapFrame frame;
+  long long frames = 0, last = -1;
+  while (reader.next_frame(&frame)) {
+    ++frames;
+    last = frame.frame_number;
+    for (int n = 3; n <= kNumFaps; ++n)
+      if (frame.has(n)) ranges[n - 1].add(frame.get(n));
+    if (frame.has(1)) {
+      ranges[0].add(frame.viseme.viseme_select1);
+      ranges[kNumFaps].add(frame.viseme.viseme_select2);
+      ranges[kNumFaps + 1].add(frame.viseme.viseme_blend);
+    }
+    if (frame.has(2)) {
+      ranges[1].add(frame.expression.expression_select1);
+      ranges[kNumFaps + 2].add(frame.expression.expression_intensity1);
+      ranges[kNumFaps + 3].add(frame.expression.expression_select2);
+      ranges[kNumFaps + 4].add(frame.expression.expression_intensity2);
+    }
+  }
+  for (const std::string& w : reader.warnings()) report_warning(w);
+  if (!reader.status().ok()) return report_error(reader.status());
+  print_header(reader.header(), frames, last, "FAP");
+  std::printf("groups used:");
+  for (int g = 1; g <= kNumFapGroups; ++g) {
+    int used = 0;
+    for (int n = fap_group_begin(g); n < fap_group_end(g); ++n) used += ranges[n - 1].frames > 0;
+    if (used) std::printf(" %d(%d/%d)", g, used, fap_group_size(g));
+  }
+  std::printf("\n");
+  std::printf("%4s  %-22s %-5s %7s %9s %9s\n", "FAP", "name", "unit", "frames", "min", "max");
+  if (ranges[0].frames)
+    std::printf("%4d  %-22s %-5s %7lld  select1 %lld..%lld select2 %lld..%lld blend %lld..%lld\n", 1,
+                fap_info(1).name, "-", ranges[0].frames, ranges[0].min, ranges[0].max, ranges[kNumFaps].min,
+                ranges[kNumFaps].max, ranges[kNumFaps + 1].min, ranges[kNumFaps + 1].max);
+  if (ranges[1].frames)
+    std::printf("%4d  %-22s %-5s %7lld  select1 %lld..%lld intensity1 %lld..%lld select2 %lld..%lld "
+                "intensity2 %lld..%lld\n",
+                2, fap_info(2).name, "-", ranges[1].frames, ranges[1].min, ranges[1].max,
+                ranges[kNumFaps + 2].min, ranges[kNumFaps + 2].max, ranges[kNumFaps + 3].min,
+                ranges[kNumFaps + 3].max, ranges[kNumFaps + 4].min, ranges[kNumFaps + 4].max);
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const Range& r = ranges[n - 1];
+    if (!r.frames) continue;
+    std::printf("%4d  %-22s %-5s %7lld %9lld %9lld\n", n, fap_info(n).name, to_string(fap_info(n).unit),
+                r.frames, r.min, r.max);
+  }
+  return 0;
+}
+
+int info_bap(const std::string& path) {
+  codec::BapTextReader reader;
+  if (Status s = reader.open(path); !s.ok()) return report_error(s);
+  std::vector<Range> ranges(kNumBaps);
+  BapFrame frame;
+  long long frames = 0, last = -1;
+  while (reader.next_frame(&frame)) {
+    ++frames;
+    last = frame.frame_number;
+    for (int i = 0; i < kNumBaps; ++i)
+      if (frame.mask[i]) ranges[i].add(frame.value[i]);
+  }
+  for (const std::string& w : reader.warnings()) report_warning(w);
+  if (!reader.status().ok()) return report_error(reader.status());
+  print_header(reader.header(), frames, last, "BAP");
+  int used = 0;
+  for (const Range& r : ranges) used += r.frames > 0;
+  std::printf("BAPs used:   %d of %d\n", used, reader.bap_count());
+  std::printf("%4s %7s %9s %9s\n", "BAP", "frames", "min", "max");
+  for (int i = 0; i < kNumBaps; ++i)
+    if (ranges[i].frames)
+      std::printf("%4d %7lld %9lld %9lld\n", i + 1, ranges[i].frames, ranges[i].min, ranges[i].max);
+  return 0;
+}
+
+}  // namespace
+
+int cli_info(const Args& args) {
+  ParsedArgs a;
+  if (int code = 0; !parse_command(args, {}, kUsage, 1, 1, {}, &a, &code)) return code;
+  const std::string& path = a.positional[0];
+  codec::StreamKind kind;
+  if (Status s = codec::sniff_stream_kind(path, &kind); !s.ok()) return report_error(s);
+  switch (kind) {
+    case codec::StreamKind::kFapText: return info_fap(path);
+    case codec::StreamKind::kBapText: return info_bap(path);
+    case codec::StreamKind::kFba:
+      return cli_info_fba(path);
+  }
+  return 1;
+}
+
+}  // namespace fba::player
