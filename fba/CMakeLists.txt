@@ -11,22 +11,24 @@ add_library(fba_core
   standard/fapu.cpp
   standard/fap_state.cpp
   standard/high_level_faps.cpp
-  # face/: a face mesh and its feature points: topology, checks, regions, FP placement, mouth cut
+  # face/: a face mesh and its feature points: topology, checks, regions, FP placement, mouth cut, fold geometry
   face/face.cpp
   face/mesh_topology.cpp
   face/face_check.cpp
   face/face_regions.cpp
   face/fp_placement.cpp
   face/mouth_cut.cpp
+  face/triangle_fold.cpp
   # muscles/: Waters' muscles from the feature points: table, linear and sphincter fields, zones
   muscles/muscle_table.cpp
   muscles/linear_muscle.cpp
   muscles/sphincter_muscle.cpp
   muscles/influence_zone.cpp
-  # rig/: the animatable representation: fields + joints, jaw, skin bindings, fold limiter
+  # rig/: the animatable representation: fields + joints, jaw, skin bindings, fold test, fold limiter
   rig/rig.cpp
   rig/jaw.cpp
   rig/skin_binding.cpp
+  rig/fold_test.cpp
   rig/fold_limiter.cpp
   # mapping/: FAPs -> rig: building and calibrating the rig, joint solve, per-frame animate
   mapping/build_rig.cpp

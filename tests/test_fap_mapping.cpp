@@ -15,6 +15,7 @@
 #include "fba/mapping/build_rig.h"
 #include "fba/mapping/animate.h"
 #include "fba/mapping/fap_mapping.h"
+#include "fba/rig/fold_test.h"
 #include "tests/support/rig_test_faces.h"
 
 namespace fba {
@@ -160,15 +161,9 @@ TEST(FapMapping, MusclesAloneByVariant) {
   }
 }
 
-// closes_opening (fba/rig/fold_limiter.h): a triangle closing an opening of the mesh
-// must stretch (or fold) when the opening opens; not counted.
-
-bool flipped(const glm::vec3& a0, const glm::vec3& b0, const glm::vec3& c0, const glm::vec3& a1, const glm::vec3& b1,
-             const glm::vec3& c1) {
-  const glm::vec3 n0 = glm::cross(b0 - a0, c0 - a0), n1 = glm::cross(b1 - a1, c1 - a1);
-  if (glm::length(n0) < 1e-12f) return false;
-  return glm::dot(n0, n1) < 0.0f;
-}
+// Folds: count_flipped_skinned (fba/rig/fold_test.h), with its exclusions (a
+// triangle closing an opening of the mesh must stretch or fold when the opening
+// opens; slivers far below the mesh's resolution): not counted.
 
 // Folds and explosions at `share` of every FAP's default I range; returns the failures.
 std::string range_check(const std::string& name, const Face& face, double kExtremeShare);
@@ -197,6 +192,7 @@ std::string range_check(const std::string& name, const Face& face, double kExtre
     if (!build_rig(face, RigOptions{}, &rig).ok()) return "build failed";
     RigFrame frame = make_frame(rig);
     const Mesh& skin = face.meshes[rig.skin_mesh];
+    const double min_edge = fold_min_edge(rig.neutral[rig.skin_mesh], skin.triangles);
     std::string failures;
     for (int n = 3; n <= kNumFaps; ++n) {
       const FapInfo& info = fap_info(n);
@@ -206,12 +202,8 @@ std::string range_check(const std::string& name, const Face& face, double kExtre
         FapValues values;
         values.set(n, sign * info.i_max * kExtremeShare);
         animate(rig, values, &frame);
-        int flips = 0;
-        for (const glm::uvec3& t : skin.triangles)
-          if (!closes_opening(rig, t) && flipped(rig.neutral[rig.skin_mesh][t.x], rig.neutral[rig.skin_mesh][t.y], rig.neutral[rig.skin_mesh][t.z],
-                      frame.positions[rig.skin_mesh][t.x], frame.positions[rig.skin_mesh][t.y],
-                      frame.positions[rig.skin_mesh][t.z]))
-            ++flips;
+        const int flips = count_flipped_skinned(rig, frame.pose, rig.skin_mesh, frame.positions[rig.skin_mesh],
+                                                skin.triangles, min_edge);
         double max_move = 0;
         for (size_t v = 0; v < skin.positions.size(); ++v)
           max_move = std::max(max_move, static_cast<double>(glm::length(frame.positions[rig.skin_mesh][v] -

@@ -16,6 +16,7 @@
 #include "fba/face/mesh_topology.h"
 #include "fba/muscles/muscle_table.h"
 #include "fba/mapping/build_rig.h"
+#include "fba/rig/fold_test.h"
 #include "fba/rig/rig.h"
 #include "fba/muscles/sphincter_muscle.h"
 #include "tests/support/rig_test_faces.h"
@@ -300,13 +301,7 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
       pose.weights[mi.field] = static_cast<float>(kFullContraction * size / peak);
       MeshPositions out = make_positions(rig);
       evaluate(rig, pose, &out);
-      const auto& p0 = rig.neutral[rig.skin_mesh];
-      const auto& p1 = out[rig.skin_mesh];
-      for (const glm::uvec3& t : skin.triangles) {
-        const glm::vec3 n0 = glm::cross(p0[t.y] - p0[t.x], p0[t.z] - p0[t.x]);
-        const glm::vec3 n1 = glm::cross(p1[t.y] - p1[t.x], p1[t.z] - p1[t.x]);
-        if (glm::length(n0) > 0 && glm::dot(n0, n1) < 0) ++flips;
-      }
+      flips = count_flipped_triangles(rig.neutral[rig.skin_mesh], out[rig.skin_mesh], skin.triangles);
     }
     // Flips are reported, not failed: Song's lip corners fold at 10% (README).
     std::string flip_note = flips ? " (" + std::to_string(flips) + " flipped triangles at full contraction)" : "";

@@ -7,7 +7,6 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "fba/mapping/animate.h"
-#include "tests/support/face_variants.h"
 #include "fba/rig/fold_limiter.h"
 
 namespace fba {
@@ -73,31 +72,6 @@ bool measured_fp(const Face& face, const Rig& rig, int n, FpId* id, int* mesh, i
 int fap_default_range(int n) {
   const FapInfo& f = fap_info(n);
   return f.motion == Motion::kRotation ? f.i_max * f.qp : f.i_max;
-}
-
-int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
-                          const std::vector<glm::uvec3>& triangles, double min_edge) {
-  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
-  const MeshSkin& sk = rig.skins[mesh];
-  const std::vector<glm::vec3>& p0 = rig.neutral[mesh];
-  auto vertex_matrix = [&](std::uint32_t v) {
-    if (sk.single_joint >= 0) return glm::mat3(mats[sk.single_joint]);
-    const SkinInfluence& in = sk.influences[v];
-    glm::mat3 m(0.0f);
-    for (int k = 0; k < 4; ++k)
-      if (in.weight[k] != 0.0f) m += in.weight[k] * glm::mat3(mats[in.joint[k]]);
-    return m;
-  };
-  int flipped = 0;
-  for (const glm::uvec3& t : triangles) {
-    if (!fold_checked(p0, t, min_edge) || (mesh == rig.skin_mesh && closes_opening(rig, t))) continue;
-    const glm::mat3 m = (vertex_matrix(t.x) + vertex_matrix(t.y) + vertex_matrix(t.z)) * (1.0f / 3.0f);
-    const glm::dvec3 n0 = glm::dvec3(glm::cross(m * (p0[t.y] - p0[t.x]), m * (p0[t.z] - p0[t.x])));
-    const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);
-    const glm::dvec3 n1 = glm::cross(b - a, c - a);
-    if (glm::dot(n0, n1) < 0.0) ++flipped;
-  }
-  return flipped;
 }
 
 int fap_test_value(int n) { return fap_default_range(n) / 4; }

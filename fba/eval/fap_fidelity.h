@@ -36,6 +36,7 @@
 #include "fba/face/face.h"
 #include "fba/standard/fap_table.h"
 #include "fba/standard/fap_values.h"
+#include "fba/rig/fold_test.h"
 #include "fba/rig/rig.h"
 #include "fba/standard/status.h"
 
@@ -87,7 +88,7 @@ Status evaluate_combined_fidelity(const Face& face, const Rig& rig, const FapVal
 struct ExtremeCheck {
   int fap = 0;
   double value = 0;          // the range extreme, FAPU counts
-  int flipped = 0;           // triangles flipped beyond their skinning (count_flipped_skinned), all meshes
+  int flipped = 0;           // triangles flipped beyond their skinning (count_flipped_skinned, fba/rig/fold_test.h), all meshes
   double max_move = 0;       // largest vertex displacement, model units
   double bound = 0;          // 2 x the largest target displacement, model units
   bool finite = true;        // every position finite
@@ -98,16 +99,6 @@ struct ExtremeCheck {
 // The largest target displacement is range·FAPU for translations and the chord
 // 2·sin(θ/2)·R of the farthest vertex of the rotating part for rotations.
 Status check_fap_extremes(const Face& face, const Rig& rig, std::vector<ExtremeCheck>* out);
-
-// Triangles of mesh m whose deformed normal turned by more than 90 degrees
-// from the neutral normal carried by the triangle's skinning (the mean of its
-// vertices' blended joint matrices): rigid head, jaw and eye rotations are not
-// flips, folds made by fields or by skin-weight blending are. Only triangles
-// passing fold_checked(neutral, t, min_edge) and, on the skin, not
-// closes_opening(rig, t) count (fba/rig/fold_limiter.h; pass
-// fold_min_edge(rig.neutral[mesh], triangles), computed once).
-int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std::vector<glm::vec3>& positions,
-                          const std::vector<glm::uvec3>& triangles, double min_edge);
 
 // Bound used to call a vertex "exploded" for arbitrary FAP values (real
 // streams): 2 x the sum over FAPs of their target displacement (model units),

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "fba/rig/fold_limiter.h"
+#include "fba/rig/fold_test.h"
 #include "fba/standard/high_level_faps.h"
 
 namespace fba {
@@ -395,11 +396,9 @@ struct Builder {
 
   // Smallest amplitude a in (0, cap] (FAPU counts) at which the fields
   // Σ gain·D, scaled by a, fold a triangle of any mesh they move, by the fold
-  // test of fba/rig/fold_limiter.h (the one the player applies; no joint moves for
-  // a field FAP alone): n0 · n(a) < 0 with n(a) = (e1 + a·h1) × (e2 + a·h2),
-  // a quadratic c0 + c1·a + c2·a² in a, so the first fold is its smallest
-  // positive root. Only fold_checked triangles, on the skin not those that
-  // close an opening. Returns +inf when nothing folds up to cap.
+  // test of fba/rig/fold_test.h (the one the player applies; no joint moves for
+  // a field FAP alone): first_fold_weight, the exact root, of the fold_tested
+  // triangles. Returns +inf when nothing folds up to cap.
   double first_fold(const std::vector<FapTerm>& terms, double cap) {
     const double kNever = std::numeric_limits<double>::infinity();
     double first = kNever;
@@ -424,33 +423,11 @@ struct Builder {
       }
       for (const glm::uvec3& t : rig.triangles[mesh]) {
         if (!fold_touched[t.x] && !fold_touched[t.y] && !fold_touched[t.z]) continue;
-        if (!fold_checked(p0, t, fold_min_edges[mesh])) continue;
-        if (static_cast<int>(mesh) == rig.skin_mesh && closes_opening(rig, t)) continue;
+        if (!fold_tested(rig, static_cast<int>(mesh), t, fold_min_edges[mesh])) continue;
         const glm::dvec3 e1 = glm::dvec3(p0[t.y]) - glm::dvec3(p0[t.x]), e2 = glm::dvec3(p0[t.z]) - glm::dvec3(p0[t.x]);
         const glm::dvec3 h1 = fold_delta[t.y] - fold_delta[t.x], h2 = fold_delta[t.z] - fold_delta[t.x];
-        const glm::dvec3 n0 = glm::cross(e1, e2);
-        const double c0 = glm::dot(n0, n0), c1 = glm::dot(n0, glm::cross(e1, h2) + glm::cross(h1, e2)),
-                     c2 = glm::dot(n0, glm::cross(h1, h2));
-        double a = kNever;
-        if (std::abs(c2) <= 1e-12 * c0) {
-          if (c1 < 0.0) a = -c0 / c1;
-        } else {
-          const double disc = c1 * c1 - 4.0 * c0 * c2;
-          if (disc >= 0.0) {
-            const double sq = std::sqrt(disc);
-            const double r1 = (-c1 - sq) / (2.0 * c2), r2 = (-c1 + sq) / (2.0 * c2);
-            // c2 > 0: negative between the roots (both of one sign, f(0) = c0 > 0);
-            // c2 < 0: negative outside them, 0 lies between.
-            if (c2 > 0.0) {
-              if (std::min(r1, r2) > 0.0) a = std::min(r1, r2);
-            } else {
-              a = std::max(r1, r2);
-            }
-          } else if (c2 < 0.0) {
-            a = 0.0;  // cannot happen with c0 > 0; be safe
-          }
-        }
-        if (a > 0.0 && a <= cap) first = std::min(first, a);
+        const double a = first_fold_weight(e1, e2, h1, h2);
+        if (a <= cap) first = std::min(first, a);
       }
     }
     return first;
@@ -641,7 +618,7 @@ struct Builder {
       // relax_field_folds ignores (it indexes triangles as the topology does).
       const double min_edge = fold_min_edge(rig.neutral[rig.skin_mesh], rig.triangles[rig.skin_mesh]);
       for (const glm::uvec3& t : rig.triangles[rig.skin_mesh])
-        checked_skin_triangles.push_back(fold_checked(rig.neutral[rig.skin_mesh], t, min_edge) && !closes_opening(rig, t)
+        checked_skin_triangles.push_back(fold_tested(rig, rig.skin_mesh, t, min_edge)
                                              ? t
                                              : glm::uvec3(t.x));
     }

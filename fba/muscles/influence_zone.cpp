@@ -10,6 +10,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "fba/face/triangle_fold.h"
+
 namespace fba {
 namespace {
 
@@ -199,30 +201,9 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
   }
 }
 
-namespace {
-// Whether the triangle (neutral corners p0..p2, deltas d0..d2) folds at some
-// weight in (0, k_max]: n(k) = (e1 + k·f1) × (e2 + k·f2), so
-// n0 · n(k) = A + B·k + C·k² with A = |n0|² > 0; it folds where that turns negative.
-bool folds_within(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& d0,
-                  const glm::dvec3& d1, const glm::dvec3& d2, double k_max) {
-  const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0, f1 = d1 - d0, f2 = d2 - d0;
-  const glm::dvec3 n0 = glm::cross(e1, e2);
-  const double A = glm::dot(n0, n0);
-  if (!(A > 0.0)) return false;
-  const double B = glm::dot(n0, glm::cross(e1, f2) + glm::cross(f1, e2));
-  const double C = glm::dot(n0, glm::cross(f1, f2));
-  auto f = [&](double k) { return A + k * (B + k * C); };
-  if (f(k_max) < 0.0) return true;
-  if (C > 0.0) {
-    const double k_min = -B / (2.0 * C);
-    if (k_min > 0.0 && k_min < k_max && f(k_min) < 0.0) return true;
-  }
-  return false;
-}
-}  // namespace
 
 // Based on: the fold condition of a linearly moved triangle (its normal is
-// quadratic in the weight, folds_within) and a smooth scalar mask. The field is
+// quadratic in the weight: first_fold_weight, fba/face/triangle_fold.h) and a smooth scalar mask. The field is
 // scaled down around the folding triangles by a raised-cosine dip of depth
 // kDip whose geodesic radius R is kDipWidth times what the dip's centre moves
 // at k_max: the mask's slope is at most kDip·π/(2R), so the compression it adds
@@ -277,8 +258,9 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
     }
   auto folds = [&](std::uint32_t t) {
     const glm::uvec3& tr = triangles[t];
-    return folds_within(glm::dvec3(neutral[tr.x]), glm::dvec3(neutral[tr.y]), glm::dvec3(neutral[tr.z]),
-                        delta_of(tr.x), delta_of(tr.y), delta_of(tr.z), k_max);
+    const glm::dvec3 p0(neutral[tr.x]), d0 = delta_of(tr.x);
+    return first_fold_weight(glm::dvec3(neutral[tr.y]) - p0, glm::dvec3(neutral[tr.z]) - p0, delta_of(tr.y) - d0,
+                             delta_of(tr.z) - d0) <= k_max;
   };
   std::vector<std::uint32_t> bad, seeds;
   auto find_bad = [&] {

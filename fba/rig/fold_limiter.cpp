@@ -16,17 +16,6 @@ namespace {
 constexpr float kStep = 0.8f;
 constexpr int kMaxSteps = 11;
 
-// Linear part of a vertex's skinning (Σ w_j · M_j, 3x3).
-glm::mat3 vertex_linear(const MeshSkin& sk, const std::array<glm::mat3, kNumJoints>& lin, std::uint32_t v) {
-  if (sk.single_joint >= 0) return lin[sk.single_joint];
-  const SkinInfluence& in = sk.influences[v];
-  if (in.weight[0] == 1.0f) return lin[in.joint[0]];
-  glm::mat3 m(0.0f);
-  for (int k = 0; k < 4; ++k)
-    if (in.weight[k] != 0.0f) m += in.weight[k] * lin[in.joint[k]];
-  return m;
-}
-
 float frobenius(const glm::mat3& m) {
   float s = 0.0f;
   for (int c = 0; c < 3; ++c)
@@ -50,7 +39,7 @@ struct Frame {
   void set_joints(const Pose& pose) {
     const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
     joints = make_fold_joints(mats);
-    for (int j = 0; j < kNumJoints; ++j) lin[j] = glm::mat3(mats[j]);
+    lin = joint_linear_parts(mats);
     for (int a = 0; a < kNumJoints; ++a)
       for (int b = 0; b < kNumJoints; ++b) {
         const int c = 4 * a + b;
@@ -70,18 +59,12 @@ struct Frame {
       const glm::mat3 m = class_base[c] + fm.blend_w[t] * class_step[c];
       return n.x * glm::cross(m[1], m[2]) + n.y * glm::cross(m[2], m[0]) + n.z * glm::cross(m[0], m[1]);
     }
-    const MeshSkin& sk = rig.skins[fm.mesh];
-    const glm::uvec3 tri = fm.triangles[t];
-    const glm::mat3 m = (vertex_linear(sk, lin, tri.x) + vertex_linear(sk, lin, tri.y) + vertex_linear(sk, lin, tri.z)) *
-                        (1.0f / 3.0f);
-    const std::vector<glm::vec3>& p0 = rig.neutral[fm.mesh];
-    return glm::cross(m * (p0[tri.y] - p0[tri.x]), m * (p0[tri.z] - p0[tri.x]));
+    return skinned_rest_normal(rig, lin, fm.mesh, fm.triangles[t]);
   }
 
   bool folds(const FoldMesh& fm, const std::vector<glm::vec3>& p, std::uint32_t t) const {
     const glm::uvec3 tri = fm.triangles[t];
-    const glm::vec3 a = p[tri.x];
-    return glm::dot(carried_normal(fm, t), glm::cross(p[tri.y] - a, p[tri.z] - a)) < 0.0f;
+    return triangle_folds(carried_normal(fm, t), p[tri.x], p[tri.y], p[tri.z]);
   }
 
   // Every folded triangle of one mesh, skipping the cells the bound clears
@@ -204,47 +187,13 @@ struct Frame {
     for (std::uint32_t i = fm.vertex_field_offsets[v]; i < fm.vertex_field_offsets[v + 1]; ++i)
       if (fm.vertex_fields[i] == f) {
         const FieldPart& part = rig.fields[f].parts[fm.part[f]];
-        return vertex_linear(rig.skins[fm.mesh], lin, v) * part.deltas[fm.vertex_slots[i]];
+        return skinned_linear(rig.skins[fm.mesh], lin, v) * part.deltas[fm.vertex_slots[i]];
       }
     return glm::vec3(0.0f);
   }
 };
 
 }  // namespace
-
-double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles) {
-  std::vector<float> edges;
-  edges.reserve(3 * triangles.size());
-  const size_t n = positions.size();
-  for (const glm::uvec3& t : triangles) {
-    if (t.x >= n || t.y >= n || t.z >= n) continue;
-    edges.push_back(glm::length(positions[t.y] - positions[t.x]));
-    edges.push_back(glm::length(positions[t.z] - positions[t.y]));
-    edges.push_back(glm::length(positions[t.x] - positions[t.z]));
-  }
-  if (edges.empty()) return 0.0;
-  std::nth_element(edges.begin(), edges.begin() + edges.size() / 2, edges.end());
-  return kFoldMinEdgeShare * edges[edges.size() / 2];
-}
-
-bool closes_opening(const Rig& rig, const glm::uvec3& t) {
-  const std::vector<Region>& label = rig.regions.label;
-  if (t.x >= label.size() || t.y >= label.size() || t.z >= label.size()) return false;
-  bool has[7] = {};
-  for (int k = 0; k < 3; ++k) has[static_cast<int>(label[t[k]])] = true;
-  auto both = [&](Region a, Region b) { return has[static_cast<int>(a)] && has[static_cast<int>(b)]; };
-  return both(Region::kUpperLip, Region::kLowerLip) || both(Region::kUpperLidL, Region::kLowerLidL) ||
-         both(Region::kUpperLidR, Region::kLowerLidR);
-}
-
-bool fold_checked(const std::vector<glm::vec3>& p, const glm::uvec3& t, double min_edge) {
-  const size_t n = p.size();
-  if (t.x >= n || t.y >= n || t.z >= n) return false;
-  const glm::vec3 n0 = glm::cross(p[t.y] - p[t.x], p[t.z] - p[t.x]);
-  if (!(glm::dot(n0, n0) > 0.0f)) return false;
-  const double longest = std::max({glm::length(p[t.y] - p[t.x]), glm::length(p[t.z] - p[t.y]), glm::length(p[t.x] - p[t.z])});
-  return longest >= min_edge;
-}
 
 namespace {
 
@@ -514,7 +463,7 @@ FoldMesh make_fold_mesh(const Rig& rig, int mesh) {
   std::vector<std::uint8_t> skin_class;
   std::vector<float> blend_w;
   for (const glm::uvec3& t : tris) {
-    if (!fold_checked(p0, t, min_edge) || (mesh == rig.skin_mesh && closes_opening(rig, t))) continue;
+    if (!fold_tested(rig, mesh, t, min_edge)) continue;
     const int a = single(t.x), b = single(t.y), c = single(t.z);
     const bool one = a >= 0 && a == b && a == c;
     if (one && !field_vertex[t.x] && !field_vertex[t.y] && !field_vertex[t.z]) continue;  // cannot fold
@@ -655,7 +604,7 @@ FoldLimiter make_fold_limiter(const Rig& rig) {
   return lim;
 }
 
-// Based on: the fold test of count_flipped_skinned (fba/eval/fap_fidelity.h); the
+// Based on: the fold test of fba/rig/fold_test.h (folds_skinned); the
 // blame of a field is the sign of d(N0'·N1)/dW at the folded triangle (W its
 // applied weight): it folds the triangle when W · d(N0'·N1)/dW < 0.
 namespace {
@@ -720,7 +669,7 @@ FoldReport limit_folds(const Rig& rig, FoldLimiter* limiter, Pose* pose, MeshPos
         std::vector<glm::vec3>& pm = (*positions)[part.mesh];
         for (size_t k = 0; k < part.vertices.size(); ++k) {
           const std::uint32_t v = part.vertices[k];
-          pm[v] += dw * (vertex_linear(sk, fr.lin, v) * part.deltas[k]);
+          pm[v] += dw * (skinned_linear(sk, fr.lin, v) * part.deltas[k]);
         }
       }
     }

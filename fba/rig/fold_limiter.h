@@ -11,10 +11,7 @@
 // in that region only; the pose weights are changed, so every consumer of the
 // pose (the player, the glTF exporter) shows the same limited frame.
 //
-// Fold test (the one of fba/eval/fap_fidelity.h count_flipped_skinned): triangle
-// (a, b, c) folds when dot(N0', N1) < 0, N1 = (b − a) × (c − a) of the posed
-// positions and N0' the neutral normal carried by the mean linear part of its
-// vertices' skinning. Folds the fields cannot undo come from the jaw's skin
+// Fold test: fba/rig/fold_test.h (folds_skinned, with its exclusions). Folds the fields cannot undo come from the jaw's skin
 // blending (a jaw shifted or thrust far past the upper lip): then the jaw's
 // rotation and translation are scaled back the same way. Triangles far below the mesh's
 // resolution (longest edge under kFoldMinEdgeShare of the median edge: Song
@@ -41,24 +38,10 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "fba/rig/fold_test.h"
 #include "fba/rig/rig.h"
 
 namespace fba {
-
-constexpr double kFoldMinEdgeShare = 0.1;
-
-// kFoldMinEdgeShare x the median edge length of the triangles (model units): a
-// triangle whose longest edge is shorter is not checked for folds. Allocates.
-double fold_min_edge(const std::vector<glm::vec3>& positions, const std::vector<glm::uvec3>& triangles);
-
-// Whether skin triangle t joins the upper and the lower lip, or the upper and
-// the lower lid of one eye (Rig::regions): it closes an opening of the mesh
-// (Song's lip strip, MediaPipe's closed eyes) and must stretch and turn when
-// the opening opens, so it is not fold-checked either.
-bool closes_opening(const Rig& rig, const glm::uvec3& t);
-
-// Whether the fold test applies to triangle t at rest (non-degenerate, longest edge >= min_edge).
-bool fold_checked(const std::vector<glm::vec3>& positions, const glm::uvec3& t, double min_edge);
 
 // Cells that cannot fold: the bound. Based on: the derivation below (tested by
 // tests/test_fold_limiter.cpp on random triangles, skins and joints, and on

@@ -561,16 +561,4 @@ Status make_face_variants(const Face& base, int per_class, std::uint64_t seed, c
   return Status::success();
 }
 
-int count_flipped_triangles(const std::vector<glm::vec3>& before, const std::vector<glm::vec3>& after,
-                            const std::vector<glm::uvec3>& triangles) {
-  int flipped = 0;
-  for (const glm::uvec3& t : triangles) {
-    const glm::dvec3 a0(before[t.x]), b0(before[t.y]), c0(before[t.z]);
-    const glm::dvec3 a1(after[t.x]), b1(after[t.y]), c1(after[t.z]);
-    const glm::dvec3 n0 = glm::cross(b0 - a0, c0 - a0), n1 = glm::cross(b1 - a1, c1 - a1);
-    if (glm::dot(n0, n1) < 0.0) ++flipped;
-  }
-  return flipped;
-}
-
 }  // namespace fba

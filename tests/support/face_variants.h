@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "fba/face/face.h"
+#include "fba/rig/fold_test.h"
 #include "fba/standard/status.h"
 
 namespace fba {
@@ -87,9 +88,6 @@ struct FaceVariant {
 Status make_face_variants(const Face& base, int per_class, std::uint64_t seed,
                           const ShapeChangeOptions& options, std::vector<FaceVariant>* out);
 
-// Number of triangles whose normal turned by more than 90 degrees between two
-// meshes with the same triangles (a quality check for variants and animation).
-int count_flipped_triangles(const std::vector<glm::vec3>& before, const std::vector<glm::vec3>& after,
-                            const std::vector<glm::uvec3>& triangles);
+// count_flipped_triangles (the fold test between two meshes): fba/rig/fold_test.h.
 
 }  // namespace fba
