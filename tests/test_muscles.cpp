@@ -249,8 +249,6 @@ TEST(SphincterMuscle, SqueezesTowardsTheEpicentre) {
   EXPECT_TRUE(in_zone(m, {0.5, 0.5, 0}, SphincterHalf::kUpper));
 }
 
-constexpr double kFullContraction = 0.10;
-
 bool region_is_lid(Region r) {
   return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
 }
@@ -289,16 +287,15 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
       if (mi.half == SphincterHalf::kLower && (r == Region::kUpperLidL || r == Region::kUpperLidR)) ++crossed;
     }
     if (crossed) why += " " + std::to_string(crossed) + " vertices across an opening";
-    // Full contraction: the peak displacement is kFullContraction (10%) of the muscle's size
-    // (its length L, or the sphincter's semi-major axis), about what a real facial
-    // muscle shortens; no triangle may flip.
+    // Full contraction: the peak displacement is full_contraction() (fba/muscles/muscle_table.h,
+    // the rig's and the recognition harness's definition); flips are reported.
     double peak = 0;
     for (const glm::vec3& d : part.deltas) peak = std::max(peak, static_cast<double>(glm::length(d)));
-    const double size = mi.kind == MuscleKind::kLinear ? mi.linear.rs : mi.sphincter.a;
+    const double full = mi.kind == MuscleKind::kLinear ? full_contraction(mi.linear) : full_contraction(mi.sphincter);
     int flips = 0;
     if (peak > 0) {
       Pose pose = make_pose(rig);
-      pose.weights[mi.field] = static_cast<float>(kFullContraction * size / peak);
+      pose.weights[mi.field] = static_cast<float>(full / peak);
       MeshPositions out = make_positions(rig);
       evaluate(rig, pose, &out);
       flips = count_flipped_triangles(rig.neutral[rig.skin_mesh], out[rig.skin_mesh], skin.triangles);

@@ -67,6 +67,10 @@ struct FeaturePoint {
   glm::vec3 position{0.0f};  // neutral position, model units (always valid once loaded)
 };
 
+// Positions of every mesh of a face, positions[m] for Face::meshes[m] (model
+// units): Rig::neutral, a posed frame, what the renderer draws.
+using MeshPositions = std::vector<std::vector<glm::vec3>>;
+
 struct Face {
   std::string name;
   std::vector<Mesh> meshes;

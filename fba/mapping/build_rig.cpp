@@ -101,16 +101,14 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   const FpLookup lookup = face.fp_lookup();
   const auto& table = muscle_table(options.variant);
 
-  // Muscles. Full contraction: a muscle shortens by up to a quarter of its
-  // length (a sphincter closes by a quarter of its semi-minor axis), the
-  // recognition criterion (tests/support/muscle_recognition.h). A linear field is
+  // Muscles. Full contraction: kFullContraction (fba/muscles/muscle_table.h),
+  // the recognition criterion too (tests/support/muscle_recognition.h). A linear field is
   // faded towards its cuts (fade_field_at_cuts); otherwise the fields keep
   // their analytic falloff, which reaches 0 at the zone's edge (the cone, Rf,
   // the ellipsoid's rim): a Laplacian smoothing of the deltas folded the skin
   // of irregular meshes and turned sphincter deltas near the epicentre away
   // from it. Every field is relaxed until no triangle folds up to kFoldMargin
   // times full contraction (relax_field_folds).
-  constexpr double kFullContraction = 0.25;
   constexpr double kFoldMargin = 1.25;
   constexpr double kFadeWidth = 2.0;
   constexpr int kFoldIterations = 400;
@@ -162,12 +160,12 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
             cut_max = std::max(cut_max, glm::length(displacement(inst.linear, glm::dvec3(skin.positions[v]))));
           }
         if (zone_max > 0.0 && cut_max > 0.0) {
-          const double width = kFadeWidth * kFullContraction * glm::length(k[1] - k[0]) * cut_max / zone_max;
+          const double width = kFadeWidth * full_contraction(inst.linear) * cut_max / zone_max;
           fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, width, &part.deltas);
         }
       }
       relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
-                        kFullContraction * glm::length(k[1] - k[0]), kFoldMargin, kFoldIterations, &part.deltas);
+                        full_contraction(inst.linear), kFoldMargin, kFoldIterations, &part.deltas);
       f.parts.push_back(std::move(part));
       inst.field = static_cast<int>(rig.fields.size());
       add_field(&rig, std::move(f));
@@ -202,7 +200,7 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
           part.deltas.push_back(glm::vec3(d));
         }
         if (part.vertices.empty()) rig.notes.push_back(f.name + ": empty zone");
-        relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, kFullContraction * sm.b,
+        relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, full_contraction(sm),
                           kFoldMargin, kFoldIterations, &part.deltas);
         f.parts.push_back(std::move(part));
         inst.field = static_cast<int>(rig.fields.size());

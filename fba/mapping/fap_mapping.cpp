@@ -11,6 +11,7 @@
 
 #include "fba/rig/fold_limiter.h"
 #include "fba/rig/fold_test.h"
+#include "fba/face/raised_cosine.h"
 #include "fba/standard/high_level_faps.h"
 
 namespace fba {
@@ -134,11 +135,6 @@ std::vector<std::string> split_plus(const std::string& s) {
   while (std::getline(ss, item, '+'))
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-double smooth_falloff(double d, double radius) {  // raised cosine, 1 at 0, 0 at radius
-  if (d >= radius) return 0.0;
-  return 0.5 + 0.5 * std::cos(kPi * d / radius);
 }
 
 // Which region a deformer of this FP may move (the region its FP belongs to).
@@ -344,7 +340,7 @@ struct Builder {
       const std::vector<double> fade = cut_fade(m, topo, cand, reached, vertex, radius);
       for (size_t v = 0; v < m.positions.size(); ++v) {
         if (!cand[v] || !reached[topo.canon(static_cast<std::uint32_t>(v))]) continue;
-        const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius) *
+        const double w = raised_cosine_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius) *
                          fade[topo.canon(static_cast<std::uint32_t>(v))];
         if (w <= 0.0) continue;
         part.vertices.push_back(static_cast<std::uint32_t>(v));
@@ -352,7 +348,7 @@ struct Builder {
       }
     } else {
       for (size_t v = 0; v < m.positions.size(); ++v) {
-        const double w = smooth_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
+        const double w = raised_cosine_falloff(glm::length(glm::dvec3(m.positions[v]) - centre), radius);
         if (w <= 0.0) continue;
         part.vertices.push_back(static_cast<std::uint32_t>(v));
         part.deltas.push_back(glm::vec3(w * e));
@@ -592,8 +588,8 @@ struct Builder {
 
   // A copy of deformer `df` relaxed until it moves no triangle to a fold while
   // its FP moves up to `displacement` (model units, signed) along `axis`
-  // (relax_field_folds: Jacobi smoothing of the folding patches, so the field
-  // keeps its shape elsewhere); "_f" ("_fn" for a negative displacement) in its
+  // (relax_field_folds: raised-cosine dips of the field around the folding
+  // triangles, so the field keeps its shape elsewhere); "_f" ("_fn" for a negative displacement) in its
   // name. The FP's own delta may drop (calibrate_side divides by it). -1 when
   // relaxing does not make it fold-free.
   int relaxed_deformer(int df, double signed_displacement, int vertex, int axis) {
@@ -871,7 +867,7 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
         const double r = glm::length(radial);
         if (r >= iris || r <= 0.0) continue;
         // Scale factor per unit weight: 1 near the axis, fading to 0 at the iris rim.
-        const double s = smooth_falloff(r, iris) / (0.25 * rig->fapu.irisd0);
+        const double s = raised_cosine_falloff(r, iris) / (0.25 * rig->fapu.irisd0);
         part.vertices.push_back(static_cast<std::uint32_t>(v));
         part.deltas.push_back(glm::vec3(s * radial));
       }
@@ -880,9 +876,9 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
         continue;
       }
       f.parts.push_back(std::move(part));
-      rig->fields.push_back(std::move(f));
+      const int id = add_field(rig, std::move(f));
       drive.action = FapAction::kFields;
-      drive.positive.push_back({static_cast<std::uint16_t>(rig->fields.size() - 1), static_cast<float>(unit)});
+      drive.positive.push_back({static_cast<std::uint16_t>(id), static_cast<float>(unit)});
       drive.note = name + " (radial spread of the eyeball's front cap)";
       continue;
     }
@@ -907,9 +903,9 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
           part.deltas.push_back(glm::vec3(0.0f, static_cast<float>(dx), 0.0f));
         }
         f.parts.push_back(std::move(part));
-        rig->fields.push_back(std::move(f));
+        const int id = add_field(rig, std::move(f));
         drive.action = FapAction::kFields;
-        drive.positive.push_back({static_cast<std::uint16_t>(rig->fields.size() - 1), static_cast<float>(unit)});
+        drive.positive.push_back({static_cast<std::uint16_t>(id), static_cast<float>(unit)});
         drive.note = "tongue_roll (borders rise by angle × half-width)";
         continue;
       }

@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "fba/face/raised_cosine.h"
 #include "fba/face/triangle_fold.h"
 
 namespace fba {
@@ -194,10 +195,9 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
   for (std::uint32_t v : cut)
     if (!in_zone_c[topo.canon(v)]) seeds.push_back(topo.canon(v));
   const std::vector<double> g = geodesic_distances(skin, topo, in_zone_c, seeds, width);
-  constexpr double kPi = 3.14159265358979323846;
   for (size_t i = 0; i < vertices.size(); ++i) {
     const double t = std::min(g[topo.canon(vertices[i])] / width, 1.0);
-    (*deltas)[i] *= static_cast<float>(0.5 * (1.0 - std::cos(kPi * t)));
+    (*deltas)[i] *= static_cast<float>(raised_cosine_ramp(t));
   }
 }
 
@@ -286,7 +286,7 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
     for (size_t k = 0; k < ns; ++k) {
       const double d = g[canon_ids[k]];
       if (!(d < radius)) continue;
-      mask[k] *= 1.0 - kDip * 0.5 * (1.0 + std::cos(kPi * d / radius));
+      mask[k] *= 1.0 - kDip * raised_cosine_falloff(d, radius);
     }
     const double p = peak();
     if (!(p > kMinPeak * start_peak)) {

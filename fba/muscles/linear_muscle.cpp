@@ -78,4 +78,6 @@ glm::dvec3 displacement(const LinearMuscle& m, const glm::dvec3& p) {
   return (a * r) * (-d / dist);
 }
 
+double full_contraction(const LinearMuscle& m) { return kFullContraction * glm::length(m.insertion - m.attachment); }
+
 }  // namespace fba

@@ -23,6 +23,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "fba/muscles/muscle_table.h"
+
 namespace fba {
 
 struct LinearMuscle {
@@ -33,6 +35,9 @@ struct LinearMuscle {
   double rf = 0.0;             // radius of zero effect, rf > rs > 0
   double alpha = 0.0;          // cone half-angle, radians, in (0, π/2)
 };
+
+// The largest displacement at full contraction: kFullContraction x |insertion − attachment|.
+double full_contraction(const LinearMuscle& m);
 
 constexpr double kMinConeAngleRad = 60.0 * 3.14159265358979323846 / 180.0;
 constexpr double kMaxConeAngleRad = 75.0 * 3.14159265358979323846 / 180.0;

@@ -28,6 +28,13 @@
 
 namespace fba {
 
+// Full contraction, the one definition (the fields are shaped for it, the
+// recognition harness and the tests judge them at it): a linear muscle shortens
+// by kFullContraction of its length |IP − AP| (full_contraction(LinearMuscle)),
+// a sphincter closes by kFullContraction of its semi-minor axis b
+// (full_contraction(SphincterMuscle)); the largest displacement, model units.
+constexpr double kFullContraction = 0.25;
+
 // An affine combination of feature points, Σ coef_i · FP_i (Σ coef_i = 1), written
 // in the table as the paper prints it, e.g. P(11,1) + (P(11,2) - P(11,1)) / 6.
 struct FpCombination {

@@ -55,4 +55,6 @@ glm::dvec3 displacement(const SphincterMuscle& m, const glm::dvec3& p, Sphincter
   return std::cos(rho * kHalfPi) * (m.epicenter - p);
 }
 
+double full_contraction(const SphincterMuscle& m) { return kFullContraction * m.b; }
+
 }  // namespace fba

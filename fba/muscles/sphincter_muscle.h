@@ -18,6 +18,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "fba/muscles/muscle_table.h"
+
 namespace fba {
 
 struct SphincterMuscle {
@@ -27,6 +29,9 @@ struct SphincterMuscle {
   glm::dvec3 w{0, 0, 1};      // u × v
   double a = 0.0, b = 0.0, c = 0.0;  // semi-axes along u, v, w (model units), > 0 when valid
 };
+
+// The largest displacement at full contraction: kFullContraction x b.
+double full_contraction(const SphincterMuscle& m);
 
 enum class SphincterHalf : unsigned char {
   kWhole,

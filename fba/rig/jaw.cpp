@@ -6,15 +6,13 @@
 
 #include <glm/geometric.hpp>
 
+#include "fba/face/raised_cosine.h"
+
 namespace fba {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double smooth01(double t) {  // raised cosine 0 -> 1 on [0, 1]
-  t = std::clamp(t, 0.0, 1.0);
-  return 0.5 - 0.5 * std::cos(t * kPi);
-}
 
 std::uint32_t nearest_on_loop(const Mesh& mesh, const BoundaryLoop& loop, const glm::dvec3& p) {
   double best = std::numeric_limits<double>::infinity();
@@ -132,7 +130,7 @@ Status detect_jaw(const Face& face, int skin, const MeshTopology& topo, const Fa
     j.chin.push_back(static_cast<std::uint32_t>(v));
     const double t = from_a / sector;  // 0 at the jaw-corner ray, 1 at the lip-corner ray
     const double edge = 0.15;
-    j.weight[v] = static_cast<float>(smooth01(t / edge) * smooth01((1.0 - t) / edge));
+    j.weight[v] = static_cast<float>(raised_cosine_ramp(t / edge) * raised_cosine_ramp((1.0 - t) / edge));
   }
   for (size_t v = 0; v < n; ++v)
     if (regions.label[v] == Region::kLowerLip) {
@@ -213,7 +211,7 @@ Status detect_jaw(const Face& face, int skin, const MeshTopology& topo, const Fa
     for (size_t v = 0; v < n; ++v) {
       const double d = glm::length(glm::dvec3(mesh.positions[v]) - pc);
       if (d >= radius) continue;
-      const double s = smooth01(d / radius);
+      const double s = raised_cosine_ramp(d / radius);
       j.weight[v] = static_cast<float>(0.5 * (1.0 - s) + s * j.weight[v]);
     }
   }

@@ -151,7 +151,7 @@ struct MuscleInstance {
 };
 
 struct Rig {
-  std::vector<std::vector<glm::vec3>> neutral;  // per mesh, copy of Face::meshes[m].positions
+  MeshPositions neutral;  // per mesh, copy of Face::meshes[m].positions
   int skin_mesh = -1;                           // index of the skin mesh
   std::vector<DisplacementField> fields;
   std::array<Joint, kNumJoints> joints{};
@@ -201,8 +201,8 @@ Pose make_pose(const Rig& rig);
 // Sets every weight to 0 and every joint to identity (no allocation).
 void reset_pose(Pose* pose);
 
-// Positions of every mesh, sized like Rig::neutral (make_positions allocates once).
-using MeshPositions = std::vector<std::vector<glm::vec3>>;
+// Positions of every mesh (MeshPositions, fba/face/face.h), sized like
+// Rig::neutral (make_positions allocates once).
 MeshPositions make_positions(const Rig& rig);
 
 struct RigOptions {

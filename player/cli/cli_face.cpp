@@ -213,7 +213,7 @@ int cli_face(const Args& args) {
     Renderer renderer;
     if (st = renderer.init(face, ro); !st) return report_error(st);
     Image img;
-    if (st = renderer.render(PositionsPerMesh(face.meshes.size()), &img); !st) return report_error(st);
+    if (st = renderer.render(fba::MeshPositions(face.meshes.size()), &img); !st) return report_error(st);
     draw_fps(face, renderer.camera(), placed, &img);
     if (st = write_png(*out, img); !st) return report_error(st);
     std::printf("wrote %s\n", out->c_str());

@@ -103,7 +103,7 @@ int cli_muscles(const Args& args) {
   Image img;
   Renderer renderer;
   if (Status s = renderer.init(face, ro); !s) return report_error(s);
-  if (Status s = renderer.render(PositionsPerMesh(face.meshes.size()), &img); !s) return report_error(s);
+  if (Status s = renderer.render(fba::MeshPositions(face.meshes.size()), &img); !s) return report_error(s);
   const Camera& cam = renderer.camera();
   auto project = [&](glm::vec3 p, bool* visible) {
     const glm::vec4 c = cam.view_projection * glm::vec4(p, 1.0f);

@@ -353,7 +353,7 @@ void Renderer::find_cavities(const fba::Face& face) {
   }
 }
 
-glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const PositionsPerMesh& positions) const {
+glm::vec3 Renderer::shade(std::uint32_t id, glm::vec2 p, const fba::MeshPositions& positions) const {
   const Palette& palette = *palette_;
   const std::uint32_t global = id >> 1;
   const std::uint32_t m = triangle_mesh_[global];
@@ -445,7 +445,7 @@ glm::vec2 Renderer::light(glm::vec3 n, glm::vec3 view, float specular, float shi
   return {kAmbient + kKey * key + kFill * fill, spec};
 }
 
-Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
+Status Renderer::render(const fba::MeshPositions& positions, fba::Image* out) {
   if (!ready_) return Status::error(Errc::kInvalidArgument, "render: renderer not initialised");
   const fba::Face& face = *face_;
   if (positions.size() != face.meshes.size())
@@ -617,7 +617,7 @@ Status Renderer::render(const PositionsPerMesh& positions, fba::Image* out) {
   return Status::success();
 }
 
-Status render_face(const fba::Face& face, const PositionsPerMesh& positions,
+Status render_face(const fba::Face& face, const fba::MeshPositions& positions,
                    const RenderOptions& options, fba::Image* out) {
   Renderer r;
   Status s = r.init(face, options);

@@ -65,10 +65,9 @@ struct RenderOptions {
   std::uint8_t background[3] = {40, 44, 52};  // sRGB
 };
 
-// Per-mesh positions: positions[m] has face.meshes[m].positions.size() entries
-// (model units), or is empty to draw mesh m neutral. fba::MeshPositions
-// (fba/rig/rig.h) has this shape.
-using PositionsPerMesh = std::vector<std::vector<glm::vec3>>;
+// Per-mesh positions (fba::MeshPositions, fba/face/face.h): positions[m] has
+// face.meshes[m].positions.size() entries (model units), or is empty to draw
+// mesh m neutral.
 
 // Holds what is computed once per face (materials, camera, welding) and the
 // per-frame buffers, so render() does not allocate after the first frame. One
@@ -82,7 +81,7 @@ class Renderer {
   // Renders one frame into *out (resized to width x height). Errors:
   // kInvalidArgument when positions has the wrong number of meshes or vertices,
   // or init() did not succeed.
-  Status render(const PositionsPerMesh& positions, fba::Image* out);
+  Status render(const fba::MeshPositions& positions, fba::Image* out);
 
   const Camera& camera() const { return camera_; }
   const RenderOptions& options() const { return options_; }
@@ -133,7 +132,7 @@ class Renderer {
     std::vector<glm::vec3> points;     // loop vertices, then the back point (this frame)
   };
 
-  glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const PositionsPerMesh& positions) const;
+  glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const fba::MeshPositions& positions) const;
   // (diffuse factor, specular) of a unit normal seen along `view` (unit, towards the eye).
   glm::vec2 light(glm::vec3 n, glm::vec3 view, float specular, float shininess) const;
   void find_cavities(const fba::Face& face);
@@ -153,7 +152,7 @@ class Renderer {
 };
 
 // One-shot convenience: init + render (allocates; use a Renderer for sequences).
-Status render_face(const fba::Face& face, const PositionsPerMesh& positions,
+Status render_face(const fba::Face& face, const fba::MeshPositions& positions,
                    const RenderOptions& options, fba::Image* out);
 
 }  // namespace fba::player

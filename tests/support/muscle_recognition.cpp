@@ -173,11 +173,7 @@ int nearest(const std::vector<glm::vec3>& pts, const glm::dvec3& p) {
   return best;
 }
 
-// Full contraction: a linear muscle shortens by a quarter of its length AP-IP
-// (largest displacement 0.25 L); a sphincter's largest displacement is a
-// quarter of its semi-minor axis.
-constexpr double kFullLinear = 0.25;
-constexpr double kFullSphincter = 0.25;
+// Full contraction: full_contraction() (fba/muscles/muscle_table.h), the one the rig is shaped for.
 
 void append(std::string* s, const std::string& what) {
   if (!s->empty()) *s += "; ";
@@ -211,10 +207,10 @@ void check_field(const Face& face, const Rig& rig, const MuscleDef& def, int fie
   double full = 0;  // the largest displacement at full contraction, model units
   if (def.kind == MuscleKind::kLinear) {
     lm = make_linear_muscle(*k0, *k1, *k2);
-    full = kFullLinear * glm::length(*k1 - *k0);
+    full = full_contraction(lm);
   } else {
     sm = make_sphincter_muscle(*k0, *k1, *k2);
-    full = kFullSphincter * sm.b;
+    full = full_contraction(sm);
   }
   reset_pose(&frame->pose);
   frame->pose.weights[field_index] = static_cast<float>(full / max_delta);
