@@ -56,13 +56,9 @@ glm::vec3 mesh_centre(const Mesh& mesh) {
   return 0.5f * (lo + hi);
 }
 
-}  // namespace
-
-// Based on: DESIGN.md "The face rig" (Wang summation: every muscle is its field
-// on the neutral mesh) and paper §4.2-4.3; joint placement as stated in rig.h.
-Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
-  Rig rig;
-  rig.variant = options.variant;
+// The skin mesh, neutral positions, FAPU, skin topology and face regions.
+Status set_up_skin(const Face& face, Rig* out) {
+  Rig& rig = *out;
   rig.skin_mesh = face.find_mesh(MeshRole::kSkin);
   if (rig.skin_mesh < 0) return Status::error(Errc::kInvalidArgument, "face '" + face.name + "' has no skin mesh");
   for (const Mesh& m : face.meshes) rig.neutral.push_back(m.positions);
@@ -74,8 +70,13 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   if (!rig.regions.has_mouth) rig.notes.push_back("no inner-lip FPs: zones are not cut at the mouth");
   if (rig.regions.mouth_loop < 0 && rig.regions.has_mouth)
     rig.notes.push_back("mouth closed in the mesh: the mouth line cuts the zones");
+  return Status::success();
+}
 
-  // Feature point vertices.
+// The vertex of every FP (its own, else the nearest skin vertex).
+void bind_fp_vertices(const Face& face, Rig* out) {
+  Rig& rig = *out;
+  const Mesh& skin = face.meshes[rig.skin_mesh];
   rig.fp_vertex.assign(kNumFeaturePoints, -1);
   rig.fp_mesh.assign(kNumFeaturePoints, -1);
   for (int d = 0; d < kNumFeaturePoints; ++d) {
@@ -90,7 +91,10 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
       rig.fp_vertex[d] = nearest_vertex(skin, fp->position);
     }
   }
+}
 
+void bind_followers(const Face& face, Rig* out) {
+  Rig& rig = *out;
   // Brows and lashes follow the skin, a mouth bag the lips (disjoint: by attachment).
   rig.skin_bindings = skin_followers(face, rig.skin_mesh);
   {
@@ -98,6 +102,12 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
     for (size_t m = 0; m < lips.size(); ++m)
       if (!lips[m].empty()) rig.skin_bindings[m] = std::move(lips[m]);
   }
+}
+
+// One field per muscle of the table, shaped (faded at cuts, fold-relaxed).
+void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) {
+  Rig& rig = *out;
+  const Mesh& skin = face.meshes[rig.skin_mesh];
   const FpLookup lookup = face.fp_lookup();
   const auto& table = muscle_table(options.variant);
 
@@ -209,8 +219,12 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
       }
     }
   }
+}
 
-  // Jaw.
+// Returns whether the face has a jaw (else its weights are 0 and a note says why).
+bool find_jaw(const Face& face, Rig* out) {
+  Rig& rig = *out;
+  const Mesh& skin = face.meshes[rig.skin_mesh];
   std::string jaw_note;
   bool have_jaw = false;
   if (Status s = detect_jaw(face, rig.skin_mesh, rig.skin_topology, rig.regions, rig.fapu, &rig.jaw, &jaw_note); s) {
@@ -220,8 +234,13 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
     rig.notes.push_back("no jaw: " + s.message);
     rig.jaw.weight.assign(skin.positions.size(), 0.0f);
   }
+  return have_jaw;
+}
 
-  // Joints.
+// The head, jaw and eyeball joints, and the chin's place on the jaw.
+void place_joints(const Face& face, bool have_jaw, Rig* out) {
+  Rig& rig = *out;
+  const Mesh& skin = face.meshes[rig.skin_mesh];
   glm::vec3 head_pivot(0.0f);
   if (face.has_fp({7, 1})) {
     head_pivot = face.fp_position({7, 1});
@@ -256,8 +275,12 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
     const int d21 = fp_dense_index({2, 1});
     if (rig.fp_mesh[d21] == rig.skin_mesh) rig.jaw_chin_weight = rig.jaw.weight[rig.fp_vertex[d21]];
   }
+}
 
-  // Skins.
+// Per-mesh skinning: the skin (and what follows it) blends head and jaw; eyes,
+// teeth and tongue follow one joint.
+void bind_skins(const Face& face, Rig* out) {
+  Rig& rig = *out;
   rig.skins.resize(face.meshes.size());
   for (size_t m = 0; m < face.meshes.size(); ++m) {
     MeshSkin& sk = rig.skins[m];
@@ -296,7 +319,22 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
         break;
     }
   }
+}
 
+}  // namespace
+
+// Based on: DESIGN.md "The face rig" (Wang summation: every muscle is its field
+// on the neutral mesh) and paper §4.2-4.3; joint placement as stated in rig.h.
+Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
+  Rig rig;
+  rig.variant = options.variant;
+  if (Status s = set_up_skin(face, &rig); !s) return s;
+  bind_fp_vertices(face, &rig);
+  bind_followers(face, &rig);
+  build_muscle_fields(face, options, &rig);
+  const bool have_jaw = find_jaw(face, &rig);
+  place_joints(face, have_jaw, &rig);
+  bind_skins(face, &rig);
   if (Status s = calibrate_fap_mapping(face, options, &rig); !s) return s;
   *out = std::move(rig);
   return Status::success();

@@ -445,7 +445,23 @@ glm::vec2 Renderer::light(glm::vec3 n, glm::vec3 view, float specular, float shi
   return {kAmbient + kKey * key + kFill * fill, spec};
 }
 
+// Based on: a z-buffered rasterizer of triangle ids (player/render/rasterizer.h),
+// then shading once per distinct triangle of each pixel (resolve).
 Status Renderer::render(const fba::MeshPositions& positions, fba::Image* out) {
+  if (Status s = check_positions(positions); !s) return s;
+  raster_.clear();
+  for (std::size_t m = 0; m < face_->meshes.size(); ++m) {
+    const std::vector<glm::vec3>& pos = positions[m].empty() ? face_->meshes[m].positions : positions[m];
+    shade_vertices(m, pos);
+    draw_mesh(m);
+  }
+  draw_cavities(positions);
+  resolve(positions, out);
+  return Status::success();
+}
+
+// Errors of render(): not initialised, position sets that do not match the face.
+Status Renderer::check_positions(const fba::MeshPositions& positions) const {
   if (!ready_) return Status::error(Errc::kInvalidArgument, "render: renderer not initialised");
   const fba::Face& face = *face_;
   if (positions.size() != face.meshes.size())
@@ -458,72 +474,82 @@ Status Renderer::render(const fba::MeshPositions& positions, fba::Image* out) {
                            "render: mesh '" + face.meshes[m].name + "' has " +
                                std::to_string(face.meshes[m].positions.size()) + " vertices, got " +
                                std::to_string(positions[m].size()) + " positions");
+  return Status::success();
+}
 
-  const int ss = options_.supersample;
+// Normals of the deformed mesh m (welded), screen positions and per-vertex lighting.
+void Renderer::shade_vertices(std::size_t m, const std::vector<glm::vec3>& pos) {
+  const fba::Mesh& mesh = face_->meshes[m];
+  MeshData& md = meshes_[m];
   const int sw = raster_.width(), sh = raster_.height();
-  raster_.clear();
-  for (std::size_t m = 0; m < face.meshes.size(); ++m) {
-    const fba::Mesh& mesh = face.meshes[m];
-    MeshData& md = meshes_[m];
-    const std::vector<glm::vec3>& pos = positions[m].empty() ? mesh.positions : positions[m];
-    // Normals of the deformed surface, accumulated on welded vertices.
-    std::fill(accum_.begin(), accum_.begin() + pos.size(), glm::vec3(0.0f));
-    for (const auto& t : mesh.triangles) {
-      const glm::vec3 n = glm::cross(pos[t.y] - pos[t.x], pos[t.z] - pos[t.x]);  // |n| = 2·area
-      accum_[md.weld[t.x]] += n;
-      accum_[md.weld[t.y]] += n;
-      accum_[md.weld[t.z]] += n;
-    }
-    const MaterialData& mat = materials_[m];
-    for (std::size_t v = 0; v < pos.size(); ++v) {
-      const glm::vec3 a = accum_[md.weld[v]];
-      const float len = glm::length(a);
-      const glm::vec3 n = len > 0.0f ? a / len : glm::vec3(0, 0, 1);
-      md.normals[v] = n;
-      md.screen[v] = to_screen(camera_.view_projection * glm::vec4(pos[v], 1.0f), sw, sh);
-      if (mat.kind == kKindPaintedEye) continue;  // lit per pixel
-      // Lighting of both sides, scaled by the mouth parts' occlusion: deeper
-      // behind the lips (neutral z) is darker, up to 65% at half a mouth width.
-      float occlusion = 1.0f;
-      if (mat.kind == kKindMouthPart && mat.depth_scale > 0.0f)
-        occlusion = 1.0f - 0.65f * std::clamp((mat.lip_z - mesh.positions[v].z) * mat.depth_scale, 0.0f, 1.0f);
-      const glm::vec3 view = glm::normalize(camera_.eye - pos[v]);
-      const glm::vec2 front = light(n, view, mat.specular, mat.shininess);
-      const glm::vec2 back = light(-n, view, mat.specular, mat.shininess);
-      md.light[v] = occlusion * glm::vec4(front, back);
-    }
-    for (std::size_t l = 0; l < md.loops.size(); ++l) {
-      glm::vec4 box(1e30f, 1e30f, -1e30f, -1e30f);
-      for (std::uint32_t v : md.loops[l]) {
-        const ScreenVertex& sv = md.screen[v];
-        box = glm::vec4(std::min(box.x, sv.x), std::min(box.y, sv.y), std::max(box.z, sv.x), std::max(box.w, sv.y));
-      }
-      md.loop_boxes[l] = box;
-    }
-    const bool cull_back = !md.loops.empty();  // open skin: back faces only inside openings
-    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-      const glm::uvec3 t = mesh.triangles[i];
-      const ScreenVertex &a = md.screen[t.x], &b = md.screen[t.y], &c = md.screen[t.z];
-      const bool back = screen_area2(a, b, c) < 0.0f;
-      if (back && md.closed) continue;
-      if (back && cull_back) {
-        const float x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
-        const float y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});
-        bool seen = false;
-        for (const glm::vec4& box : md.loop_boxes)
-          if (x1 >= box.x && x0 <= box.z && y1 >= box.y && y0 <= box.w) {
-            seen = true;
-            break;
-          }
-        if (!seen) continue;
-      }
-      const std::uint32_t global = md.first_triangle + static_cast<std::uint32_t>(i);
-      raster_.draw(a, b, c, (global << 1) | (back ? 1u : 0u));
-    }
+  // Normals of the deformed surface, accumulated on welded vertices.
+  std::fill(accum_.begin(), accum_.begin() + pos.size(), glm::vec3(0.0f));
+  for (const auto& t : mesh.triangles) {
+    const glm::vec3 n = glm::cross(pos[t.y] - pos[t.x], pos[t.z] - pos[t.x]);  // |n| = 2·area
+    accum_[md.weld[t.x]] += n;
+    accum_[md.weld[t.y]] += n;
+    accum_[md.weld[t.z]] += n;
   }
+  const MaterialData& mat = materials_[m];
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    const glm::vec3 a = accum_[md.weld[v]];
+    const float len = glm::length(a);
+    const glm::vec3 n = len > 0.0f ? a / len : glm::vec3(0, 0, 1);
+    md.normals[v] = n;
+    md.screen[v] = to_screen(camera_.view_projection * glm::vec4(pos[v], 1.0f), sw, sh);
+    if (mat.kind == kKindPaintedEye) continue;  // lit per pixel
+    // Lighting of both sides, scaled by the mouth parts' occlusion: deeper
+    // behind the lips (neutral z) is darker, up to 65% at half a mouth width.
+    float occlusion = 1.0f;
+    if (mat.kind == kKindMouthPart && mat.depth_scale > 0.0f)
+      occlusion = 1.0f - 0.65f * std::clamp((mat.lip_z - mesh.positions[v].z) * mat.depth_scale, 0.0f, 1.0f);
+    const glm::vec3 view = glm::normalize(camera_.eye - pos[v]);
+    const glm::vec2 front = light(n, view, mat.specular, mat.shininess);
+    const glm::vec2 back = light(-n, view, mat.specular, mat.shininess);
+    md.light[v] = occlusion * glm::vec4(front, back);
+  }
+}
 
-  // The cavities, from the deformed loops. Both windings are drawn (seen from
-  // inside); the skin in front hides them when the opening is closed.
+// Rasterizes mesh m's triangles (culled: a closed mesh's back faces, an open
+// skin's back faces outside its openings) from shade_vertices' screen positions.
+void Renderer::draw_mesh(std::size_t m) {
+  const fba::Mesh& mesh = face_->meshes[m];
+  MeshData& md = meshes_[m];
+  for (std::size_t l = 0; l < md.loops.size(); ++l) {
+    glm::vec4 box(1e30f, 1e30f, -1e30f, -1e30f);
+    for (std::uint32_t v : md.loops[l]) {
+      const ScreenVertex& sv = md.screen[v];
+      box = glm::vec4(std::min(box.x, sv.x), std::min(box.y, sv.y), std::max(box.z, sv.x), std::max(box.w, sv.y));
+    }
+    md.loop_boxes[l] = box;
+  }
+  const bool cull_back = !md.loops.empty();  // open skin: back faces only inside openings
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const glm::uvec3 t = mesh.triangles[i];
+    const ScreenVertex &a = md.screen[t.x], &b = md.screen[t.y], &c = md.screen[t.z];
+    const bool back = screen_area2(a, b, c) < 0.0f;
+    if (back && md.closed) continue;
+    if (back && cull_back) {
+      const float x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
+      const float y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});
+      bool seen = false;
+      for (const glm::vec4& box : md.loop_boxes)
+        if (x1 >= box.x && x0 <= box.z && y1 >= box.y && y0 <= box.w) {
+          seen = true;
+          break;
+        }
+      if (!seen) continue;
+    }
+    const std::uint32_t global = md.first_triangle + static_cast<std::uint32_t>(i);
+    raster_.draw(a, b, c, (global << 1) | (back ? 1u : 0u));
+  }
+}
+
+// The cavities, from the deformed loops. Both windings are drawn (seen from
+// inside); the skin in front hides them when the opening is closed.
+void Renderer::draw_cavities(const fba::MeshPositions& positions) {
+  const fba::Face& face = *face_;
+  const int sw = raster_.width(), sh = raster_.height();
   for (std::size_t k = 0; k < cavities_.size(); ++k) {
     Cavity& cav = cavities_[k];
     const std::vector<glm::vec3>& pos =
@@ -556,8 +582,13 @@ Status Renderer::render(const fba::MeshPositions& positions, fba::Image* out) {
       raster_.draw(cav.screen[i], cav.screen[(i + 1) % nl], cav.screen[nl],
                    (cav.first_triangle + static_cast<std::uint32_t>(i)) << 1);
   }
+}
 
-  // Resolve: shade each distinct triangle of a pixel once, weight by its samples.
+// Resolve into *out (sRGB, options_.width x options_.height): shade each
+// distinct triangle of a pixel once, weight by its samples.
+void Renderer::resolve(const fba::MeshPositions& positions, fba::Image* out) const {
+  const int ss = options_.supersample;
+  const int sw = raster_.width();
   out->width = options_.width;
   out->height = options_.height;
   out->rgba.resize(static_cast<std::size_t>(out->width) * out->height * 4);
@@ -614,7 +645,6 @@ Status Renderer::render(const fba::MeshPositions& positions, fba::Image* out) {
       row[px * 4 + 3] = 255;
     }
   }
-  return Status::success();
 }
 
 Status render_face(const fba::Face& face, const fba::MeshPositions& positions,

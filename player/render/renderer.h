@@ -132,6 +132,12 @@ class Renderer {
     std::vector<glm::vec3> points;     // loop vertices, then the back point (this frame)
   };
 
+  // The steps of render(), in order.
+  Status check_positions(const fba::MeshPositions& positions) const;
+  void shade_vertices(std::size_t m, const std::vector<glm::vec3>& pos);
+  void draw_mesh(std::size_t m);
+  void draw_cavities(const fba::MeshPositions& positions);
+  void resolve(const fba::MeshPositions& positions, fba::Image* out) const;
   glm::vec3 shade(std::uint32_t id, glm::vec2 sample_point, const fba::MeshPositions& positions) const;
   // (diffuse factor, specular) of a unit normal seen along `view` (unit, towards the eye).
   glm::vec2 light(glm::vec3 n, glm::vec3 view, float specular, float shininess) const;
