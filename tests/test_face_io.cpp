@@ -260,8 +260,8 @@ DirectionalLight { direction 0 0 -1 }
   for (const auto& w : warnings) skipped_light |= w.find("DirectionalLight") != std::string::npos;
   EXPECT_TRUE(skipped_light);
 
-  codec::FdpSidecar x;
-  const Status xs = codec::parse_xface_fdp(R"(<?xml version="1.0"?><!-- c --><xfdp><head>
+  player::FdpSidecar x;
+  const Status xs = player::parse_xface_fdp(R"(<?xml version="1.0"?><!-- c --><xfdp><head>
       <fapu ES0="35.3" IRISD0="5.6" ENS0="25.5" MNS0="13.9" MW0="24.9" /></head>
       <fdp name="9.3" index="2" affects="quad-FACES"><indices>1 2</indices><influence weight="0.1" fap="3" type="RaisedCosInfluenceSph" /></fdp>
       </xfdp>)", "t.fdp", &x);
@@ -270,7 +270,7 @@ DirectionalLight { direction 0 0 -1 }
   EXPECT_DOUBLE_EQ(x.stated_fapu->es0, 35.3);
   ASSERT_EQ(x.points.size(), 1u);
   EXPECT_EQ(x.points[0].mesh, "quad");
-  ASSERT_TRUE(codec::apply_fdp(x, "t.fdp", &f, nullptr).ok());
+  ASSERT_TRUE(player::apply_fdp(x, "t.fdp", &f, nullptr).ok());
   EXPECT_TRUE(f.has_fp({9, 3}));
 }
 
@@ -359,12 +359,12 @@ TEST(FaceIo, SidecarErrorsNameThePoint) {
     EXPECT_EQ(st.code, c.code) << c.json << ": " << st.message;
     EXPECT_NE(st.message.find(c.part), std::string::npos) << c.json << ": " << st.message;
   }
-  codec::FdpSidecar x;
-  EXPECT_EQ(codec::parse_xface_fdp("<xfdp><fdp name=\"12.1\" index=\"3\"/></xfdp>", "a.fdp", &x).code, Errc::kSyntax);
-  EXPECT_EQ(codec::parse_xface_fdp("<xfdp><fdp name=\"2.1\" index=\"-3\"/></xfdp>", "a.fdp", &x).code, Errc::kOutOfRange);
-  EXPECT_EQ(codec::parse_xface_fdp("<xfdp><head>", "a.fdp", &x).code, Errc::kTruncated);
-  EXPECT_EQ(codec::parse_xface_fdp("<other/>", "a.fdp", &x).code, Errc::kSyntax);
-  const Status un = codec::parse_xface_fdp("<xfdp>\n<fdp name=\"2.1 index=\"3\"/></xfdp>", "a.fdp", &x);
+  player::FdpSidecar x;
+  EXPECT_EQ(player::parse_xface_fdp("<xfdp><fdp name=\"12.1\" index=\"3\"/></xfdp>", "a.fdp", &x).code, Errc::kSyntax);
+  EXPECT_EQ(player::parse_xface_fdp("<xfdp><fdp name=\"2.1\" index=\"-3\"/></xfdp>", "a.fdp", &x).code, Errc::kOutOfRange);
+  EXPECT_EQ(player::parse_xface_fdp("<xfdp><head>", "a.fdp", &x).code, Errc::kTruncated);
+  EXPECT_EQ(player::parse_xface_fdp("<other/>", "a.fdp", &x).code, Errc::kSyntax);
+  const Status un = player::parse_xface_fdp("<xfdp>\n<fdp name=\"2.1 index=\"3\"/></xfdp>", "a.fdp", &x);
   EXPECT_EQ(un.code, Errc::kSyntax);
   EXPECT_NE(un.message.find("a.fdp:2:"), std::string::npos) << un.message;
 }

@@ -12,7 +12,7 @@
 // render_actual_<face>_<pose>.png.
 //
 // Regenerate (after an intended change; look at the new images before committing):
-//   FBA_UPDATE_GOLDENS=1 build-X/tests/test_render_golden --gtest_filter='RenderGolden.*'
+//   FBA_UPDATE_GOLDENS=1 build-X/tests/test_render_golden --gtest_filter='Faces/RenderGolden.*'
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

@@ -1,5 +1,6 @@
-// The Rig: build on real faces, evaluation = morph then skin, no-op at neutral,
-// linearity in field weights, joint matrices as documented for glTF.
+// The Rig built on MediaPipe: asserts only that build_rig succeeds, and prints
+// the build time, every field with its vertex count and every FAP's drive (a
+// listing to read, not a check of the rig's behaviour).
 #include <chrono>
 #include <cmath>
 #include <cstdio>

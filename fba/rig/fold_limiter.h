@@ -43,44 +43,13 @@
 
 namespace fba {
 
-// Cells that cannot fold: the bound. Based on: the derivation below (tested by
-// tests/test_fold_limiter.cpp on random triangles, skins and joints, and on
-// random Song poses).
-//
-// Triangle (v_0, v_1, v_2) at rest p_i, edges a_k = p_k − p_0 (k = 1, 2),
-// n0 = a_1 × a_2, ℓ its longest edge, h = |n0| / ℓ (model units). Morph
-// y_i = p_i + d_i, d_i = Σ_f w_f D_f(v_i); skin P_i = Σ_j ω_ij M_j y_i (M_j
-// affine, linear part L_j; ω_ij ≥ 0, s_i = Σ_j ω_ij ≈ 1). With the mean
-// weights ω̄_j, s̄ = Σ_j ω̄_j and L̄ = Σ_j ω̄_j L_j, the fold test's reference
-// normal is N0' ∝ cof(L̄) n0 = (L̄ a_1) × (L̄ a_2). For any joint K, with
-// A_j = M_j − M_K (A_j y = Λ_j y + t_j − t_K, Λ_j = L_j − L_K):
-//   P_k − P_0 = L̄ a_k + δ_k,
-//   δ_k = L̄ (d_k − d_0) + Σ_{j≠K} [(ω_kj − ω_0j) A_j y_k + (ω_0j − ω̄_j) Λ_j (y_k − y_0)]
-//         + (s_k − s̄) M_K y_k − (s_0 − s̄) M_K y_0.
-// Lemma: edges a, b with |a|, |b| ≤ ℓ', n = a × b, h' = |n| / ℓ', perturbed by
-// |δa|, |δb| ≤ Q h': n · ((a + δa) × (b + δb)) ≥ |n|² (1 − 2Q − Q²) (triangle
-// inequality; h'² ≤ |n|), > 0 for Q < √2 − 1. Here ℓ' ≤ σ⁺ ℓ and
-// |N0'| ≥ σ⁻² |n0| (σ⁺ ≥ σ_max(L̄), σ⁻ ≤ σ_min(L̄); the smallest singular
-// value of cof(L̄) is σ_2 σ_3 ≥ σ_3²), so h' ≥ h σ⁻² / σ⁺ and it suffices
-// that κ max_k |δ_k| / h ≤ Q, κ = σ⁺ / σ⁻². Term by term:
-//   |d_k − d_0| ≤ h S_q,  S_q = Σ_f |w_f| q_f,  q_f = max_k |D_f(v_k) − D_f(v_0)| / h
-//   |d_i| ≤ S_m,          S_m = Σ_f |w_f| m_f,  m_f = max_i |D_f(v_i)|
-//   |A_j y_k| ≤ λ_j (r + S_m) + α_j  (r ≥ |p_i − c| about a centre c, α_j = |A_j c|, λ_j = ‖Λ_j‖_F)
-//   |M_K y_i| ≤ σ̂ (r + S_m + |c|) + |t_K|,   |y_k − y_0| ≤ ℓ + h S_q
-//   σ⁺ = s̄ σ̂, σ̂ = max_j √(1 + ε_j), ε_j = ‖L_jᵀ L_j − I‖_F
-//   σ⁻ = s̄ √(1 − ε_K) − Σ_{j≠K} ω̄_j λ_j   (Weyl: σ_min(X + Y) ≥ σ_min(X) − ‖Y‖)
-// hence
-//   Q = κ [σ⁺ S_q + Σ_{j≠K} (λ_j (G_j (r + S_m) + BL_j + B_j S_q) + G_j α_j) + 2 U (σ̂ (r + S_m + |c|) + |t_K|)]
-// with G_j = max_k |ω_kj − ω_0j| / h, B_j = |ω_0j − ω̄_j|, BL_j = B_j ℓ / h,
-// U = max_i |s_i − s̄| / h. A cell keeps the largest of every per-triangle
-// factor (q_f, m_f, G_j, B_j, BL_j, U, ω̄_j, s̄; the smallest s̄ for σ⁻) and r
-// about its centre, so its Q bounds every triangle's: it is skipped when
-// Q < kFoldFreeBound. Without joint motion (λ = α = ε = 0) Q is the plain
-// Σ_f |w_f| q_f; in a cell whose triangles one joint carries rigidly only the
-// field term is left; blended cells (the jaw's skin blending) add the jaw's
-// motion relative to K, in proportion to the weight gradient. Float rounding
-// is covered by the margin between kFoldFreeBound and √2 − 1 (at Q = 0.35,
-// N0'·N1 ≥ 0.18 |N0'|²).
+// Cells that cannot fold: the bound Q of a cell (fold_cell_q) bounds, for
+// every triangle in it, the relative perturbation of its edges by the fields
+// and the skin blending; a cell with Q < kFoldFreeBound (< √2 − 1) holds no
+// folded triangle and is not tested. Based on: the derivation in
+// docs/fold_limiter.md (tested by tests/test_fold_limiter.cpp on random
+// triangles, skins and joints, and on random Song poses). The fields below are
+// its per-cell factors, named as there.
 struct FoldCell {
   glm::vec3 centre{0.0f};   // c: centre of the bounding box of the cell's vertices (model units)
   float radius = 0.0f;      // r: largest |p_i − c| (model units)

@@ -166,12 +166,12 @@ Status load_face(const std::string& path, const FaceLoadOptions& options, Face* 
   double scale = options.scale;
   bool flip_textures = options.flip_textures;
   if (!options.fdp_path.empty()) {
-    codec::FdpSidecar sidecar;
+    FdpSidecar sidecar;
     const std::string fext = lower(std::filesystem::path(options.fdp_path).extension().string());
-    if (fext == ".fdp" || fext == ".xml") st = codec::read_xface_fdp(options.fdp_path, &sidecar);
-    else st = codec::read_fdp_json(options.fdp_path, &sidecar);
+    if (fext == ".fdp" || fext == ".xml") st = read_xface_fdp(options.fdp_path, &sidecar);
+    else st = read_fdp_json(options.fdp_path, &sidecar);
     if (!st) return st;
-    if (st = codec::apply_fdp(sidecar, options.fdp_path, &f, warnings); !st) return st;
+    if (st = apply_fdp(sidecar, options.fdp_path, &f, warnings); !st) return st;
     if (up.empty()) up = sidecar.up;
     if (front.empty()) front = sidecar.front;
     if (scale == 1.0) scale = sidecar.scale;

@@ -38,7 +38,16 @@ struct FaceLoadOptions {
 };
 
 // Loads `path` (dispatch on the lower-cased extension: .gltf .glb .obj .off
-// .wrl .vrml). Fills `face` only on success. Non-fatal findings (ignored
+// .wrl .vrml). Fills `face` only on success.
+// The loaded face is not the file's geometry as is: the loader edits it, in
+// this order, and says so in `warnings`: the sidecar's cut_openings remove skin
+// triangles; textures are flipped (flip_textures); the face is rotated and
+// scaled (orient_face); inside-out skin and eyeball meshes are rewound
+// (fix_inside_out); a closed mouth is opened (open_closed_mouth,
+// fba/face/mouth_cut.h: triangles bridging the lips are removed, or the skin is
+// cut along the mouth line, which adds vertices, moves lower-lip FPs onto them
+// and pulls mouth-line vertices onto the FP mouth line); missing normals are
+// computed. Non-fatal findings (ignored
 // duplicate FP bindings, skipped VRML nodes, textures not found) go to
 // `warnings` when given. Errors: kIoError (missing/unreadable file, naming
 // it), kSyntax (malformed file, "file:line: what" or "file: what"),

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace fba::codec {
+namespace fba::player {
 namespace {
 
 using nlohmann::json;
@@ -299,4 +299,4 @@ Status apply_fdp(const FdpSidecar& s, const std::string& src, Face* face, std::v
   return Status::success();
 }
 
-}  // namespace fba::codec
+}  // namespace fba::player

@@ -39,7 +39,7 @@
 #include "fba/standard/feature_points.h"
 #include "fba/standard/status.h"
 
-namespace fba::codec {
+namespace fba::player {
 
 struct FdpBinding {
   FpId id;
@@ -90,4 +90,4 @@ Status apply_fdp(const FdpSidecar& sidecar, const std::string& source_name, Face
 // The role whose mesh should carry FP `id` (see apply_fdp).
 MeshRole natural_role(FpId id);
 
-}  // namespace fba::codec
+}  // namespace fba::player

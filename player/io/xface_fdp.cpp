@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-namespace fba::codec {
+namespace fba::player {
 namespace {
 
 constexpr size_t kMaxBytes = 16u << 20;
@@ -270,4 +270,4 @@ Status read_xface_fdp(const std::string& path, FdpSidecar* out) {
   return parse_xface_fdp(ss.str(), path, out);
 }
 
-}  // namespace fba::codec
+}  // namespace fba::player

@@ -24,7 +24,7 @@
 #include "player/io/fdp_json.h"
 #include "fba/standard/status.h"
 
-namespace fba::codec {
+namespace fba::player {
 
 // Parses Xface FDP XML. Messages are "source:line: what". Errors: kSyntax
 // (malformed XML, no <xfdp> root, bad FP name, bad number), kOutOfRange
@@ -35,4 +35,4 @@ Status parse_xface_fdp(std::string_view text, const std::string& source_name, Fd
 // Reads a file. Errors: kIoError naming the path, then as above.
 Status read_xface_fdp(const std::string& path, FdpSidecar* out);
 
-}  // namespace fba::codec
+}  // namespace fba::player

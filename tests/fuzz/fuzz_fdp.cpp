@@ -18,17 +18,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   skin.triangles = {{0, 1, 2}};
   face.meshes.push_back(skin);
   std::vector<std::string> warnings;
-  fba::codec::FdpSidecar s;
-  if (fba::codec::parse_fdp_json(text, "fuzz.json", &s).ok()) {
+  fba::player::FdpSidecar s;
+  if (fba::player::parse_fdp_json(text, "fuzz.json", &s).ok()) {
     fba::Face f = face;
-    (void)fba::codec::apply_fdp(s, "fuzz.json", &f, &warnings);
-    fba::codec::FdpSidecar again;
-    (void)fba::codec::parse_fdp_json(fba::codec::write_fdp_json(s), "rewritten.json", &again);
+    (void)fba::player::apply_fdp(s, "fuzz.json", &f, &warnings);
+    fba::player::FdpSidecar again;
+    (void)fba::player::parse_fdp_json(fba::player::write_fdp_json(s), "rewritten.json", &again);
   }
-  fba::codec::FdpSidecar x;
-  if (fba::codec::parse_xface_fdp(text, "fuzz.fdp", &x).ok()) {
+  fba::player::FdpSidecar x;
+  if (fba::player::parse_xface_fdp(text, "fuzz.fdp", &x).ok()) {
     fba::Face f = face;
-    (void)fba::codec::apply_fdp(x, "fuzz.fdp", &f, &warnings);
+    (void)fba::player::apply_fdp(x, "fuzz.fdp", &f, &warnings);
   }
   return 0;
 }
