@@ -11,14 +11,11 @@
 // in that region only; the pose weights are changed, so every consumer of the
 // pose (the player, the glTF exporter) shows the same limited frame.
 //
-// Fold test: fba/rig/fold_test.h (folds_skinned, with its exclusions). Folds
-// the fields cannot undo come from the jaw's skin blending (a jaw shifted or
-// thrust far past the upper lip): then the jaw's rotation and translation are
-// scaled back the same way. Triangles far below the mesh's resolution (longest edge under kFoldMinEdgeShare of the median edge: Song
-// has 4, at its mouth corners, under 0.23 model units against a median of
-// 2.35) are not checked: their orientation is invisible and they would stop
-// whole muscles for nothing; nor are triangles that close an opening
-// (closes_opening, fba/rig/fold_test.h).
+// Fold test: fba/rig/fold_test.h (folds_skinned, with its exclusions: slivers
+// far below the mesh's resolution and triangles that close an opening are not
+// checked). Folds the fields cannot undo come from the jaw's skin blending (a
+// jaw shifted or thrust far past the upper lip): then the jaw's rotation and
+// translation are scaled back the same way.
 //
 // Based on: issue 6 ("no triangle flips ... at every FAP's range extremes",
 // "real streams animate without a flipped triangle"); the limit is a
