@@ -12,6 +12,7 @@
 #include "codec/arith_model.h"
 #include "codec/bit_reader.h"
 #include "codec/bit_writer.h"
+#include "tests/support/random_seed.h"
 
 namespace fba::codec {
 namespace {
@@ -69,8 +70,7 @@ struct ReferenceModel {
 };
 
 TEST(ArithModel, MatchesTheReferenceModelExactly) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   for (int n : {1, 2, 3, 29, 127, 1201, 3721}) {
     ArithModel m;
@@ -98,8 +98,7 @@ TEST(ArithModel, MatchesTheReferenceModelExactly) {
 }
 
 TEST(Arith, UniformShortcutEqualsAFreshModel) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   BitWriter a, b;
   ArithEncoder ea, eb;
@@ -135,8 +134,7 @@ struct Segment {
 };
 
 TEST(Arith, RandomSegmentsRoundTripAndRealign) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   std::vector<Segment> segs(200);
   for (auto& s : segs) {

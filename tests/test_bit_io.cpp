@@ -9,6 +9,7 @@
 
 #include "codec/bit_reader.h"
 #include "codec/bit_writer.h"
+#include "tests/support/random_seed.h"
 
 namespace fba::codec {
 namespace {
@@ -33,8 +34,7 @@ TEST(BitIo, MsbFirst) {
 }
 
 TEST(BitIo, RandomRoundTrip) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   std::vector<std::pair<std::uint32_t, int>> fields;
   BitWriter w;
@@ -80,8 +80,7 @@ TEST(BitIo, StuffingPatterns) {
 }
 
 TEST(BitIo, FileStreamingAcrossChunksWithRewind) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   std::vector<std::uint8_t> data(3 * BitReader::kChunkBytes + 123);
   for (auto& b : data) b = static_cast<std::uint8_t>(rng());

@@ -11,6 +11,7 @@
 
 #include "player/render/text_overlay.h"
 #include "player/render/video.h"
+#include "tests/support/shared_data.h"
 
 namespace fba::player {
 namespace {
@@ -112,7 +113,8 @@ TEST(TextOverlay, DrawsGlyphsAndClips) {
 
 TEST(Video, WritesAnMp4) {
   std::string ffmpeg;
-  if (!find_ffmpeg(&ffmpeg).ok()) GTEST_SKIP() << "ffmpeg not installed";
+  ASSERT_TRUE(find_ffmpeg(&ffmpeg).ok()) << "ffmpeg not installed: run bash scripts/setup.sh";
+  FBA_REQUIRE_TOOL("ffprobe");
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("fba_test_video_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -137,14 +139,12 @@ TEST(Video, WritesAnMp4) {
   // ffprobe (same package) reports 10 H.264 frames.
   const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                           "stream=codec_name,nb_read_frames -of csv=p=0 '" + path + "'";
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    char buf[128] = {};
-    const std::size_t n = fread(buf, 1, sizeof buf - 1, p);
-    pclose(p);
-    if (n > 0) {
-      EXPECT_EQ(std::string(buf, n).substr(0, 7), "h264,10");
-    }
-  }
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr) << cmd;
+  char buf[128] = {};
+  const std::size_t n = fread(buf, 1, sizeof buf - 1, p);
+  pclose(p);
+  EXPECT_EQ(std::string(buf, n).substr(0, 7), "h264,10") << cmd;
 
   // Abandoned: no file.
   {

@@ -17,6 +17,9 @@
 #include "fba/rig/rig.h"
 #include "tests/support/eval_faces.h"
 #include "tests/support/shared_data.h"
+#include "fba/mapping/animate.h"
+#include "fba/standard/fapu.h"
+#include "tests/support/cli_run.h"
 
 namespace fba {
 namespace {
@@ -33,8 +36,58 @@ bool face_has_vertex_fp(const Face& face, FpId id) {
   return face.has_fp(id) && face.fps[fp_dense_index(id)]->mesh >= 0;
 }
 
+glm::dvec3 unit_axis(Axis a) {
+  return a == Axis::kX ? glm::dvec3(1, 0, 0) : a == Axis::kY ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+}
+
+// The test's own verdict on one row, from its own measurement: the FAP alone
+// at row.value through animate(), the FP's vertex (the face's binding) before
+// and after; translation: the displacement along the FAP's axis and sign
+// (fba/fap_table.h) against value x FAPU (FAPU computed here from the face's
+// FPs), within 10% and direction cosine >= 0.95; rotation: the angle about the
+// joint's pivot against value x 1e-5 rad, within 5%. Nothing of the row but
+// its FAP, value and FP is used.
+bool own_verdict(const Face& face, const Rig& rig, const FapFidelityRow& row, bool limit_folds, std::string* why) {
+  const FapInfo& info = fap_info(row.fap);
+  const FeaturePoint& fp = *face.fps[fp_dense_index(row.fp)];
+  Fapu fapu;
+  if (!compute_fapu(face.fp_lookup(), &fapu).ok()) {
+    *why = "no FAPU";
+    return false;
+  }
+  RigFrame frame = make_frame(rig);
+  frame.limit_folds = limit_folds;
+  FapValues values;
+  values.set(row.fap, row.value);
+  animate(rig, values, &frame);
+  const glm::dvec3 p0(face.meshes[fp.mesh].positions[fp.vertex]);
+  const glm::dvec3 p1(frame.positions[fp.mesh][fp.vertex]);
+  const glm::dvec3 d = p1 - p0;
+  char buf[160];
+  if (info.motion == Motion::kTranslation) {
+    const glm::dvec3 dir = unit_axis(info.axis) * static_cast<double>(info.sign) * (row.value < 0 ? -1.0 : 1.0);
+    const double target = std::abs(row.value) * fapu.unit(info.unit);
+    const double along = glm::dot(d, dir);
+    const double cosine = glm::length(d) > 0 ? along / glm::length(d) : 0.0;
+    std::snprintf(buf, sizeof buf, "own measure: %.5g along the axis of %.5g, cosine %.3f", along, target, cosine);
+    *why = buf;
+    return std::abs(along - target) <= 0.10 * target && cosine >= 0.95;
+  }
+  const glm::dvec3 e = unit_axis(info.axis);
+  const glm::dvec3 pivot(rig.joints[rig.drives[row.fap - 1].joint].pivot);
+  glm::dvec3 a0 = p0 - pivot, a1 = p1 - pivot;
+  a0 -= glm::dot(a0, e) * e;
+  a1 -= glm::dot(a1, e) * e;
+  const double angle = std::atan2(glm::dot(glm::cross(a0, a1), e), glm::dot(a0, a1));
+  const double target = row.value * 1e-5 * info.sign;
+  std::snprintf(buf, sizeof buf, "own measure: %.5g rad of %.5g", angle, target);
+  *why = buf;
+  return std::abs(angle - target) <= 0.05 * std::abs(target);
+}
+
 // Checks every row of the single-FAP fidelity table (issue 6: within 10% of
-// v x FAPU, direction cosine >= 0.95; rotations within 5%).
+// v x FAPU, direction cosine >= 0.95; rotations within 5%), with the test's
+// own verdict (own_verdict) and the library's row.ok agreeing with it.
 void expect_fidelity(const std::string& name, bool limit_folds) {
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), name, &face));
@@ -43,7 +96,7 @@ void expect_fidelity(const std::string& name, bool limit_folds) {
   ASSERT_TRUE(s) << s.message;
   std::vector<FapFidelityRow> rows;
   ASSERT_TRUE(evaluate_fap_fidelity(face, rig, &rows, limit_folds));
-  int ok = 0, shown = 0, folded = 0;
+  int ok = 0, shown = 0, folded = 0, own_checked = 0;
   std::string cannot;
   for (const FapFidelityRow& r : rows) {
     if (r.shown) ++shown;
@@ -62,12 +115,20 @@ void expect_fidelity(const std::string& name, bool limit_folds) {
       EXPECT_EQ(r.folded, 0) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value;
     }
     if (!measurable(r.fap)) continue;
+    std::string own_why;
+    const bool own_ok = own_verdict(face, rig, r, limit_folds, &own_why);
+    EXPECT_TRUE(own_ok) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value << ": "
+                        << own_why;
+    EXPECT_EQ(r.ok, own_ok) << name << ": FAP " << r.fap << " at " << r.value << ": the library's verdict "
+                            << r.ok << " disagrees with the test's (" << own_why << ")";
+    ++own_checked;
     EXPECT_TRUE(r.ok) << name << ": FAP " << r.fap << " " << fap_info(r.fap).name << " at " << r.value << ": target "
                       << r.target << " moved " << r.moved << " cosine " << r.cosine << " (" << r.reason << ")"
                       << (r.folded ? " [fold limiter: " + std::to_string(r.folded) + " triangles folded]" : "");
   }
-  std::printf("%s (fold limiter %s): %d of %zu rows ok, %d shown, %d limited; cannot show:\n%s", name.c_str(),
-              limit_folds ? "on" : "off", ok, rows.size(), shown, folded, cannot.c_str());
+  std::printf("%s (fold limiter %s): %d of %zu rows ok, %d shown, %d limited, %d checked by the test; cannot show:\n%s",
+              name.c_str(), limit_folds ? "on" : "off", ok, rows.size(), shown, folded, own_checked, cannot.c_str());
+  EXPECT_GE(own_checked, 90) << name << ": too few rows measured";
 }
 
 // The calibration: the fields alone (no fold limiting) move each FP as the standard says.
@@ -103,22 +164,27 @@ TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
                         << (c.finite ? "" : ", non-finite");
 }
 
-// FAPs acting together (the default expressions and visemes): every FP still
-// moves by what its own FAPs ask (10%), the lips riding on the jaw.
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
-// not met yet: FP rows off by more than 10% over the expressions and visemes, as
-// the player shows them (fold limiter on), are Song 14/354, MediaPipe 31/358,
-// cgal-head 36/364 (sadness: the joint solve's lower lip; anger's lids and
-// brows and viseme ou: FAPs that fold together although each alone does not;
-// README "Known gaps"). The test still runs on demand:
-//   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*CombinedFaps*'
-TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
-  FBA_REQUIRE_SAMPLE_FACES();
+// FAPs acting together (the default expressions and visemes): every FP should
+// still move by what its own FAPs ask (10%), the lips riding on the jaw. Not met
+// yet (README "Known gaps": sadness's lower lip from the joint solve, anger's
+// lids and brows and viseme ou fold together although each FAP alone does not),
+// so this is a ratchet: the FP rows off by more than 10% over all expressions
+// and visemes, as the player shows them (fold limiter on), may not exceed
+// today's counts. Lower the bound in kCombinedRatchet when the rig improves.
+struct CombinedRatchet {
+  const char* face;
+  int max_bad;  // rows off by > 10%, all expressions and visemes together
+  int min_rows; // rows measured (so the ratchet cannot pass by measuring nothing)
+};
+constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 14, 340}, {"mediapipe", 31, 340}, {"cgal-head", 38, 340}};
+
+TEST_P(FapFidelity, CombinedFapsRatchet) {
   Face face;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
   Rig rig;
   ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
   const HighLevelTable& table = default_high_level_table();
+  int total_bad = 0, total_rows = 0;
   for (int k = 1; k < kNumExpressions + kNumVisemes - 1; ++k) {
     FapValues values;
     std::string name;
@@ -137,19 +203,31 @@ TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
     std::string worst_fp;
     int bad = 0;
     for (const CombinedFpRow& r : rows) {
+      // The test's own error from the row's vectors (not the library's r.error).
+      const double error = glm::length(r.moved - r.target) / glm::length(r.target);
+      EXPECT_NEAR(error, r.error, 1e-9) << GetParam() << " " << name << " FP " << to_string(r.fp);
       ratio += glm::length(r.moved) / glm::length(r.target);
-      if (r.error > 0.10) ++bad;
-      if (r.error > worst) {
-        worst = r.error;
+      if (error > 0.10) ++bad;
+      if (error > worst) {
+        worst = error;
         worst_fp = to_string(r.fp);
       }
     }
     std::printf("%s %-10s %2zu FPs, mean |moved|/|target| %.2f, %d off by > 10%%, worst %.0f%% at %s\n",
                 GetParam().c_str(), name.c_str(), rows.size(), rows.empty() ? 0.0 : ratio / rows.size(), bad,
                 100 * worst, worst_fp.c_str());
-    EXPECT_EQ(bad, 0) << GetParam() << " " << name << ": " << bad << " of " << rows.size()
-                      << " FPs off by more than 10% (worst " << 100 * worst << "% at " << worst_fp << ")";
+    total_bad += bad;
+    total_rows += static_cast<int>(rows.size());
   }
+  std::printf("%s: %d of %d combined-FAP rows off by more than 10%%\n", GetParam().c_str(), total_bad, total_rows);
+  const CombinedRatchet* ratchet = nullptr;
+  for (const CombinedRatchet& r : kCombinedRatchet)
+    if (GetParam() == r.face) ratchet = &r;
+  ASSERT_NE(ratchet, nullptr) << "no ratchet for " << GetParam();
+  EXPECT_LE(total_bad, ratchet->max_bad) << GetParam() << ": more combined-FAP rows off by > 10% than the ratchet";
+  EXPECT_GE(total_rows, ratchet->min_rows) << GetParam();
+  if (total_bad < ratchet->max_bad)
+    std::printf("%s: ratchet can be lowered to %d (kCombinedRatchet)\n", GetParam().c_str(), total_bad);
 }
 
 // `fbaplayer eval FACE --json`: one object per FAP and sign with exactly the
@@ -157,15 +235,10 @@ TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
 TEST(FapFidelityCli, JsonHasTheIssueFormat) {
   FBA_REQUIRE_SAMPLE_FACES();
   const std::string face = eval::sample_face_path(fba::test::source_dir(), "mediapipe").string();
-  const std::string cmd = std::string(FBAPLAYER_PATH) + " eval '" + face + "' --json 2>/dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  ASSERT_EQ(pclose(pipe), 0) << cmd;
-  const nlohmann::json j = nlohmann::json::parse(out);
+  // stderr (progress, notes) dropped: stdout is the JSON.
+  const test::CliRun r = test::run_fbaplayer("eval " + test::quote(face) + " --json 2>/dev/null");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j.is_array());
   Face f;
   ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), "mediapipe", &f));

@@ -4,10 +4,13 @@
 // unidirectional FAPs). At the range extremes no skin triangle flips and no
 // vertex moves more than 2x the target. Prints the table for both muscle
 // variants and for muscles alone (deformers off), for the report.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -16,6 +19,7 @@
 #include "fba/mapping/animate.h"
 #include "fba/mapping/fap_mapping.h"
 #include "tests/support/rig_test_faces.h"
+#include "fba/muscles/muscle_table.h"
 
 namespace fba {
 namespace {
@@ -128,9 +132,8 @@ Tally run_fidelity(const std::string& name, const Face& face, const RigOptions& 
 }
 
 TEST(FapMapping, EveryFapMovesItsFpAsTheStandardSays) {
-  FBA_REQUIRE_SHARED();
   const auto faces = test::rig_test_faces();
-  ASSERT_FALSE(faces.empty());
+  ASSERT_EQ(faces.size(), test::kNumSampleFaces);
   for (const auto& [name, face] : faces) {
     const Tally t = run_fidelity(name, face, RigOptions{}, true);
     std::printf("%s: %d/%d (FAP, sign) pass%s\n", name.c_str(), t.ok, t.applicable, t.failures.c_str());
@@ -140,10 +143,22 @@ TEST(FapMapping, EveryFapMovesItsFpAsTheStandardSays) {
 }
 
 // Not a pass/fail criterion of the standard: how much muscles alone achieve,
-// per variant, printed for the README (and a regression floor).
+// per variant, printed for the README, with today's figures as the floor
+// (raise them when the muscles improve).
+struct MusclesAloneFloor {
+  const char* face;
+  MuscleVariant variant;
+  int min_ok;      // (FAP, sign) rows within 10% and cosine >= 0.95
+  int min_driven;  // FAPs driven by muscle fields
+};
+constexpr MusclesAloneFloor kMusclesAloneFloor[] = {
+#include "tests/data/muscles_alone_floor.inc"
+};
+
 TEST(FapMapping, MusclesAloneByVariant) {
-  FBA_REQUIRE_SHARED();
-  for (const auto& [name, face] : test::rig_test_faces()) {
+  const auto faces = test::rig_test_faces();
+  ASSERT_EQ(faces.size(), test::kNumSampleFaces);
+  for (const auto& [name, face] : faces) {
     for (MuscleVariant variant : {MuscleVariant::kPaper, MuscleVariant::kCorrected}) {
       RigOptions o;
       o.variant = variant;
@@ -156,6 +171,17 @@ TEST(FapMapping, MusclesAloneByVariant) {
         if (rig.drives[n - 1].action == FapAction::kFields) ++muscle_drives;
       std::printf("%-10s %-9s muscles only: %d FAPs driven, %d/%d (FAP, sign) within 10%% and cos >= 0.95\n",
                   name.c_str(), to_string(variant), muscle_drives, t.ok, t.applicable);
+      std::printf("    {\"%s\", MuscleVariant::k%s, %d, %d},\n", name.c_str(),
+                  variant == MuscleVariant::kPaper ? "Paper" : "Corrected", t.ok, muscle_drives);
+      const MusclesAloneFloor* floor = nullptr;
+      for (const MusclesAloneFloor& f : kMusclesAloneFloor)
+        if (name == f.face && variant == f.variant) floor = &f;
+      if (floor == nullptr) {
+        ADD_FAILURE() << name << " " << to_string(variant) << ": no floor in tests/data/muscles_alone_floor.inc";
+        continue;
+      }
+      EXPECT_GE(t.ok, floor->min_ok) << name << " " << to_string(variant) << ": muscles alone got worse";
+      EXPECT_GE(muscle_drives, floor->min_driven) << name << " " << to_string(variant);
     }
   }
 }
@@ -173,22 +199,20 @@ bool flipped(const glm::vec3& a0, const glm::vec3& b0, const glm::vec3& c0, cons
 // Folds and explosions at `share` of every FAP's default I range; returns the failures.
 std::string range_check(const std::string& name, const Face& face, double kExtremeShare);
 
-// Asserted: no vertex moves more than twice the target at a quarter of the range.
-// Folded triangles are counted and printed (README: known to occur on Song's
-// and cgal-head's lips and brows at these amplitudes).
-TEST(FapMapping, NoExplosionAtAQuarterOfTheRange) {
-  FBA_REQUIRE_SHARED();
-  for (const auto& [name, face] : test::rig_test_faces()) {
-    const std::string failures = range_check(name, face, 0.25);
-    EXPECT_EQ(failures.find("EXPLODES"), std::string::npos) << name << ":" << failures;
-  }
-}
+// (FAP, sign) entries in range_check's text.
+int entries(const std::string& failures) { return static_cast<int>(std::count(failures.begin(), failures.end(), '(')); }
 
-// Measured, not asserted (README): larger values fold small-featured meshes.
-TEST(FapMapping, RangeExtremesMeasured) {
-  FBA_REQUIRE_SHARED();
-  for (const auto& [name, face] : test::rig_test_faces())
-    for (double share : {0.1, 0.5, 1.0}) range_check(name, face, share);
+// No single FAP folds a skin triangle (plain normal test, closing triangles
+// excluded) or moves a vertex more than twice its target, at 0.1, 0.25, 0.5 and
+// the whole of its default range, as animate() shows it (fold limiter on).
+TEST(FapMapping, NoFoldOrExplosionAtAnyShareOfTheRange) {
+  const auto faces = test::rig_test_faces();
+  ASSERT_EQ(faces.size(), test::kNumSampleFaces);
+  for (const auto& [name, face] : faces)
+    for (double share : {0.1, 0.25, 0.5, 1.0}) {
+      const std::string failures = range_check(name, face, share);
+      EXPECT_EQ(entries(failures), 0) << name << " at " << share << " of the range:" << failures;
+    }
 }
 
 std::string range_check(const std::string& name, const Face& face, double kExtremeShare) {
@@ -239,6 +263,62 @@ TEST(FapMapping, TableCoversEveryLowLevelFap) {
     EXPECT_EQ(fap_rule(n).fap, n);
     EXPECT_STRNE(fap_rule(n).positive, "") << n;
   }
+}
+
+// The muscle a rule's field name belongs to: the muscle of that name, or for an
+// eyelid sphincter's half ("orbicularis_oculi_upper_l", rig.cpp) the split
+// muscle "orbicularis_oculi_l" (ZoneCut::kEyelids). -1 when none.
+int rule_muscle(const std::string& name) {
+  const int direct = find_muscle(name.c_str());
+  if (direct >= 0) return direct;
+  for (const char* half : {"_upper", "_lower"}) {
+    const size_t at = name.rfind(half);
+    if (at == std::string::npos || at + std::strlen(half) + 2 != name.size()) continue;
+    const std::string base = name.substr(0, at) + name.substr(at + std::strlen(half));
+    const int m = find_muscle(base.c_str());
+    if (m >= 0 && muscle_table(MuscleVariant::kCorrected)[m].cut == ZoneCut::kEyelids) return m;
+  }
+  return -1;
+}
+
+// Every name in the rule table is a muscle of the muscle table (both variants:
+// same names; eyelid halves of their sphincter) or one of the non-muscle
+// drivers, "a+b" naming several muscles; a left FAP names no right muscle and
+// vice versa.
+TEST(FapMapping, RuleNamesAreMusclesOrKnownDrivers) {
+  const std::vector<std::string> drivers = {"jaw", "head", "eye_l", "eye_r", "pupil_l", "pupil_r",
+                                            "deformer", "tongue", "-"};
+  int muscles_named = 0;
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const FapRule& rule = fap_rule(n);
+    const std::string fap_name = fap_info(n).name;
+    const bool left = fap_name.find("_l_") != std::string::npos;
+    const bool right = fap_name.find("_r_") != std::string::npos;
+    for (const char* side : {rule.positive, rule.negative}) {
+      std::string text = side;
+      if (text.empty() || std::find(drivers.begin(), drivers.end(), text) != drivers.end()) continue;
+      size_t start = 0;
+      while (start <= text.size()) {
+        const size_t plus = text.find('+', start);
+        const std::string name = text.substr(start, plus == std::string::npos ? std::string::npos : plus - start);
+        const int index = rule_muscle(name);
+        EXPECT_GE(index, 0) << "FAP " << n << " " << fap_name << ": '" << name << "' is no muscle";
+        if (index >= 0) {
+          ++muscles_named;
+          for (MuscleVariant v : {MuscleVariant::kPaper, MuscleVariant::kCorrected})
+            EXPECT_EQ(std::string(muscle_table(v)[index].name), muscle_table(MuscleVariant::kCorrected)[index].name)
+                << to_string(v);
+          const bool ends_l = name.size() > 2 && name.compare(name.size() - 2, 2, "_l") == 0;
+          const bool ends_r = name.size() > 2 && name.compare(name.size() - 2, 2, "_r") == 0;
+          EXPECT_FALSE(left && ends_r) << "FAP " << n << " " << fap_name << " (left) drives " << name;
+          EXPECT_FALSE(right && ends_l) << "FAP " << n << " " << fap_name << " (right) drives " << name;
+        }
+        if (plus == std::string::npos) break;
+        start = plus + 1;
+      }
+    }
+  }
+  EXPECT_GE(muscles_named, 40);
 }
 
 TEST(FapMapping, NonFiniteValuesAreIgnored) {

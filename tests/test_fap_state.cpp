@@ -4,6 +4,7 @@
 #include <random>
 
 #include "fba/standard/fap_state.h"
+#include "tests/support/random_seed.h"
 
 namespace fba {
 namespace {
@@ -134,8 +135,7 @@ TEST(FapState, HighLevelParametersAreHeld) {
 // Random frames: the state equals a straightforward model of "last value seen,
 // then twin copy of this frame's lone sides".
 TEST(FapState, RandomFramesMatchModel) {
-  const unsigned seed = std::random_device{}();
-  std::printf("RandomFramesMatchModel seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   FapState s;
   std::array<int, kNumFaps> model{};

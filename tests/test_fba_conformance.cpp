@@ -42,7 +42,7 @@ TEST_P(FbaConformance, DecodesToReference) {
   const StreamCase& c = GetParam();
   const fs::path dir = fba::test::shared_dir() / "conformance" / "fba";
   const fs::path stream = dir / "streams" / c.file;
-  if (!fs::exists(stream)) GTEST_SKIP() << stream << " absent";
+  ASSERT_TRUE(fs::exists(stream)) << stream << " absent from ../shared";
 
   FbaDecoder dec;
   ASSERT_TRUE(dec.open_file(stream.string()).ok()) << dec.status().message;

@@ -17,6 +17,7 @@
 #include "codec/fba_decoder.h"
 #include "codec/fba_encoder.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/random_seed.h"
 
 namespace fba::codec {
 namespace {
@@ -104,13 +105,12 @@ TEST(FbaDecoder, EveryTruncationOfOwnStream) { every_truncation(sample_stream(),
 TEST(FbaDecoder, EveryTruncationOfRealStream) {
   FBA_REQUIRE_SHARED();
   const fs::path p = fba::test::shared_dir() / "conformance" / "fba" / "streams" / "yes_0.fba";
-  if (!fs::exists(p)) GTEST_SKIP();
+  ASSERT_TRUE(fs::exists(p)) << p << " absent from ../shared";
   every_truncation(read_file(p), "yes_0", 3);
 }
 
 TEST(FbaDecoder, BitFlipsNeverCrash) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   const Bytes stream = sample_stream();
   const Decoded full = decode(stream);

@@ -15,6 +15,7 @@
 #include "codec/fba_encoder.h"
 #include "codec/fba_ranges.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/random_seed.h"
 
 namespace fba::codec {
 namespace {
@@ -166,8 +167,7 @@ std::vector<StreamFrame> random_stream(std::uint32_t seed, int frames, bool face
 }
 
 TEST(FbaEncoder, LosslessFaceAndBodyWithSkipsAndIntraRefresh) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   const auto in = random_stream(seed, 300, true, true);
   FbaEncoderOptions o;
   o.fap_quant = 0;
@@ -192,8 +192,7 @@ TEST(FbaEncoder, LosslessFaceAndBodyWithSkipsAndIntraRefresh) {
 }
 
 TEST(FbaEncoder, BodyOnlyQuantisedWithinHalfAStep) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   const auto in = random_stream(seed, 120, false, true);
   FbaEncoderOptions o;
   o.bap_quant = 3;  // pred_scale 3
@@ -304,6 +303,17 @@ TEST(FbaEncoder, TranscodeIdentityOnRealStreams) {
   }
 }
 
+// Our encoder's output size per real stream, pinned (measured on this encoder;
+// a change of the arithmetic coder, the model adaptation or the syntax shows
+// here). Within 2%; update the figures with the reason when the encoder changes.
+struct PinnedSize {
+  const char* stream;
+  std::size_t bytes;
+};
+constexpr PinnedSize kPinnedSizes[] = {
+#include "tests/data/encoder_sizes.inc"
+};
+
 TEST(FbaEncoder, CompactnessAgainstTheOriginalEncoder) {
   FBA_REQUIRE_SHARED();
   std::printf("%-36s %10s %10s %7s\n", "stream", "original", "ours", "ratio");
@@ -331,6 +341,13 @@ TEST(FbaEncoder, CompactnessAgainstTheOriginalEncoder) {
     std::printf("%-36s %10llu %10zu %6.1f%%\n", name, static_cast<unsigned long long>(size), bytes.size(),
                 100.0 * bytes.size() / size);
     EXPECT_LE(bytes.size(), size) << name;
+    std::printf("    {\"%s\", %zu},\n", name, bytes.size());
+    const PinnedSize* pinned = nullptr;
+    for (const PinnedSize& p : kPinnedSizes)
+      if (std::string(p.stream) == name) pinned = &p;
+    ASSERT_NE(pinned, nullptr) << name << ": no pinned size in tests/data/encoder_sizes.inc";
+    EXPECT_NEAR(static_cast<double>(bytes.size()), static_cast<double>(pinned->bytes), 0.02 * pinned->bytes)
+        << name << ": encoded size moved from the pinned " << pinned->bytes << " bytes";
   }
 }
 

@@ -20,17 +20,12 @@
 #include "fba/rig/fold_limiter.h"
 #include "tests/support/eval_faces.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/random_seed.h"
 
 namespace fba {
 namespace {
 
 using Rng = std::mt19937;
-
-std::uint32_t test_seed(const char* what) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("%s: seed %u\n", what, seed);
-  return seed;
-}
 
 float uniform(Rng& rng, float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
 
@@ -54,7 +49,8 @@ glm::dmat3 linear(const glm::mat4& m) { return glm::dmat3(glm::mat3(m)); }
 glm::dvec3 apply(const glm::mat4& m, const glm::dvec3& p) { return glm::dvec3(glm::dmat4(m) * glm::dvec4(p, 1.0)); }
 
 TEST(FoldBound, NeverClearsATriangleThatCouldFold) {
-  Rng rng(test_seed("FoldBound.NeverClearsATriangleThatCouldFold"));
+  FBA_RANDOM_SEED(seed);
+  Rng rng(seed);
   constexpr int kCases = 200000;
   int cleared = 0, folded = 0, checked = 0;
   double tightest = std::numeric_limits<double>::infinity();  // smallest N0'·N1 / |N0'|² − (1 − 2Q − Q²) at Q ≥ 0.1
@@ -176,8 +172,6 @@ TEST(FoldBound, StillJointsLeaveThePlainFieldSum) {
 // Random Song poses: no cell the bound clears holds a folded triangle, and
 // limit_folds finds exactly the folds the independent checker counts.
 TEST(FoldLimiterSong, ClearedCellsNeverFoldAndEveryFoldIsFound) {
-  std::string missing;
-  if (!eval::sample_faces_present(test::source_dir(), &missing)) GTEST_SKIP() << "missing " << missing;
   Face face;
   ASSERT_TRUE(eval::load_sample_face(test::source_dir(), "song", &face));
   Rig rig;
@@ -187,7 +181,8 @@ TEST(FoldLimiterSong, ClearedCellsNeverFoldAndEveryFoldIsFound) {
   ASSERT_FALSE(lim.meshes.empty());
   std::vector<double> min_edge;
   for (size_t m = 0; m < rig.neutral.size(); ++m) min_edge.push_back(fold_min_edge(rig.neutral[m], rig.triangles[m]));
-  Rng rng(test_seed("FoldLimiterSong.ClearedCellsNeverFoldAndEveryFoldIsFound"));
+  FBA_RANDOM_SEED(seed);
+  Rng rng(seed);
   const float nf = static_cast<float>(rig.fields.size());
   long cleared = 0, cells = 0, folded_total = 0, jaw_poses = 0;
   constexpr int kPoses = 150;

@@ -37,6 +37,7 @@
 #include "player/playback/playback.h"
 #include "tests/support/rig_test_faces.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/cli_run.h"
 
 namespace fba {
 namespace {
@@ -299,10 +300,10 @@ const RiggedFace* test_face() {
   return face;
 }
 
-// The sample faces need no ../shared; without them MediaPipe comes from there.
+// The sample faces are committed: a face that does not load or build is a failure.
 #define REQUIRE_FACE()                                                  \
   const RiggedFace* rf = test_face();                                   \
-  if (rf == nullptr) GTEST_SKIP() << "no face (samples/faces/*.glb or ../shared) builds a rig"; \
+  ASSERT_NE(rf, nullptr) << "no sample face (samples/faces/*.glb) builds a rig"; \
   const Face& face = rf->face;                                          \
   const Rig& rig = rf->rig;                                             \
   (void)face;                                                          \
@@ -608,12 +609,10 @@ TEST(GltfExport, BadInputIsAnErrorAndWritesNothing) {
 
 // --- The command line ---------------------------------------------------------------
 
-int run(const std::string& cmd) {
-  const int rc = std::system((cmd + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+// Exit code of a shell command (tests/cli_run.h).
+int run(const std::string& cmd) { return test::run_command(cmd).code; }
 
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+using test::quote;
 
 // The test face as a .glb for the CLI (the face writer's file).
 fs::path face_file(const fs::path& dir) {
@@ -711,10 +710,8 @@ TEST(GltfExportCli, BadInputFailsWithoutOutput) {
 TEST(GltfExportValidator, KhronosValidatorFindsNoErrors) {
   REQUIRE_FACE();
   const fs::path script = test::source_dir() / "tests/gltf_validator/validate.js";
-  const fs::path package = test::source_dir() / "tests/gltf_validator/node_modules/gltf-validator";
-  if (run("node --version") != 0) GTEST_SKIP() << "node not installed (apt-get install -y nodejs npm)";
-  if (!fs::is_directory(package))
-    GTEST_SKIP() << "gltf-validator not installed: npm ci --prefix " << (test::source_dir() / "tests/gltf_validator");
+  FBA_REQUIRE_TOOL("node");
+  FBA_REQUIRE_NPM("tests/gltf_validator", "gltf-validator");
   const fs::path dir = temp_dir("validator");
   const ExportAnimation anim = poses_of(rig, random_values(5u, 8), 25.0);
   ExportOptions baked;
@@ -726,18 +723,14 @@ TEST(GltfExportValidator, KhronosValidatorFindsNoErrors) {
   ASSERT_TRUE(player::write_gltf_export(face, rig, nullptr, ExportOptions{}, files[3].string()).ok());
   std::string cmd = "node " + quote(script);
   for (const fs::path& f : files) cmd += " " + quote(f);
-  const fs::path log = dir / "validator.log";
-  const int rc = std::system((cmd + " > " + quote(log) + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
+  const test::CliRun r = test::run_command(cmd);
   // Summaries and issues (errors, warnings, infos) for the test log.
-  std::istringstream lines(text.str());
+  std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);)
     if (line.find("errors,") != std::string::npos || line.find(": error:") != std::string::npos ||
         line.find(": warning:") != std::string::npos || line.find(": info:") != std::string::npos)
       std::printf("%s\n", line.c_str());
-  EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 0) << text.str();
+  EXPECT_EQ(r.code, 0) << r.out;
   fs::remove_all(dir);
 }
 

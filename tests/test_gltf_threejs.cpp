@@ -134,11 +134,10 @@ FapValues motion(int frame) {
 
 TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   const fs::path threejs = test::source_dir() / "tests/threejs";
-  if (run_quiet("chromium --version") != 0)
-    GTEST_SKIP() << "chromium not installed (apt-get install -y chromium)";
-  if (run_quiet("node --version") != 0) GTEST_SKIP() << "node not installed";
-  if (!fs::exists(threejs / "node_modules/three/build/three.module.js"))
-    GTEST_SKIP() << "three.js not installed: npm ci --prefix " << threejs;
+  // scripts/setup.sh installs chromium and node, scripts/test.sh three.js: missing is a failure.
+  FBA_REQUIRE_TOOL("chromium");
+  FBA_REQUIRE_TOOL("node");
+  FBA_REQUIRE_NPM("tests/threejs", "three");
 
   // FBA_THREEJS_FACE=path picks another face (e.g. a face being developed).
   std::vector<std::pair<std::string, Face>> faces;
@@ -149,7 +148,7 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   } else {
     faces = test::rig_test_faces();
   }
-  if (faces.empty()) GTEST_SKIP() << "no test face";
+  ASSERT_FALSE(faces.empty()) << "no test face (samples/faces/*.glb are committed)";
   const std::string face_name = faces[0].first;
   const Face& face = faces[0].second;
   Rig rig;

@@ -73,10 +73,11 @@ void check_opening(const std::string& name, const Face& face, bool expect_walk) 
 }
 
 TEST(Jaw, OpeningMovesChinAndLowerLipOnly) {
-  FBA_REQUIRE_SHARED();
   // Every sample face walks the paper's contour: cgal-head's closed mouth is
   // cut open when it is loaded (fba/face/mouth_cut.h).
-  for (const auto& [name, face] : test::rig_test_faces()) check_opening(name, face, true);
+  const auto faces = test::rig_test_faces();
+  ASSERT_EQ(faces.size(), test::kNumSampleFaces);
+  for (const auto& [name, face] : faces) check_opening(name, face, true);
 }
 
 TEST(Jaw, ClosedMouthUsesTheMouthLine) {

@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "fba/mapping/animate.h"
+#include "tests/support/eval_faces.h"
 #include "tests/support/face_variants.h"
 #include "fba/standard/fapu.h"
 #include "fba/muscles/influence_zone.h"
@@ -292,9 +293,7 @@ struct CgalHead {
 const CgalHead& cgal_head() {
   static CgalHead h = [] {
     CgalHead r;
-    const auto path = test::source_dir() / "samples/faces/cgal-head.glb";
-    r.ok = std::filesystem::exists(path) &&
-           player::load_face(path.string(), player::FaceLoadOptions{}, &r.face, &r.warnings).ok();
+    r.ok = eval::load_sample_face(test::source_dir(), "cgal-head", &r.face, &r.warnings).ok();
     return r;
   }();
   return h;
@@ -322,8 +321,7 @@ bool mouth_is_open(const Face& face, std::string* why) {
 
 TEST(MouthCut, CgalHeadIsCutWhenLoaded) {
   const CgalHead& h = cgal_head();
-  if (!std::filesystem::exists(test::source_dir() / "samples/faces/cgal-head.glb")) GTEST_SKIP() << "no cgal-head.glb";
-  ASSERT_TRUE(h.ok);
+  ASSERT_TRUE(h.ok) << "samples/faces/cgal-head.glb (committed) does not load";
   bool noted = false;
   for (const std::string& w : h.warnings) noted = noted || w.find("mouth closed in the mesh: cut along") != std::string::npos;
   EXPECT_TRUE(noted);
@@ -339,7 +337,6 @@ TEST(MouthCut, CgalHeadIsCutWhenLoaded) {
   // The other sample faces have open mouths: nothing to cut.
   for (const char* name : {"song", "mediapipe"}) {
     const auto path = test::source_dir() / "samples/faces" / (std::string(name) + ".glb");
-    if (!std::filesystem::exists(path)) continue;
     Face f;
     std::vector<std::string> warnings;
     ASSERT_TRUE(player::load_face(path.string(), player::FaceLoadOptions{}, &f, &warnings).ok());
@@ -349,7 +346,7 @@ TEST(MouthCut, CgalHeadIsCutWhenLoaded) {
 
 TEST(MouthCut, CgalHeadKeepsTheCutThroughGltfAndVariants) {
   const CgalHead& h = cgal_head();
-  if (!h.ok) GTEST_SKIP() << "no cgal-head.glb";
+  ASSERT_TRUE(h.ok) << "samples/faces/cgal-head.glb (committed) does not load";
   // glTF round trip: the copies stay apart, the reload needs no second cut.
   const auto out = std::filesystem::temp_directory_path() / "fba_test_mouth_cut.glb";
   ASSERT_TRUE(player::write_gltf_face(h.face, out.string()).ok());
@@ -392,7 +389,7 @@ TEST(MouthCut, BridgedMouthLosesItsBridges) {
 
 TEST(MouthCut, CgalHeadJawOpensWithoutFlipsAndLeavesTheUpperLip) {
   const CgalHead& h = cgal_head();
-  if (!h.ok) GTEST_SKIP() << "no cgal-head.glb";
+  ASSERT_TRUE(h.ok) << "samples/faces/cgal-head.glb (committed) does not load";
   Rig rig;
   ASSERT_TRUE(build_rig(h.face, RigOptions{}, &rig).ok());
   EXPECT_EQ(rig.jaw.contour_source, ContourSource::kBoundaryWalk);

@@ -94,15 +94,34 @@ TEST(MuscleRecognition, JawOpensTheLowerFaceOnly) {
     if (f.find(": jaw:") != std::string::npos) ADD_FAILURE() << f;
 }
 
-TEST(MuscleRecognition, PaperTableIsMeasured) {
+// The paper's Tables 1-2 as printed have known defects (README): the harness
+// must keep finding them, or it has stopped being able to fail. With the
+// default variant seed, at least kPaperFailingCells (muscle, vertex class)
+// cells fail for the paper's table (today's figure), while the corrected table
+// passes them all (CorrectedTableRecognisesEveryMuscleInEveryClass).
+TEST(MuscleRecognition, PaperTableDefectsAreFound) {
   FBA_REQUIRE_SAMPLE_FACES();
   const Tables& t = tables();
   ASSERT_TRUE(t.ready) << t.error;
-  // The printed table is the paper's variant: reported, not required to pass.
-  int total = 0;
+  constexpr int kPaperFailingCells = 12;  // measured: zygomaticus major and depressor anguli oris, both sides, 3 classes
+  int total = 0, failing_cells = 0;
+  std::string failing;
   for (int i = 0; i < kNumMuscles; ++i)
-    for (int c = 0; c < kNumVertexClasses; ++c) total += t.paper.total[i][c];
+    for (int c = 0; c < kNumVertexClasses; ++c) {
+      total += t.paper.total[i][c];
+      if (t.paper.passed[i][c] < t.paper.total[i][c]) {
+        ++failing_cells;
+        failing += std::string(" ") + muscle_table(MuscleVariant::kPaper)[i].name + "/" +
+                   to_string(static_cast<VertexClass>(c));
+      }
+    }
+  std::printf("paper table: %d of %d (muscle, class) cells fail:%s\n", failing_cells, kNumMuscles * kNumVertexClasses,
+              failing.c_str());
   EXPECT_EQ(total, kNumMuscles * 18);
+  if (test_seed() == 1) {
+    EXPECT_GE(failing_cells, kPaperFailingCells) << "the recognition harness no longer finds the paper's defects";
+  }
+  EXPECT_GT(failing_cells, 0) << "the recognition harness finds no defect in the paper's table";
 }
 
 }  // namespace

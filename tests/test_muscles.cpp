@@ -328,8 +328,9 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
 }
 
 TEST(Muscles, ZonesPullTheRightWayAndRespectOpenings) {
-  FBA_REQUIRE_SHARED();
-  for (const auto& [name, face] : test::rig_test_faces()) {
+  const auto faces = test::rig_test_faces();
+  ASSERT_EQ(faces.size(), test::kNumSampleFaces);
+  for (const auto& [name, face] : faces) {
     EXPECT_EQ(check_muscles(name, face, MuscleVariant::kCorrected), 0) << name;
     check_muscles(name, face, MuscleVariant::kPaper);  // measured, reported; the paper's defects are expected
   }

@@ -16,6 +16,9 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include "tests/support/shared_data.h"
+#include "tests/support/random_seed.h"
+
 namespace fba::player {
 namespace {
 
@@ -131,9 +134,7 @@ fba::Image random_image(int w, int h, std::uint32_t seed) {
 }
 
 TEST(Png, RoundTripRgbaRandom) {
-  const std::uint32_t seed = std::random_device{}();
-  SCOPED_TRACE("seed " + std::to_string(seed));
-  std::printf("seed %u\n", seed);
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 20; ++trial) {
     const int w = 1 + static_cast<int>(rng() % 70), h = 1 + static_cast<int>(rng() % 70);
@@ -248,10 +249,9 @@ TEST(Png, WriteAtomicAndPngcheck) {
   for (const auto& e : fs::directory_iterator(dir)) (void)e, ++files;
   EXPECT_EQ(files, 1);
 
-  if (std::system("command -v pngcheck >/dev/null 2>&1") == 0) {
-    const std::string cmd = "pngcheck -q '" + path.string() + "' >/dev/null 2>&1";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << "pngcheck complains about " << path;
-  }
+  FBA_REQUIRE_TOOL("pngcheck");
+  const std::string cmd = "pngcheck -q '" + path.string() + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "pngcheck complains about " << path;
 
   // Unwritable target: an error naming the path, no file appears.
   const fs::path bad = dir / "missing_dir" / "y.png";

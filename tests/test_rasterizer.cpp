@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "player/render/camera.h"
+#include "tests/support/random_seed.h"
 
 namespace fba::player {
 namespace {
@@ -42,9 +43,7 @@ std::vector<int> coverage(int w, int h, const ScreenVertex& a, const ScreenVerte
 // sample centres and edges in every direction: each sample inside the grid
 // must be covered by exactly one triangle.
 TEST(Rasterizer, SharedEdgesCoverEachSampleOnce) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
-  SCOPED_TRACE("seed " + std::to_string(seed));
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   const int w = 64, h = 48, n = 6;  // n x n cells over [0,w] x [0,h]
   std::vector<glm::vec2> grid((n + 1) * (n + 1));
@@ -106,9 +105,7 @@ bool reference_covers(ScreenVertex a, ScreenVertex b, ScreenVertex c, int x, int
 }
 
 TEST(Rasterizer, MatchesSampleBySampleReference) {
-  const std::uint32_t seed = std::random_device{}();
-  std::printf("seed %u\n", seed);
-  SCOPED_TRACE("seed " + std::to_string(seed));
+  FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
   const int w = 40, h = 30;
   for (int trial = 0; trial < 400; ++trial) {

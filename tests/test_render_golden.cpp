@@ -4,15 +4,18 @@
 // Goldens: tests/data/render/<face>_<pose>.png, 160x160, for the faces
 // samples/faces/{song,mediapipe}.glb and the poses neutral, joy (FAP 2),
 // jaw (FAP 3 open_jaw = 600), head (FAP 49 head_yaw = 35000 AU) and eyes
-// (FAPs 23/24 = 25000 AU, 25/26 = 12000 AU). A frame passes when at most 0.5% of its pixels
-// differ from the golden by more than 16 (of 255) in any channel and the mean
-// absolute difference is below 1.5, which absorbs floating-point differences
-// between compilers/CPUs along silhouettes but not a changed mesh, rig or shading.
+// (FAPs 23/24 = 25000 AU, 25/26 = 12000 AU). The renderer is deterministic
+// (byte-identical across threads and runs), so a frame passes when at most
+// kStrictPixels pixels differ from the golden at all and the mean absolute
+// difference (per channel, over the image) is below 0.01: any change of the
+// mesh, rig or shading fails. For other platforms (another compiler or CPU
+// rounding differently along silhouettes) FBA_RENDER_TOLERANCE=loose accepts
+// up to 0.5% of the pixels off by more than 16 (of 255) and a mean below 1.5.
 // On failure the frame is written beside the test binary as
 // render_actual_<face>_<pose>.png.
 //
 // Regenerate (after an intended change; look at the new images before committing):
-//   FBA_UPDATE_GOLDENS=1 build-X/tests/test_render_golden --gtest_filter='RenderGolden.*'
+//   FBA_UPDATE_GOLDENS=1 build-X/tests/test_render_golden --gtest_filter='Faces/RenderGolden.*'
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +41,8 @@
 #include "player/render/png.h"
 #include "player/render/renderer.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/eval_faces.h"
 
 namespace fba::player {
 namespace {
@@ -45,6 +50,12 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kSize = 160;
+constexpr int kStrictPixels = 4;
+
+bool loose_tolerance() {
+  const char* t = std::getenv("FBA_RENDER_TOLERANCE");
+  return t && std::string(t) == "loose";
+}
 
 struct Loaded {
   Face face;
@@ -58,17 +69,18 @@ const Loaded* load(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<Loaded>();
-    const fs::path path = fba::test::source_dir() / "samples" / "faces" / (name + ".glb");
-    Status s = load_face(path.string(), FaceLoadOptions{}, &slot->face);
+    Status s = eval::load_sample_face(fba::test::source_dir(), name, &slot->face);
     if (s) s = build_rig(slot->face, RigOptions{}, &slot->rig);
     if (!s) slot->error = s.message;
   }
   return slot->error.empty() ? slot.get() : nullptr;
 }
 
-#define LOAD_OR_SKIP(var, name)                                                        \
+// The sample faces are committed: one that does not load or build fails the test.
+#define LOAD_OR_FAIL(var, name)                                                        \
   const Loaded* var = load(name);                                                      \
-  if (!var) GTEST_SKIP() << "sample face " << name << " not usable yet: " << load(name)
+  ASSERT_NE(var, nullptr) << "sample face " << name << " does not load or build a rig"
+
 
 FapValues pose_values(const std::string& pose) {
   FapValues v;
@@ -116,7 +128,7 @@ class RenderGolden : public ::testing::TestWithParam<std::tuple<std::string, std
 
 TEST_P(RenderGolden, MatchesGolden) {
   const auto [face_name, pose] = GetParam();
-  LOAD_OR_SKIP(l, face_name);
+  LOAD_OR_FAIL(l, face_name);
   const Image im = render_pose(*l, pose_values(pose));
   const std::string file = face_name + "_" + pose + ".png";
   const fs::path golden = fba::test::source_dir() / "tests" / "data" / "render" / file;
@@ -133,7 +145,7 @@ TEST_P(RenderGolden, MatchesGolden) {
   ASSERT_TRUE(s.ok()) << s.message << " (regenerate: FBA_UPDATE_GOLDENS=1 " << "test_render_golden)";
   ASSERT_EQ(want.width, im.width);
   ASSERT_EQ(want.height, im.height);
-  int off = 0;
+  int differ = 0, off = 0;
   double sum = 0;
   for (std::size_t i = 0; i < im.rgba.size(); i += 4) {
     int worst = 0;
@@ -142,14 +154,18 @@ TEST_P(RenderGolden, MatchesGolden) {
       worst = std::max(worst, d);
       sum += d;
     }
+    if (worst > 0) ++differ;
     if (worst > 16) ++off;
   }
   const double pixels = static_cast<double>(im.width) * im.height;
   const double mean = sum / (pixels * 3);
-  const bool ok = off <= 0.005 * pixels && mean < 1.5;
+  const bool loose = loose_tolerance();
+  const bool ok = loose ? off <= 0.005 * pixels && mean < 1.5 : differ <= kStrictPixels && mean < 0.01;
   if (!ok) (void)write_png((fs::path(FBA_BINARY_DIR) / ("render_actual_" + file)).string(), im);
-  EXPECT_TRUE(ok) << file << ": " << off << " pixels off by > 16, mean abs difference " << mean
-                  << " (actual written to " << FBA_BINARY_DIR << "/render_actual_" << file << ")";
+  EXPECT_TRUE(ok) << file << ": " << differ << " pixels differ (" << off << " by > 16), mean abs difference " << mean
+                  << (loose ? " [FBA_RENDER_TOLERANCE=loose]" : " [strict: at most 4 pixels, mean < 0.01]")
+                  << " (actual written to " << FBA_BINARY_DIR << "/render_actual_" << file
+                  << "; look at it, then FBA_UPDATE_GOLDENS=1 if the change is intended)";
 }
 
 INSTANTIATE_TEST_SUITE_P(Faces, RenderGolden,
@@ -160,7 +176,7 @@ INSTANTIATE_TEST_SUITE_P(Faces, RenderGolden,
                          });
 
 TEST(Render, DeterministicAcrossRenderersAndThreads) {
-  LOAD_OR_SKIP(l, "song");
+  LOAD_OR_FAIL(l, "song");
   const FapValues v = pose_values("joy");
   const Image a = render_pose(*l, v);
   Image b, c;
@@ -188,11 +204,9 @@ TEST(Render, DeterministicAcrossRenderersAndThreads) {
 // (faces with teeth meshes) inside the box between the lip corners, from the
 // upper inner lip down to halfway to the chin.
 TEST(Render, OpenJawShowsDarkMouthAndTeeth) {
-  int tested = 0;
   for (const char* name : {"song", "mediapipe"}) {
     SCOPED_TRACE(name);
-    const Loaded* l = load(name);
-    if (!l) continue;
+    LOAD_OR_FAIL(l, name);
     const Face& f = l->face;
     ASSERT_TRUE(f.has_fp({8, 3}) && f.has_fp({8, 4}) && f.has_fp({2, 2}) && f.has_fp({2, 1}));
     RenderOptions o;
@@ -232,9 +246,7 @@ TEST(Render, OpenJawShowsDarkMouthAndTeeth) {
     if (f.find_mesh(MeshRole::kTeethUpper) >= 0 || f.find_mesh(MeshRole::kTeethLower) >= 0) {
       EXPECT_GT(bright_o, bright_n + area / 100) << "an open jaw must show teeth";
     }
-    ++tested;
   }
-  if (tested == 0) GTEST_SKIP() << "sample faces not usable";
 }
 
 // Centroid of the darkest pixels (the pupil) in a window around an eye.
@@ -257,10 +269,17 @@ glm::vec2 pupil_centroid(const Image& im, glm::vec2 centre, float radius) {
 TEST(Render, EyeballsTurnWithFaps23To26) {
   for (const char* name : {"song", "mediapipe"}) {
     SCOPED_TRACE(name);
-    const Loaded* l = load(name);
-    if (!l) continue;
+    LOAD_OR_FAIL(l, name);
     const Face& f = l->face;
-    if (f.find_mesh(MeshRole::kEyeLeft) < 0 || !f.has_fp({3, 5}) || !f.has_fp({3, 6})) continue;
+    // Song has eyeball meshes; MediaPipe's canonical face has none (nothing to
+    // turn: its FAPs 23-26 are not driven, test_fap_fidelity says so).
+    if (std::string(name) == "mediapipe") {
+      EXPECT_LT(f.find_mesh(MeshRole::kEyeLeft), 0) << "mediapipe got eyeballs: test them here";
+      continue;
+    }
+    ASSERT_GE(f.find_mesh(MeshRole::kEyeLeft), 0);
+    ASSERT_GE(f.find_mesh(MeshRole::kEyeRight), 0);
+    ASSERT_TRUE(f.has_fp({3, 5}) && f.has_fp({3, 6}));
     RenderOptions o;
     o.width = o.height = 384;
     Renderer r;
@@ -295,7 +314,7 @@ std::string read_file(const fs::path& p) {
 }
 
 TEST(RenderCli, SameBytesForOneAndTwoThreads) {
-  LOAD_OR_SKIP(l, "song");
+  LOAD_OR_FAIL(l, "song");
   (void)l;
   const fs::path dir = fs::temp_directory_path() / ("fba_test_render_cli_" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -306,7 +325,8 @@ TEST(RenderCli, SameBytesForOneAndTwoThreads) {
     const std::string cmd = std::string(FBAPLAYER_PATH) + " render '" + stream + "' --face '" + face +
                             "' -o '" + out.string() + "' --frames 10:17 --size 96x80 --quiet --threads " +
                             std::to_string(threads) + " --sheet '" + (out / "sheet.png").string() + "'";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const test::CliRun r = test::run_command(cmd);
+    ASSERT_EQ(r.code, 0) << cmd << "\n" << r.out;
   }
   int frames = 0;
   for (int i = 10; i <= 17; ++i) {
@@ -321,11 +341,11 @@ TEST(RenderCli, SameBytesForOneAndTwoThreads) {
   EXPECT_FALSE(fs::exists(dir / "t1" / "frame_00018.png"));
   EXPECT_EQ(frames, 8);
   EXPECT_EQ(read_file(dir / "t1" / "sheet.png"), read_file(dir / "t2" / "sheet.png"));
-  if (std::system("command -v pngcheck >/dev/null 2>&1") == 0) {
-    const std::string cmd = "pngcheck -q '" + (dir / "t1" / "frame_00010.png").string() + "' '" +
-                            (dir / "t1" / "sheet.png").string() + "' >/dev/null";
-    EXPECT_EQ(std::system(cmd.c_str()), 0);
-  }
+  FBA_REQUIRE_TOOL("pngcheck");
+  const std::string cmd = "pngcheck -q '" + (dir / "t1" / "frame_00010.png").string() + "' '" +
+                          (dir / "t1" / "sheet.png").string() + "'";
+  const test::CliRun check = test::run_command(cmd);
+  EXPECT_EQ(check.code, 0) << check.out;
   fs::remove_all(dir);
 }
 
@@ -336,10 +356,7 @@ TEST(RenderCli, BadInputsFailCleanly) {
   const fs::path bad = dir / "bad.fap";
   std::ofstream(bad) << "this is not a fap file\n";
   const std::string exe = FBAPLAYER_PATH;
-  const auto run = [](const std::string& cmd) {
-    const int rc = std::system((cmd + " >/dev/null 2>&1").c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  };
+  const auto run = [](const std::string& cmd) { return test::run_command(cmd).code; };
   EXPECT_EQ(run(exe + " render '" + bad.string() + "' -o '" + (dir / "out").string() + "'"), 2);
   EXPECT_FALSE(fs::exists(dir / "out")) << "no output for a bad stream";
   const std::string stream = (fba::test::source_dir() / "samples" / "streams" / "joy.fap").string();

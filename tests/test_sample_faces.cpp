@@ -12,6 +12,8 @@
 #include "fba/face/fp_placement.h"
 #include "player/io/face_io.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/eval_faces.h"
 
 namespace fba {
 namespace {
@@ -21,10 +23,10 @@ struct Loaded {
   FaceReport report;
 };
 
+// `name`: "song", "mediapipe", "cgal-head" (tests/support/eval_faces.h).
 Loaded load_sample(const char* name) {
   Loaded l;
-  const std::string path = (test::source_dir() / "samples/faces" / name).string();
-  const Status st = player::load_face(path, player::FaceLoadOptions{}, &l.face);
+  const Status st = eval::load_sample_face(test::source_dir(), name, &l.face);
   EXPECT_TRUE(st.ok()) << st.message;
   const Status cs = check_face(l.face, {}, &l.report);
   EXPECT_TRUE(cs.ok()) << cs.message;
@@ -54,10 +56,10 @@ TEST_P(SampleFace, LoadsWithRequiredFpsAndHumanProportions) {
     EXPECT_EQ(l.face.fps[fp_dense_index(id)]->mesh, skin) << to_string(id);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, SampleFace, ::testing::Values("song.glb", "mediapipe.glb", "cgal-head.glb"));
+INSTANTIATE_TEST_SUITE_P(All, SampleFace, ::testing::Values("song", "mediapipe", "cgal-head"));
 
 TEST(SampleFaces, SongFapuAgainstItsXfaceFdp) {
-  const Loaded l = load_sample("song.glb");
+  const Loaded l = load_sample("song");
   ASSERT_TRUE(l.report.has_fapu);
   const Fapu& f = l.report.fapu;
   // Stated in song.fdp: ES0 35.31, IRISD0 5.66, ENS0 25.58, MNS0 13.95, MW0 24.95.
@@ -75,7 +77,7 @@ TEST(SampleFaces, SongFapuAgainstItsXfaceFdp) {
 }
 
 TEST(SampleFaces, SongTexturesAndMeshRoles) {
-  const Loaded l = load_sample("song.glb");
+  const Loaded l = load_sample("song");
   EXPECT_EQ(l.face.meshes.size(), 10u);
   EXPECT_EQ(l.face.textures.size(), 8u);
   for (MeshRole r : {MeshRole::kSkin, MeshRole::kEyeLeft, MeshRole::kEyeRight, MeshRole::kTeethUpper, MeshRole::kTeethLower,
@@ -90,9 +92,10 @@ TEST(SampleFaces, FbaplayerFaceCommand) {
   const std::string out = std::string(FBA_BINARY_DIR) + "/test_sample_faces_fp.png";
   std::remove(out.c_str());
   const std::string face = (test::source_dir() / "samples/faces/mediapipe.glb").string();
-  const std::string cmd = std::string(FBAPLAYER_PATH) + " face " + face + " --fp-image " + out + " --size 256 > " +
-                          std::string(FBA_BINARY_DIR) + "/test_sample_faces_listing.txt";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const test::CliRun r = test::run_fbaplayer("face " + test::quote(face) + " --fp-image " + test::quote(out) +
+                                             " --size 256 > " + std::string(FBA_BINARY_DIR) +
+                                             "/test_sample_faces_listing.txt");
+  ASSERT_EQ(r.code, 0) << r.out;
   std::FILE* png = std::fopen(out.c_str(), "rb");
   ASSERT_NE(png, nullptr);
   unsigned char sig[8] = {};
@@ -107,10 +110,11 @@ TEST(SampleFaces, FbaplayerFaceCommand) {
   EXPECT_NE(text.find("skin"), std::string::npos);
   EXPECT_NE(text.find("feature points: 62 of 84"), std::string::npos);
   // Bad input: exit code 2 with an error; missing file: 1.
-  const std::string bad = std::string(FBAPLAYER_PATH) + " face " + (test::source_dir() / "samples/faces/NOTICE").string() + " 2>/dev/null";
-  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
-  const std::string missing = std::string(FBAPLAYER_PATH) + " face /nonexistent/x.glb 2>/dev/null";
-  EXPECT_EQ(WEXITSTATUS(std::system(missing.c_str())), 1);
+  const test::CliRun bad = test::run_fbaplayer("face " + test::quote(test::source_dir() / "samples/faces/NOTICE"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("error"), std::string::npos) << bad.out;
+  const test::CliRun missing = test::run_fbaplayer("face /nonexistent/x.glb");
+  EXPECT_EQ(missing.code, 1) << missing.out;
 }
 
 }  // namespace

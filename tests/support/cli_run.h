@@ -1,22 +1,36 @@
-// Runs the fbaplayer built beside the tests and captures its exit code and output.
+// The one command runner of the tests: runs a shell command (the fbaplayer
+// built beside the tests, or a tool such as node or pngcheck) and captures its
+// exit code and output (stdout + stderr together).
+//
+//   const CliRun r = run_fbaplayer("face " + quote(path));
+//   EXPECT_EQ(r.code, 0) << r.out;
 #pragma once
 
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace fba::test {
 
 struct CliRun {
-  int code = -1;    // exit code, -1 when it did not exit normally
+  int code = -1;    // exit code, -1 when it did not exit normally (or could not start)
   std::string out;  // stdout + stderr
 };
 
-// `args` is appended to the fbaplayer path as shell text.
-inline CliRun run_fbaplayer(const std::string& args) {
+// Single-quotes a path or argument for the shell.
+inline std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+inline std::string quote(const std::filesystem::path& p) { return quote(p.string()); }
+
+// `command` is shell text; its stderr is captured with its stdout.
+inline CliRun run_command(const std::string& command) {
   CliRun r;
-  FILE* p = popen((std::string(FBAPLAYER_PATH) + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = popen(("(" + command + ") 2>&1").c_str(), "r");
   if (!p) return r;
   char buf[4096];
   size_t n;
@@ -25,5 +39,8 @@ inline CliRun run_fbaplayer(const std::string& args) {
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+// `args` is appended to the fbaplayer path as shell text.
+inline CliRun run_fbaplayer(const std::string& args) { return run_command(std::string(FBAPLAYER_PATH) + " " + args); }
 
 }  // namespace fba::test

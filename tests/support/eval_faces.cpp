@@ -22,9 +22,10 @@ bool sample_faces_present(const std::filesystem::path& source_dir, std::string* 
   return true;
 }
 
-Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out) {
+Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out,
+                        std::vector<std::string>* warnings) {
   player::FaceLoadOptions options;
-  Status s = player::load_face(sample_face_path(source_dir, name).string(), options, out);
+  Status s = player::load_face(sample_face_path(source_dir, name).string(), options, out, warnings);
   if (s) out->name = name;
   return s;
 }

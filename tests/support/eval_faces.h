@@ -20,8 +20,7 @@ struct NamedFace {
 std::vector<std::string> sample_face_names();
 std::filesystem::path sample_face_path(const std::filesystem::path& source_dir, const std::string& name);
 
-// True when every samples/faces/<name>.glb exists (tests skip, naming the
-// missing file, until the sample faces are generated).
+// True when every samples/faces/<name>.glb exists.
 bool sample_faces_present(const std::filesystem::path& source_dir, std::string* missing = nullptr);
 
 // A gtest parameter name for a face name ("cgal-head" -> "cgal_head"): use as
@@ -34,16 +33,19 @@ std::string face_param_name(const ParamInfo& info) {
   return n;
 }
 
-// Loads one / all sample faces (player::load_face). Errors as load_face's.
-Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out);
+// Loads one / all sample faces (player::load_face, default options; the face's
+// name is set to `name`). The one sample-face loader of the tests. Errors as
+// load_face's; its warnings go to `warnings` when given.
+Status load_sample_face(const std::filesystem::path& source_dir, const std::string& name, Face* out,
+                        std::vector<std::string>* warnings = nullptr);
 Status load_sample_faces(const std::filesystem::path& source_dir, std::vector<NamedFace>* out);
 
 }  // namespace fba::eval
 
-// Skips a test while samples/faces/*.glb are not generated yet.
+// The sample faces are committed: a missing one fails the test (it never skips).
 #define FBA_REQUIRE_SAMPLE_FACES()                                                          \
   do {                                                                                      \
     std::string fba_missing_face_;                                                          \
-    if (!::fba::eval::sample_faces_present(FBA_SOURCE_DIR, &fba_missing_face_))             \
-      GTEST_SKIP() << "sample face " << fba_missing_face_ << " missing (scripts/make_sample_faces.sh)"; \
+    ASSERT_TRUE(::fba::eval::sample_faces_present(FBA_SOURCE_DIR, &fba_missing_face_))      \
+        << "sample face " << fba_missing_face_ << " missing (scripts/make_sample_faces.sh)"; \
   } while (0)

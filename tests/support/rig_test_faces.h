@@ -1,4 +1,4 @@
-// Faces for the rig tests: the sample faces (samples/faces/*.glb) when present,
+// Faces for the rig tests: the committed sample faces (samples/faces/*.glb),
 // and MediaPipe's canonical face from ../shared with fp_reference.json.
 #pragma once
 
@@ -15,6 +15,7 @@
 #include "fba/face/mesh_topology.h"
 #include "player/io/face_io.h"
 #include "player/io/obj_face.h"
+#include "tests/support/eval_faces.h"
 #include "tests/support/shared_data.h"
 
 namespace fba::test {
@@ -86,46 +87,17 @@ inline bool load_mediapipe(Face* face, bool open = true) {
   return true;
 }
 
-// A sample face samples/faces/<name>.glb; false when it does not exist (yet).
-inline bool load_sample(const std::string& name, Face* face) {
-  const auto path = source_dir() / "samples/faces" / (name + ".glb");
-  if (!std::filesystem::exists(path)) return false;
-  return player::load_face(path.string(), player::FaceLoadOptions{}, face).ok();
-}
+constexpr std::size_t kNumSampleFaces = 3;
 
-// Song from ../shared (VRML + Xface FDP), when the loaders can read it.
-// FPs the FDP lacks are placed by geometry (fba/face/fp_placement.h), as the sample does.
-inline bool load_song(Face* face) {
-  const auto dir = shared_dir() / "data/faces/song";
-  player::FaceLoadOptions options;
-  options.fdp_path = (dir / "song.fdp").string();
-  options.check = false;
-  options.require_fapu = false;
-  if (!player::load_face((dir / "song.WRL").string(), options, face).ok()) return false;
-  PlacementReport report;
-  return place_missing_fps(face, &report).ok();
-}
-
-// Every face available for the rig tests, by name: the three samples when they
-// exist, else MediaPipe (and Song) from ../shared.
+// The three committed sample faces, by name (song, mediapipe, cgal-head); one
+// that does not load is left out, so callers assert the count:
+//   const auto faces = rig_test_faces();  ASSERT_EQ(faces.size(), kNumSampleFaces);
+// They need no ../shared.
 inline std::vector<std::pair<std::string, Face>> rig_test_faces() {
   std::vector<std::pair<std::string, Face>> faces;
   for (const char* name : {"song", "mediapipe", "cgal-head"}) {
     Face f;
-    if (load_sample(name, &f)) faces.emplace_back(name, std::move(f));
-  }
-  auto have = [&](const std::string& n) {
-    for (const auto& p : faces)
-      if (p.first == n) return true;
-    return false;
-  };
-  if (!have("mediapipe")) {
-    Face f;
-    if (load_mediapipe(&f)) faces.emplace_back("mediapipe", std::move(f));
-  }
-  if (!have("song")) {
-    Face f;
-    if (load_song(&f)) faces.emplace_back("song", std::move(f));
+    if (eval::load_sample_face(source_dir(), name, &f).ok()) faces.emplace_back(name, std::move(f));
   }
   return faces;
 }

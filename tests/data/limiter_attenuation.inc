@@ -1,0 +1,115 @@
+// tests/test_real_streams.cpp kAttenuation: per sample face and stream (or
+// default expression/viseme), today's figures as the ratchet:
+//   {face, stream, fraction of frames the fold limiter scaled back (upper bound),
+//    least factor it applied (lower bound), frames folded by the plain-geometry
+//    check (upper bound; for expressions: triangles)}.
+// Regenerate: build/tests/test_real_streams prints these lines (sort -u); lower
+// the bounds when the rig improves, never raise them without a reason in the commit.
+// Measured on main 8275a35. Plain-geometry folds that count_flipped_skinned does
+// not count: Song head 1-2 triangles (fear, yes_0, headmotion_long), Song's
+// upper eyebrow 1 (angry_0), MediaPipe 1-2 (angry_0, headmotion_long, partial_0).
+    {"cgal-head", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
+    {"cgal-head", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
+    {"cgal-head", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
+    {"cgal-head", "angry_0.fap", 0.1471, 0.6400, 0},  // limited 15 of 102 frames; plain folds: worst 0
+    {"cgal-head", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
+    {"cgal-head", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
+    {"cgal-head", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
+    {"cgal-head", "expression anger", 1.0000, 0.6400, 0},
+    {"cgal-head", "expression disgust", 0.0000, 1.0000, 0},
+    {"cgal-head", "expression fear", 0.0000, 1.0000, 0},
+    {"cgal-head", "expression joy", 1.0000, 0.8000, 0},
+    {"cgal-head", "expression sadness", 0.0000, 1.0000, 0},
+    {"cgal-head", "expression surprise", 0.0000, 1.0000, 0},
+    {"cgal-head", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
+    {"cgal-head", "headmotion_long.fap", 0.0799, 0.2621, 0},  // limited 180 of 2253 frames; plain folds: worst 0
+    {"cgal-head", "interpolation_emot.fap", 0.7411, 0.4096, 0},  // limited 166 of 224 frames; plain folds: worst 0
+    {"cgal-head", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
+    {"cgal-head", "partial_0.fap", 0.3821, 0.5120, 0},  // limited 47 of 123 frames; plain folds: worst 0
+    {"cgal-head", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
+    {"cgal-head", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
+    {"cgal-head", "viseme CH", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme DD", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme E", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme FF", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme PP", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme RR", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme SS", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme TH", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme aa", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme ih", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme kk", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme nn", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme oh", 0.0000, 1.0000, 0},
+    {"cgal-head", "viseme ou", 1.0000, 0.6400, 0},
+    {"cgal-head", "yes_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 58 frames; plain folds: worst 0
+    {"mediapipe", "7_basic_emotion.fap", 0.2857, 0.8000, 0},  // limited 2 of 7 frames; plain folds: worst 0
+    {"mediapipe", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
+    {"mediapipe", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
+    {"mediapipe", "angry_0.fap", 0.1471, 0.6400, 6},  // limited 15 of 102 frames; plain folds: worst 2 canonical_face_model:2 (frame 28)
+    {"mediapipe", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
+    {"mediapipe", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
+    {"mediapipe", "basic_emotion.fap", 0.1538, 0.8000, 0},  // limited 2 of 13 frames; plain folds: worst 0
+    {"mediapipe", "expression anger", 0.0000, 1.0000, 0},
+    {"mediapipe", "expression disgust", 0.0000, 1.0000, 0},
+    {"mediapipe", "expression fear", 0.0000, 1.0000, 0},
+    {"mediapipe", "expression joy", 0.0000, 1.0000, 0},
+    {"mediapipe", "expression sadness", 0.0000, 1.0000, 0},
+    {"mediapipe", "expression surprise", 0.0000, 1.0000, 0},
+    {"mediapipe", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
+    {"mediapipe", "headmotion_long.fap", 0.0675, 0.3277, 6},  // limited 152 of 2253 frames; plain folds: worst 1 canonical_face_model:1 (frame 475)
+    {"mediapipe", "interpolation_emot.fap", 0.5357, 0.5120, 0},  // limited 120 of 224 frames; plain folds: worst 0
+    {"mediapipe", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
+    {"mediapipe", "partial_0.fap", 0.0325, 0.6400, 1},  // limited 4 of 123 frames; plain folds: worst 1 canonical_face_model:1 (frame 94)
+    {"mediapipe", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
+    {"mediapipe", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
+    {"mediapipe", "viseme CH", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme DD", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme E", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme FF", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme PP", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme RR", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme SS", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme TH", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme aa", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme ih", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme kk", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme nn", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme oh", 0.0000, 1.0000, 0},
+    {"mediapipe", "viseme ou", 1.0000, 0.8000, 0},
+    {"mediapipe", "yes_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 58 frames; plain folds: worst 0
+    {"song", "7_basic_emotion.fap", 0.4286, 0.6400, 0},  // limited 3 of 7 frames; plain folds: worst 0
+    {"song", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
+    {"song", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
+    {"song", "angry_0.fap", 0.0490, 0.8000, 5},  // limited 5 of 102 frames; plain folds: worst 1 song_eyeblow_upper:1 (frame 19)
+    {"song", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
+    {"song", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
+    {"song", "basic_emotion.fap", 0.3077, 0.6400, 0},  // limited 4 of 13 frames; plain folds: worst 0
+    {"song", "expression anger", 1.0000, 0.6400, 0},
+    {"song", "expression disgust", 0.0000, 1.0000, 0},
+    {"song", "expression fear", 0.0000, 1.0000, 0},
+    {"song", "expression joy", 0.0000, 1.0000, 0},
+    {"song", "expression sadness", 0.0000, 1.0000, 0},
+    {"song", "expression surprise", 0.0000, 1.0000, 0},
+    {"song", "fear.fap", 0.5981, 0.6400, 5},  // limited 64 of 107 frames; plain folds: worst 2 song_head:2 (frame 10)
+    {"song", "headmotion_long.fap", 0.0617, 0.4096, 1},  // limited 139 of 2253 frames; plain folds: worst 1 song_head:1 (frame 754)
+    {"song", "interpolation_emot.fap", 0.6562, 0.3277, 0},  // limited 147 of 224 frames; plain folds: worst 0
+    {"song", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
+    {"song", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
+    {"song", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
+    {"song", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
+    {"song", "viseme CH", 0.0000, 1.0000, 0},
+    {"song", "viseme DD", 0.0000, 1.0000, 0},
+    {"song", "viseme E", 0.0000, 1.0000, 0},
+    {"song", "viseme FF", 0.0000, 1.0000, 0},
+    {"song", "viseme PP", 0.0000, 1.0000, 0},
+    {"song", "viseme RR", 0.0000, 1.0000, 0},
+    {"song", "viseme SS", 0.0000, 1.0000, 0},
+    {"song", "viseme TH", 0.0000, 1.0000, 0},
+    {"song", "viseme aa", 0.0000, 1.0000, 0},
+    {"song", "viseme ih", 0.0000, 1.0000, 0},
+    {"song", "viseme kk", 0.0000, 1.0000, 0},
+    {"song", "viseme nn", 0.0000, 1.0000, 0},
+    {"song", "viseme oh", 0.0000, 1.0000, 0},
+    {"song", "viseme ou", 0.0000, 1.0000, 0},
+    {"song", "yes_0.fap", 0.1897, 0.8000, 2},  // limited 11 of 58 frames; plain folds: worst 1 song_head:1 (frame 28)
