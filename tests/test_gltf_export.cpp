@@ -609,7 +609,7 @@ TEST(GltfExport, BadInputIsAnErrorAndWritesNothing) {
 
 // --- The command line ---------------------------------------------------------------
 
-// Exit code of a shell command (tests/cli_run.h).
+// Exit code of a shell command (tests/support/cli_run.h).
 int run(const std::string& cmd) { return test::run_command(cmd).code; }
 
 using test::quote;

@@ -14,6 +14,7 @@
 
 #include "codec/fap_text.h"
 #include "fba/mapping/build_rig.h"
+#include "fba/rig/fold_limiter.h"
 #include "fba/mapping/animate.h"
 #include "tests/support/face_variants.h"
 #include "fba/standard/fap_state.h"

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "fba/mapping/animate.h"
+#include "fba/mapping/build_rig.h"
 #include "fba/standard/fap_table.h"
 #include "fba/standard/feature_points.h"
 #include "fba/rig/rig.h"
