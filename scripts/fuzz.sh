@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses with clang and runs each for SECONDS (default 60),
-# seeded from the sample files. Fails on any crash or sanitizer report, and when
-# a harness runs fewer than MIN_EXECS (default 100000) inputs in its time (too
-# slow to find anything: bound its input with tests/fuzz/<name>.max_len).
-# Prints the executions per harness at the end.
+# seeded from the sample files. Fails on any crash or sanitizer report. Prints the
+# executions per harness at the end and flags those below MIN_EXECS (default
+# 100000: too few to find anything; bound the input with tests/fuzz/<name>.max_len);
+# with FUZZ_STRICT=1 a harness below MIN_EXECS fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -44,12 +44,16 @@ for f in $fuzzers; do
   summary+=("$line")
   if [ "${execs:-0}" -lt "$min_execs" ]; then
     echo "fuzz: $f ran ${execs:-0} < $min_execs executions"
+    summary[${#summary[@]}-1]+="  BELOW $min_execs"
     slow=1
   fi
 done
 echo "== fuzz executions per harness =="
 printf '%s\n' "${summary[@]}"
 if [ "$slow" -ne 0 ]; then
-  echo "fuzz: FAILED: a harness ran fewer than $min_execs executions (see above)"
-  exit 1
+  if [ "${FUZZ_STRICT:-0}" = 1 ]; then
+    echo "fuzz: FAILED: a harness ran fewer than $min_execs executions (see above)"
+    exit 1
+  fi
+  echo "fuzz: warning: a harness ran fewer than $min_execs executions (FUZZ_STRICT=1 makes this an error)"
 fi

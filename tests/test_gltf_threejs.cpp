@@ -45,11 +45,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int run_quiet(const std::string& cmd) {
-  const int rc = std::system((cmd + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
 
 std::string slurp(const fs::path& p) {

@@ -19,8 +19,11 @@ namespace fba::fuzz {
 // The scratch folder, made once per process and reused by every input.
 inline const std::string& scratch_dir() {
   static const std::string dir = [] {
-    char tmpl[] = "/tmp/fba_fuzz_XXXXXX";
+    // /dev/shm when there is one: the loaders read files, memory is faster than a disk.
+    char tmpl[] = "/dev/shm/fba_fuzz_XXXXXX";
+    char fallback[] = "/tmp/fba_fuzz_XXXXXX";
     const char* d = mkdtemp(tmpl);
+    if (d == nullptr) d = mkdtemp(fallback);
     if (d == nullptr) std::abort();
     return std::string(d);
   }();

@@ -9,6 +9,10 @@
 #include "codec/fba_decoder.h"
 #include "codec/fba_encoder.h"
 
+// Round trips are cut at this many frames: inputs are short (-max_len in
+// tests/fuzz/fuzz_fba_decoder.max_len) and speed matters more than length.
+constexpr std::size_t kMaxFrames = 200;
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fba::codec;
   std::vector<StreamFrame> frames;
@@ -16,8 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FbaDecoder d;
     if (!d.open_memory(data, size, "fuzz.fba").ok()) return 0;
     StreamFrame f;
-    while (d.next_frame(&f) && frames.size() < 2000) frames.push_back(f);
-    if (!d.status().ok() || frames.empty() || frames.size() >= 2000) return 0;
+    while (d.next_frame(&f) && frames.size() < kMaxFrames) frames.push_back(f);
+    if (!d.status().ok() || frames.empty() || frames.size() >= kMaxFrames) return 0;
   }
   std::vector<std::uint8_t> bytes;
   FbaEncoderOptions o;
