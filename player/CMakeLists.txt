@@ -1,6 +1,6 @@
 # fba_player: files and pixels. Subfolders are subsystems:
 #   io/ face files (glTF, OBJ, OFF, VRML, FDP sidecars)   render/ camera, rasterizer, PNG, video
-#   gltf/ the glTF exporter   playback/ streams -> frames, conformance runs
+#   gltf/ the glTF writer core and exporter   playback/ streams -> frames, conformance runs
 #   cli/ the fbaplayer command line (the executable only, not the installed library)
 add_library(fba_player
   io/image_file.cpp
@@ -19,6 +19,7 @@ add_library(fba_player
   render/text_overlay.cpp
   render/contact_sheet.cpp
   render/video.cpp
+  gltf/gltf_writer.cpp
   gltf/gltf_export.cpp
   playback/playback.cpp
   playback/conform.cpp

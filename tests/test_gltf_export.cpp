@@ -29,8 +29,10 @@
 #include <glm/mat4x4.hpp>
 
 #include "fba/mapping/animate.h"
-#include "fba/mapping/fap_mapping.h"
+#include "fba/eval/fap_fidelity.h"
 #include "fba/mapping/build_rig.h"
+#include "fba/mapping/fap_mapping.h"
+#include "fba/standard/fap_table.h"
 #include "fba/rig/rig.h"
 #include "player/gltf/gltf_export.h"
 #include "player/io/gltf_face.h"
@@ -358,6 +360,32 @@ void expect_faithful(const tg::Model& m, const Rig& rig, const std::vector<FapVa
               worst / rig.fapu.es0);
 }
 
+// Every morph weight the animation keys (all "weights" channels): min and max.
+std::pair<double, double> weight_range(const tg::Model& m) {
+  double lo = 0.0, hi = 0.0;
+  bool any = false;
+  for (const tg::Animation& a : m.animations)
+    for (const tg::AnimationChannel& c : a.channels) {
+      if (c.target_path != "weights") continue;
+      for (double w : read_accessor(m, a.samplers.at(static_cast<size_t>(c.sampler)).output)) {
+        lo = any ? std::min(lo, w) : w;
+        hi = any ? std::max(hi, w) : w;
+        any = true;
+      }
+    }
+  return {lo, hi};
+}
+
+// Exported weights within [0, 1] at every key (Blender, Unity and ARKit-style
+// rigs clamp there), and some key uses a target fully.
+void expect_unit_weights(const tg::Model& m, const char* what) {
+  const auto [lo, hi] = weight_range(m);
+  std::printf("%s: morph weights in [%.9g, %.9g]\n", what, lo, hi);
+  EXPECT_GE(lo, 0.0) << what;
+  EXPECT_LE(hi, 1.0) << what;
+  EXPECT_GT(hi, 0.1) << what << ": no target used";
+}
+
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("fba_gltf_export_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -377,6 +405,7 @@ TEST(GltfExport, SkinnedMatchesPlayerAtEveryKey) {
   std::string err;
   ASSERT_TRUE(parse_gltf(bytes, true, &m, &err)) << err;
   expect_faithful(m, rig, values, 25.0, (rf->name + " skinned .glb").c_str());
+  expect_unit_weights(m, (rf->name + " skinned .glb").c_str());
 }
 
 TEST(GltfExport, JsonGltfIsTheSameModel) {
@@ -429,31 +458,53 @@ TEST(GltfExport, NamesTargetsJointsAndAnimation) {
   ASSERT_TRUE(parse_gltf(bytes, true, &m, &err)) << err;
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.animations[0].name, "joy");
-  // Morph targets of the skin mesh: one per field touching it, named after it.
+  // Morph targets of the skin mesh: every field touching it, in Rig::fields
+  // order, as a positive target named after it and/or a negative one named
+  // "<name>_neg"; extras.mpeg4.targets says each target's field and scale.
   const tg::Mesh& skin_mesh = m.meshes.at(static_cast<size_t>(rig.skin_mesh));
   ASSERT_TRUE(skin_mesh.extras.Has("targetNames"));
   const tg::Value& names = skin_mesh.extras.Get("targetNames");
-  std::vector<std::string> expected;
+  const tg::Value& meaning = skin_mesh.extras.Get("mpeg4").Get("targets");
+  ASSERT_EQ(names.ArrayLen(), meaning.ArrayLen());
+  ASSERT_EQ(skin_mesh.primitives[0].targets.size(), static_cast<size_t>(names.ArrayLen()));
+  ASSERT_EQ(skin_mesh.weights.size(), static_cast<size_t>(names.ArrayLen()));
+  std::vector<std::string> fields;
   for (const DisplacementField& f : rig.fields)
     for (const FieldPart& p : f.parts)
       if (p.mesh == rig.skin_mesh && !p.vertices.empty()) {
-        expected.push_back(f.name);
+        fields.push_back(f.name);
         break;
       }
-  ASSERT_EQ(names.ArrayLen(), expected.size());
-  ASSERT_EQ(skin_mesh.primitives[0].targets.size(), expected.size());
-  ASSERT_EQ(skin_mesh.weights.size(), expected.size());
+  size_t next_field = 0;
+  int negative = 0;
   bool zygomaticus = false;
-  for (size_t i = 0; i < expected.size(); ++i) {
-    EXPECT_EQ(names.Get(static_cast<int>(i)).Get<std::string>(), expected[i]);
-    zygomaticus |= expected[i] == "zygomaticus_major_l";
+  for (int i = 0; i < static_cast<int>(names.ArrayLen()); ++i) {
+    const std::string name = names.Get(i).Get<std::string>();
+    const std::string field = meaning.Get(i).Get("field").Get<std::string>();
+    const double scale = meaning.Get(i).Get("scale").GetNumberAsDouble();
+    const bool neg = name == field + "_neg";
+    EXPECT_TRUE(name == field || neg) << name << " for field " << field;
+    EXPECT_TRUE(neg ? scale < 0.0 : scale > 0.0) << name << " scale " << scale;
+    negative += neg;
+    // Fields in order, each once or twice (positive before negative).
+    if (next_field < fields.size() && fields[next_field] == field) {
+      ++next_field;
+    } else {
+      ASSERT_GT(next_field, 0u);
+      EXPECT_EQ(fields[next_field - 1], field) << "target " << i << " out of field order";
+      EXPECT_TRUE(neg) << "a field's second target must be its negative one: " << name;
+    }
+    zygomaticus |= name == "zygomaticus_major_l";
   }
+  EXPECT_EQ(next_field, fields.size()) << "fields without a target";
+  EXPECT_GT(negative, 0) << "no signed field split into two targets";
+  std::printf("%zu skin fields -> %d targets (%d negative)\n", fields.size(), static_cast<int>(names.ArrayLen()), negative);
   EXPECT_TRUE(zygomaticus) << "no zygomaticus_major_l target";
   // Sparse where sparse: a muscle touches a fraction of the skin.
   int sparse = 0;
   for (const auto& t : skin_mesh.primitives[0].targets)
     sparse += m.accessors.at(static_cast<size_t>(t.at("POSITION"))).sparse.isSparse ? 1 : 0;
-  EXPECT_GT(sparse, static_cast<int>(expected.size()) / 2) << sparse << " of " << expected.size() << " sparse";
+  EXPECT_GT(sparse, names.ArrayLen() / 2) << sparse << " of " << names.ArrayLen() << " sparse";
   // Joints: one skin, joints head/jaw/eye_l/eye_r with the FP each pivots on.
   ASSERT_EQ(m.skins.size(), 1u);
   const std::vector<std::pair<std::string, std::string>> joints = {
@@ -650,6 +701,7 @@ TEST(GltfExportCli, ExportsAStreamRangeFaithfully) {
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.animations[0].name, "joy");
   expect_faithful(m, r, values, playback.frame_rate(), "CLI joy.fap frames 10:40");
+  expect_unit_weights(m, "CLI joy.fap frames 10:40");
   // --fps and .gltf: 25 -> 50 fps over frames 0..4 gives 9 keys.
   const fs::path out2 = dir / "joy50.gltf";
   ASSERT_EQ(run(std::string(FBAPLAYER_PATH) + " export " + quote(stream) + " --face " + quote(dir / "face.glb") +
@@ -666,6 +718,43 @@ TEST(GltfExportCli, ExportsAStreamRangeFaithfully) {
   tg::Model m3;
   ASSERT_TRUE(parse_gltf(read_file(out3), true, &m3, &err)) << err;
   EXPECT_TRUE(m3.animations.empty());
+  // Rig only: each FAP alone over its default range drives every target
+  // within [0, 1] (target weight = field weight / the target's scale).
+  std::map<std::string, std::vector<std::pair<size_t, double>>> scales;  // field name -> (field index, scale)
+  std::vector<std::string> field_names;
+  for (const DisplacementField& fd : r.fields) field_names.push_back(fd.name);
+  const tg::Value& meaning = m3.meshes.at(static_cast<size_t>(r.skin_mesh)).extras.Get("mpeg4").Get("targets");
+  for (int i = 0; i < static_cast<int>(meaning.ArrayLen()); ++i) {
+    const std::string fname = meaning.Get(i).Get("field").Get<std::string>();
+    const auto it = std::find(field_names.begin(), field_names.end(), fname);
+    ASSERT_NE(it, field_names.end()) << fname;
+    scales[fname].emplace_back(static_cast<size_t>(it - field_names.begin()),
+                               meaning.Get(i).Get("scale").GetNumberAsDouble());
+  }
+  double worst = 0.0;
+  Pose pose = make_pose(r);
+  for (int n = 3; n <= kNumFaps; ++n)
+    for (int sign : {1, -1}) {
+      if (sign < 0 && fap_info(n).unidirectional) continue;  // range [0, max]
+      FapValues fv;
+      fv.set(n, sign * fap_default_range(n));
+      fap_to_pose(r, fv, &pose);
+      for (const auto& [fname, list] : scales) {
+        const double w = pose.weights.at(list.front().first);
+        double best = 0.0;  // the weight of the target of w's sign
+        bool covered = w == 0.0;
+        for (const auto& [fi, scale] : list)
+          if ((w > 0.0) == (scale > 0.0) && w != 0.0) {
+            best = w / scale;
+            covered = true;
+          }
+        EXPECT_TRUE(covered || std::abs(w) < 1e-6) << fname << ": FAP " << n << " weight " << w << " has no target";
+        worst = std::max(worst, best);
+      }
+    }
+  std::printf("rig only: largest target weight over the default FAP ranges %.9g\n", worst);
+  EXPECT_LE(worst, 1.0 + 1e-6);
+  EXPECT_GT(worst, 0.99);  // each target is scaled to its range, not beyond
   fs::remove_all(dir);
 }
 

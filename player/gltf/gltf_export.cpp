@@ -1,13 +1,16 @@
-// glTF 2.0 animation export on tinygltf (private to this file).
+// glTF 2.0 animation export on the shared writer core (player/gltf/gltf_writer.h).
 //
-// Based on: the glTF 2.0 specification: §3.6.2 buffer views and alignment,
-// §3.6.2.3 sparse accessors (no bufferView: implicit zeros, strictly
-// increasing indices), §3.7.2.2 morph targets (POSITION deltas need min/max),
-// §3.7.3 skins (jointMatrix = globalTransform(joint) · inverseBindMatrix; the
-// skinned mesh node's own transform is ignored, so mesh nodes stay at the root
-// with none), §3.11 animations (LINEAR weights/translation, slerp rotation,
-// strictly increasing input times), §4.4 GLB. The mapping of Rig joints to
-// nodes is the one fba/rig/rig.h states.
+// Based on: the glTF 2.0 specification: §3.7.2.2 morph targets (POSITION
+// deltas need min/max), §3.7.3 skins (jointMatrix = globalTransform(joint) ·
+// inverseBindMatrix; the skinned mesh node's own transform is ignored, so mesh
+// nodes stay at the root with none), §3.11 animations (LINEAR weights and
+// translation, slerp rotation, strictly increasing input times). The mapping
+// of Rig joints to nodes is the one fba/rig/rig.h states. Morph weights in [0, 1]:
+// a glTF viewer computes p0 + Σ_t u_t T_t; with T_t = s_t · D_f (s_t > 0 the
+// positive target of field f, s_t < 0 the negative one) and u_t = max(0, w_f / s_t),
+// Σ_t u_t T_t = w_f · D_f exactly (only one of a field's two targets is non-zero
+// at a key), and linear interpolation of u between keys is linear
+// interpolation of w_f, so the file plays as before at and between keys.
 #include "player/gltf/gltf_export.h"
 
 #include <algorithm>
@@ -18,16 +21,14 @@
 #include <cstring>
 #include <limits>
 #include <map>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include <tiny_gltf.h>
-
 #include "codec/atomic_file.h"
+#include "fba/eval/fap_fidelity.h"
 #include "fba/mapping/fap_mapping.h"
-#include "player/render/png.h"
+#include "player/gltf/gltf_writer.h"
 
 namespace fba::player {
 namespace {
@@ -44,161 +45,22 @@ constexpr const char* kJointPivotNote[kNumJoints] = {
     "right eyeball centre, behind FP 3.6 (right pupil)",
 };
 
-// Appends binary data to the model's single buffer and describes it; keeps the
-// total under a byte budget (once over, nothing more is copied).
-class Builder {
- public:
-  explicit Builder(std::size_t max_bytes) : max_bytes_(max_bytes) { model.buffers.resize(1); }
-
-  tg::Model model;
-
-  bool over_budget() const { return over_; }
-  std::size_t bytes() const { return model.buffers[0].data.size(); }
-
-  // A buffer view over a copy of `size` bytes, 4-byte aligned. target 0 = none.
-  int add_view(const void* data, std::size_t size, int target) {
-    std::vector<unsigned char>& buf = model.buffers[0].data;
-    const std::size_t offset = (buf.size() + 3) & ~std::size_t{3};
-    if (over_ || offset + size > max_bytes_) {
-      over_ = true;
-    } else {
-      buf.resize(offset + size);
-      if (size > 0) std::memcpy(buf.data() + offset, data, size);
-    }
-    tg::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = over_ ? 0 : offset;
-    view.byteLength = size;
-    view.target = target;
-    model.bufferViews.push_back(view);
-    return static_cast<int>(model.bufferViews.size() - 1);
-  }
-
-  int add_accessor(int view, int component, int type, std::size_t count, std::vector<double> lo = {},
-                   std::vector<double> hi = {}) {
-    tg::Accessor a;
-    a.bufferView = view;
-    a.componentType = component;
-    a.type = type;
-    a.count = count;
-    a.minValues = std::move(lo);
-    a.maxValues = std::move(hi);
-    model.accessors.push_back(std::move(a));
-    return static_cast<int>(model.accessors.size() - 1);
-  }
-
-  // VEC3 float accessor with min/max (required for POSITION and its targets).
-  int add_vec3(const std::vector<glm::vec3>& v, int target) {
-    std::vector<double> lo(3, 0.0), hi(3, 0.0);
-    bounds(v.data(), v.size(), v.empty(), &lo, &hi);
-    const int view = add_view(v.data(), v.size() * sizeof(glm::vec3), target);
-    return add_accessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, v.size(), lo, hi);
-  }
-
-  // A morph-target POSITION accessor of `n` vertices: `deltas[i]` at vertex
-  // `index[i]` (ascending, unique), 0 elsewhere. Sparse when that is smaller
-  // (and always when nothing moves: a sparse accessor needs >= 1 entry).
-  int add_target(std::size_t n, const std::uint32_t* index, const glm::vec3* deltas, std::size_t count) {
-    const bool wide = n > 65536;
-    const std::size_t index_size = wide ? 4 : 2;
-    std::vector<double> lo(3, 0.0), hi(3, 0.0);
-    bounds(deltas, count, count < n, &lo, &hi);
-    if (count == 0 || count * (index_size + sizeof(glm::vec3)) < n * sizeof(glm::vec3)) {
-      static const std::uint32_t kZeroIndex = 0;
-      static const glm::vec3 kZeroDelta{0.0f};
-      if (count == 0) {
-        index = &kZeroIndex;
-        deltas = &kZeroDelta;
-        count = 1;
-      }
-      int index_view;
-      if (wide) {
-        index_view = add_view(index, count * 4, 0);
-      } else {
-        scratch16_.resize(count);
-        for (std::size_t i = 0; i < count; ++i) scratch16_[i] = static_cast<std::uint16_t>(index[i]);
-        index_view = add_view(scratch16_.data(), count * 2, 0);
-      }
-      const int value_view = add_view(deltas, count * sizeof(glm::vec3), 0);
-      const int acc = add_accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, lo, hi);
-      tg::Accessor& a = model.accessors[static_cast<std::size_t>(acc)];
-      a.sparse.isSparse = true;
-      a.sparse.count = static_cast<int>(count);
-      a.sparse.indices.bufferView = index_view;
-      a.sparse.indices.byteOffset = 0;
-      a.sparse.indices.componentType =
-          wide ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-      a.sparse.values.bufferView = value_view;
-      a.sparse.values.byteOffset = 0;
-      return acc;
-    }
-    scratch3_.assign(n, glm::vec3(0.0f));
-    for (std::size_t i = 0; i < count; ++i) scratch3_[index[i]] = deltas[i];
-    return add_vec3(scratch3_, TINYGLTF_TARGET_ARRAY_BUFFER);
-  }
-
-  // Float SCALAR / VECn accessor without a target (animation data, matrices).
-  int add_floats(const std::vector<float>& v, int type, std::size_t count, bool with_bounds) {
-    const int view = add_view(v.data(), v.size() * sizeof(float), 0);
-    std::vector<double> lo, hi;
-    if (with_bounds) {
-      const std::size_t comps = count ? v.size() / count : 1;
-      lo.assign(comps, 0.0);
-      hi.assign(comps, 0.0);
-      for (std::size_t c = 0; c < comps; ++c) {
-        lo[c] = std::numeric_limits<double>::infinity();
-        hi[c] = -std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < count; ++i) {
-          lo[c] = std::min(lo[c], double(v[i * comps + c]));
-          hi[c] = std::max(hi[c], double(v[i * comps + c]));
-        }
-      }
-    }
-    return add_accessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, type, count, lo, hi);
-  }
-
- private:
-  // Component-wise min/max of v (plus the origin when `with_zero`).
-  static void bounds(const glm::vec3* v, std::size_t count, bool with_zero, std::vector<double>* lo,
-                     std::vector<double>* hi) {
-    for (int c = 0; c < 3; ++c) {
-      double l = with_zero ? 0.0 : std::numeric_limits<double>::infinity();
-      double h = with_zero ? 0.0 : -std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < count; ++i) {
-        l = std::min(l, double(v[i][c]));
-        h = std::max(h, double(v[i][c]));
-      }
-      if (count == 0 && !with_zero) l = h = 0.0;
-      (*lo)[static_cast<std::size_t>(c)] = l;
-      (*hi)[static_cast<std::size_t>(c)] = h;
-    }
-  }
-
-  std::size_t max_bytes_;
-  bool over_ = false;
-  std::vector<std::uint16_t> scratch16_;
-  std::vector<glm::vec3> scratch3_;
-};
+// Field weights of the default FAP ranges below this count as no motion (the
+// joint solve's float noise): no target is made for them.
+constexpr float kRangeNoise = 1e-6f;
 
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 Status check_inputs(const Face& face, const Rig& rig, const ExportAnimation* animation, const ExportOptions& options) {
-  if (face.meshes.empty()) return Status::error(Errc::kInvalidArgument, "export: the face has no meshes");
   if (rig.neutral.size() != face.meshes.size() || rig.skins.size() != face.meshes.size())
     return Status::error(Errc::kInvalidArgument, "export: the rig was not built from this face (mesh count)");
+  for (std::size_t m = 0; m < face.meshes.size(); ++m)
+    if (rig.neutral[m].size() != face.meshes[m].positions.size())
+      return Status::error(Errc::kInvalidArgument, "export: the rig was not built from this face (mesh '" +
+                                                       face.meshes[m].name + "' vertex count)");
+  if (Status s = check_face_meshes(face); !s) return Status::error(s.code, "export: " + s.message);
   for (std::size_t m = 0; m < face.meshes.size(); ++m) {
     const Mesh& mesh = face.meshes[m];
-    if (rig.neutral[m].size() != mesh.positions.size())
-      return Status::error(Errc::kInvalidArgument,
-                           "export: the rig was not built from this face (mesh '" + mesh.name + "' vertex count)");
-    if (mesh.positions.empty())
-      return Status::error(Errc::kInvalidMesh, "export: mesh '" + mesh.name + "' has no vertices");
-    for (const glm::vec3& p : mesh.positions)
-      if (!finite(p)) return Status::error(Errc::kInvalidMesh, "export: mesh '" + mesh.name + "': non-finite position");
-    for (const glm::uvec3& t : mesh.triangles)
-      if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() || t.z >= mesh.positions.size())
-        return Status::error(Errc::kInvalidMesh, "export: mesh '" + mesh.name + "': triangle index past its " +
-                                                     std::to_string(mesh.positions.size()) + " vertices");
     const MeshSkin& skin = rig.skins[m];
     if (skin.single_joint >= kNumJoints ||
         (skin.single_joint < 0 && skin.influences.size() != mesh.positions.size()))
@@ -240,20 +102,6 @@ Status check_inputs(const Face& face, const Rig& rig, const ExportAnimation* ani
     }
   }
   return Status::success();
-}
-
-std::vector<glm::vec3> unit_normals(const Mesh& mesh) {
-  std::vector<glm::vec3> n = mesh.normals;
-  if (n.size() != mesh.positions.size()) {
-    Mesh copy = mesh;
-    compute_normals(copy);
-    n = std::move(copy.normals);
-  }
-  for (glm::vec3& v : n) {
-    const float len = finite(v) ? glm::length(v) : 0.0f;
-    v = len > 1e-20f ? v / len : glm::vec3(0.0f, 0.0f, 1.0f);
-  }
-  return n;
 }
 
 // JOINTS_0 / WEIGHTS_0 of one mesh: the rig's influences, weights renormalised
@@ -310,17 +158,6 @@ void skin_attributes(const MeshSkin& skin, std::size_t n, std::vector<std::uint8
   }
 }
 
-tg::Value string_array(const std::vector<std::string>& names) {
-  tg::Value::Array a;
-  a.reserve(names.size());
-  for (const std::string& s : names) a.emplace_back(s);
-  return tg::Value(std::move(a));
-}
-
-tg::Value vec3_value(const glm::vec3& v) {
-  return tg::Value(tg::Value::Array{tg::Value(double(v.x)), tg::Value(double(v.y)), tg::Value(double(v.z))});
-}
-
 // Local translation of a joint node at rest plus the pose's translation.
 glm::vec3 joint_translation(const Rig& rig, int j, const JointPose& pose) {
   const Joint& joint = rig.joints[static_cast<std::size_t>(j)];
@@ -328,367 +165,366 @@ glm::vec3 joint_translation(const Rig& rig, int j, const JointPose& pose) {
   return joint.pivot - parent + pose.translation;
 }
 
+
 glm::quat unit_quat(const glm::quat& q) {
   const float len = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
   if (!(len > 1e-20f) || !std::isfinite(len)) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
   return glm::quat(q.w / len, q.x / len, q.y / len, q.z / len);
 }
 
-struct MeshTargets {
-  std::vector<int> fields;  // rig field per morph target (skinned export)
+// --- Step: plan the morph targets ----------------------------------------------
+
+// The largest positive and negative weight (as magnitudes) each field takes
+// with one FAP at a time at +/- its default range (fba/eval/fap_fidelity.h), before
+// fold limiting (which only scales weights down).
+void default_range_weights(const Rig& rig, std::vector<float>* pos, std::vector<float>* neg) {
+  pos->assign(rig.fields.size(), 0.0f);
+  neg->assign(rig.fields.size(), 0.0f);
+  Pose pose = make_pose(rig);
+  for (int n = 3; n <= kNumFaps; ++n)
+    for (int sign : {1, -1}) {
+      if (sign < 0 && fap_info(n).unidirectional) continue;
+      FapValues values;
+      values.set(n, double(sign) * fap_default_range(n));
+      fap_to_pose(rig, values, &pose);
+      for (std::size_t f = 0; f < rig.fields.size() && f < pose.weights.size(); ++f) {
+        const float w = pose.weights[f];
+        if (!std::isfinite(w)) continue;
+        (*pos)[f] = std::max((*pos)[f], w);
+        (*neg)[f] = std::max((*neg)[f], -w);
+      }
+    }
+}
+
+// One morph target: rig field `field` times `scale` (negative for the field's
+// negative direction), so the field's weight is scale × the target's weight.
+struct MorphTarget {
+  int field = 0;
+  double scale = 1.0;
+  std::string name;
 };
+
+// The targets of every mesh (skinned export). Each field with a part on the
+// mesh gives a positive target when it takes positive weights (in the
+// animation or over the default ranges) and a negative one ("<name>_neg") when
+// it takes negative ones, each scaled by the largest such weight, so that every
+// exported weight is in [0, 1]; a field that never moves gives one target of
+// scale 1.
+std::vector<std::vector<MorphTarget>> plan_morph_targets(const Rig& rig, const ExportAnimation* animation) {
+  std::vector<float> pos, neg;
+  default_range_weights(rig, &pos, &neg);
+  for (std::size_t f = 0; f < rig.fields.size(); ++f) {
+    if (pos[f] < kRangeNoise) pos[f] = 0.0f;
+    if (neg[f] < kRangeNoise) neg[f] = 0.0f;
+  }
+  if (animation != nullptr)
+    for (const Pose& p : animation->poses)
+      for (std::size_t f = 0; f < rig.fields.size(); ++f) {
+        const float w = p.weights[f];
+        if (!std::isfinite(w)) continue;
+        pos[f] = std::max(pos[f], w);
+        neg[f] = std::max(neg[f], -w);
+      }
+  std::vector<std::vector<MorphTarget>> targets(rig.neutral.size());
+  for (std::size_t f = 0; f < rig.fields.size(); ++f) {
+    const DisplacementField& field = rig.fields[f];
+    for (const FieldPart& part : field.parts) {
+      if (part.vertices.empty()) continue;
+      std::vector<MorphTarget>& list = targets[static_cast<std::size_t>(part.mesh)];
+      if (!list.empty() && list.back().field == static_cast<int>(f)) continue;  // one part per mesh counts
+      const int fi = static_cast<int>(f);
+      if (pos[f] > 0.0f) list.push_back({fi, double(pos[f]), field.name});
+      if (neg[f] > 0.0f) list.push_back({fi, -double(neg[f]), field.name + "_neg"});
+      if (pos[f] == 0.0f && neg[f] == 0.0f) list.push_back({fi, 1.0, field.name});
+    }
+  }
+  return targets;
+}
+
+// The exported weight of target t at a pose: in [0, 1] by construction.
+float target_weight(const MorphTarget& t, const Pose& pose) {
+  const float w = pose.weights[static_cast<std::size_t>(t.field)];
+  if (!std::isfinite(w)) return 0.0f;
+  return static_cast<float>(std::clamp(double(w) / t.scale, 0.0, 1.0));
+}
+
+// --- Step: baked frames -------------------------------------------------------
+
+// Baked export: evaluate()'s positions at every key minus the neutral ones.
+struct BakedFrames {
+  std::vector<std::vector<std::vector<glm::vec3>>> delta;  // [key][mesh] -> dense deltas
+  std::vector<bool> moves;                                 // per mesh: some key moves it
+};
+
+BakedFrames bake_frames(const Rig& rig, const ExportAnimation& animation) {
+  const std::size_t num_meshes = rig.neutral.size();
+  BakedFrames baked;
+  baked.moves.assign(num_meshes, false);
+  MeshPositions positions = make_positions(rig);
+  baked.delta.resize(animation.poses.size());
+  for (std::size_t k = 0; k < animation.poses.size(); ++k) {
+    evaluate(rig, animation.poses[k], &positions);
+    baked.delta[k].resize(num_meshes);
+    for (std::size_t m = 0; m < num_meshes; ++m) {
+      std::vector<glm::vec3>& d = baked.delta[k][m];
+      d.resize(positions[m].size());
+      for (std::size_t v = 0; v < d.size(); ++v) {
+        d[v] = positions[m][v] - rig.neutral[m][v];
+        if (d[v] != glm::vec3(0.0f)) baked.moves[m] = true;
+      }
+    }
+  }
+  return baked;
+}
+
+// --- Step: meshes ----------------------------------------------------------------
+
+// What the mesh step leaves for the animation step.
+struct ExportedMeshes {
+  std::vector<int> node;                          // glTF node per face mesh
+  std::vector<std::vector<MorphTarget>> targets;  // skinned: per mesh, in target order
+  std::vector<std::size_t> target_count;          // per mesh
+  tg::Value::Object scene_fps;                    // feature points on no vertex
+};
+
+void add_skin_attributes(const MeshSkin& skin, std::size_t n, GltfBuilder* b, tg::Primitive* prim) {
+  std::vector<std::uint8_t> joints;
+  std::vector<float> weights;
+  skin_attributes(skin, n, &joints, &weights);
+  const int jview = b->add_view(joints.data(), joints.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
+  prim->attributes["JOINTS_0"] = b->add_accessor(jview, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, n);
+  const int wview = b->add_view(weights.data(), weights.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
+  prim->attributes["WEIGHTS_0"] = b->add_accessor(wview, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
+}
+
+// The rig targets of one mesh (field deltas × scale); their names and, in
+// extras.mpeg4.targets, the field and scale of each.
+void add_rig_targets(const Rig& rig, std::size_t mi, std::size_t n, const std::vector<MorphTarget>& targets,
+                     GltfBuilder* b, tg::Primitive* prim, std::vector<std::string>* names, tg::Value::Object* mpeg4) {
+  std::vector<glm::vec3> scaled;
+  tg::Value::Array meaning;
+  for (const MorphTarget& t : targets) {
+    const DisplacementField& field = rig.fields[static_cast<std::size_t>(t.field)];
+    for (const FieldPart& part : field.parts) {
+      if (part.mesh != static_cast<int>(mi)) continue;
+      scaled.resize(part.deltas.size());
+      for (std::size_t i = 0; i < part.deltas.size(); ++i)
+        scaled[i] = glm::vec3(glm::dvec3(part.deltas[i]) * t.scale);
+      std::map<std::string, int> attr;
+      attr["POSITION"] = b->add_target(n, part.vertices.data(), scaled.data(), part.vertices.size());
+      prim->targets.push_back(std::move(attr));
+      break;
+    }
+    names->push_back(t.name);
+    tg::Value::Object o;
+    o["field"] = tg::Value(field.name);
+    o["scale"] = tg::Value(t.scale);
+    meaning.emplace_back(o);
+  }
+  if (!meaning.empty()) (*mpeg4)["targets"] = tg::Value(std::move(meaning));
+}
+
+// Baked: one target per key (dense deltas freed once written).
+void add_baked_targets(std::size_t mi, std::size_t n, BakedFrames* baked, GltfBuilder* b, tg::Primitive* prim,
+                       std::vector<std::string>* names) {
+  std::vector<std::uint32_t> index;
+  std::vector<glm::vec3> delta;
+  for (std::size_t k = 0; k < baked->delta.size(); ++k) {
+    const std::vector<glm::vec3>& d = baked->delta[k][mi];
+    index.clear();
+    delta.clear();
+    for (std::size_t v = 0; v < n; ++v)
+      if (d[v] != glm::vec3(0.0f)) {
+        index.push_back(static_cast<std::uint32_t>(v));
+        delta.push_back(d[v]);
+      }
+    std::map<std::string, int> attr;
+    attr["POSITION"] = b->add_target(n, index.data(), delta.data(), index.size());
+    prim->targets.push_back(std::move(attr));
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05zu", k);
+    names->emplace_back(name);
+    std::vector<glm::vec3>().swap(baked->delta[k][mi]);  // written: free it
+  }
+}
+
+Status add_meshes(const Face& face, const Rig& rig, const ExportAnimation* animation, const ExportOptions& options,
+                  GltfBuilder* b, ExportedMeshes* out) {
+  const std::size_t num_meshes = face.meshes.size();
+  const bool skinned = !options.baked;
+  FeaturePointExtras fps;
+  if (Status s = feature_point_extras(face, &fps); !s) return Status::error(s.code, "export: " + s.message);
+  out->scene_fps = fps.scene;
+  std::vector<int> texture_of;
+  if (Status s = add_face_textures(face, b, &texture_of); !s) return Status::error(s.code, "export: " + s.message);
+  if (skinned) out->targets = plan_morph_targets(rig, animation);
+  BakedFrames baked;
+  if (options.baked) baked = bake_frames(rig, *animation);
+  out->node.assign(num_meshes, -1);
+  out->target_count.assign(num_meshes, 0);
+  for (std::size_t mi = 0; mi < num_meshes; ++mi) {
+    const std::size_t n = face.meshes[mi].positions.size();
+    tg::Primitive prim = face_primitive(face, mi, texture_of, b);
+    std::vector<std::string> names;
+    tg::Value::Object mpeg4;
+    if (skinned) {
+      add_skin_attributes(rig.skins[mi], n, b, &prim);
+      add_rig_targets(rig, mi, n, out->targets[mi], b, &prim, &names, &mpeg4);
+    } else if (baked.moves[mi]) {
+      add_baked_targets(mi, n, &baked, b, &prim, &names);
+    }
+    out->target_count[mi] = prim.targets.size();
+    if (b->over_budget())
+      return Status::error(Errc::kInvalidArgument,
+                           "export: the file would exceed " + std::to_string(options.max_bytes >> 20) + " MiB");
+    out->node[mi] = add_face_mesh_node(face.meshes[mi], std::move(prim), fps.mesh[mi], names, mpeg4, b);
+    if (skinned) b->model.nodes[static_cast<std::size_t>(out->node[mi])].skin = 0;
+  }
+  return Status::success();
+}
+
+// --- Step: skeleton --------------------------------------------------------------
+
+// The joint nodes (head the root, the others its children) and skin 0; the
+// root joint's node goes to `scene_nodes`. Returns the node of each joint.
+std::array<int, kNumJoints> add_skeleton(const Rig& rig, GltfBuilder* b, std::vector<int>* scene_nodes) {
+  tg::Model& model = b->model;
+  std::array<int, kNumJoints> joint_node{};
+  for (int j = 0; j < kNumJoints; ++j) {
+    const Joint& joint = rig.joints[static_cast<std::size_t>(j)];
+    tg::Node node;
+    node.name = joint.name ? joint.name : "joint";
+    const glm::vec3 t = joint_translation(rig, j, JointPose{});
+    node.translation = {t.x, t.y, t.z};
+    tg::Value::Object jx;
+    jx["feature_point"] = tg::Value(std::string(kJointFeaturePoint[j]));
+    jx["pivot"] = vec3_value(joint.pivot);
+    jx["note"] = tg::Value(std::string(kJointPivotNote[j]));
+    tg::Value::Object extras;
+    extras["mpeg4"] = tg::Value(jx);
+    node.extras = tg::Value(extras);
+    model.nodes.push_back(std::move(node));
+    joint_node[static_cast<std::size_t>(j)] = static_cast<int>(model.nodes.size() - 1);
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int parent = rig.joints[static_cast<std::size_t>(j)].parent;
+    if (parent >= 0)
+      model.nodes[static_cast<std::size_t>(joint_node[static_cast<std::size_t>(parent)])].children.push_back(
+          joint_node[static_cast<std::size_t>(j)]);
+    else
+      scene_nodes->push_back(joint_node[static_cast<std::size_t>(j)]);
+  }
+  std::vector<float> ibm;
+  ibm.reserve(16 * kNumJoints);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const glm::vec3 p = rig.joints[static_cast<std::size_t>(j)].pivot;
+    const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -p.x, -p.y, -p.z, 1};  // column-major T(-pivot)
+    ibm.insert(ibm.end(), m, m + 16);
+  }
+  tg::Skin skin;
+  skin.name = "face_rig";
+  skin.inverseBindMatrices = b->add_floats(ibm, TINYGLTF_TYPE_MAT4, kNumJoints, false);
+  for (int j = 0; j < kNumJoints; ++j) skin.joints.push_back(joint_node[static_cast<std::size_t>(j)]);
+  for (int j = 0; j < kNumJoints; ++j)
+    if (rig.joints[static_cast<std::size_t>(j)].parent < 0) skin.skeleton = joint_node[static_cast<std::size_t>(j)];
+  model.skins.push_back(std::move(skin));
+  return joint_node;
+}
+
+// --- Step: animation -------------------------------------------------------------
+
+Status add_animation(const Rig& rig, const ExportAnimation& animation, const ExportedMeshes& meshes,
+                     const std::array<int, kNumJoints>& joint_node, bool skinned, GltfBuilder* b) {
+  const std::size_t keys = animation.poses.size();
+  tg::Animation anim;
+  anim.name = animation.name.empty() ? "animation" : animation.name;
+  std::vector<float> times(keys);
+  for (std::size_t k = 0; k < keys; ++k) times[k] = static_cast<float>(double(k) / animation.frame_rate);
+  for (std::size_t k = 1; k < keys; ++k)
+    if (!(times[k] > times[k - 1]))
+      return Status::error(Errc::kInvalidArgument, "export: key times collapse in float (too many frames for the rate)");
+  const int input = b->add_floats(times, TINYGLTF_TYPE_SCALAR, keys, true);
+  auto add_channel = [&](const std::vector<float>& values, int type, int node, const char* path) {
+    tg::AnimationSampler s;
+    s.input = input;
+    s.interpolation = "LINEAR";
+    const std::size_t count = type == TINYGLTF_TYPE_SCALAR ? values.size() : keys;
+    s.output = b->add_floats(values, type, count, false);
+    anim.samplers.push_back(s);
+    tg::AnimationChannel c;
+    c.sampler = static_cast<int>(anim.samplers.size() - 1);
+    c.target_node = node;
+    c.target_path = path;
+    anim.channels.push_back(c);
+  };
+  std::vector<float> values;
+  for (std::size_t mi = 0; mi < meshes.node.size(); ++mi) {
+    const std::size_t nt = meshes.target_count[mi];
+    if (nt == 0) continue;
+    values.assign(keys * nt, 0.0f);
+    for (std::size_t k = 0; k < keys; ++k) {
+      if (skinned) {
+        for (std::size_t t = 0; t < nt; ++t) values[k * nt + t] = target_weight(meshes.targets[mi][t], animation.poses[k]);
+      } else {
+        values[k * nt + k] = 1.0f;
+      }
+    }
+    add_channel(values, TINYGLTF_TYPE_SCALAR, meshes.node[mi], "weights");
+  }
+  if (skinned) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      std::vector<float> tr(keys * 3), rot(keys * 4);
+      bool moves_t = false, moves_r = false;
+      glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
+      const glm::vec3 rest = joint_translation(rig, j, JointPose{});
+      for (std::size_t k = 0; k < keys; ++k) {
+        const JointPose& jp = animation.poses[k].joints[static_cast<std::size_t>(j)];
+        glm::vec3 t = joint_translation(rig, j, jp);
+        if (!finite(t)) t = rest;
+        glm::quat q = unit_quat(jp.rotation);
+        // Same hemisphere as the previous key, so slerp takes the short way.
+        if (k > 0 && glm::dot(q, previous) < 0.0f) q = -q;
+        previous = q;
+        tr[k * 3] = t.x, tr[k * 3 + 1] = t.y, tr[k * 3 + 2] = t.z;
+        rot[k * 4] = q.x, rot[k * 4 + 1] = q.y, rot[k * 4 + 2] = q.z, rot[k * 4 + 3] = q.w;
+        if (t != rest) moves_t = true;
+        if (q.x != 0.0f || q.y != 0.0f || q.z != 0.0f) moves_r = true;
+      }
+      const int node = joint_node[static_cast<std::size_t>(j)];
+      if (moves_t) add_channel(tr, TINYGLTF_TYPE_VEC3, node, "translation");
+      if (moves_r || (j == kJointHead && anim.channels.empty())) add_channel(rot, TINYGLTF_TYPE_VEC4, node, "rotation");
+    }
+  }
+  if (anim.channels.empty()) {  // baked face that never moves: an explicit still key
+    // A node with no mesh cannot take weights; animate the first mesh node's
+    // (absent) rotation instead: identity, the node's rest state.
+    std::vector<float> rot(keys * 4, 0.0f);
+    for (std::size_t k = 0; k < keys; ++k) rot[k * 4 + 3] = 1.0f;
+    add_channel(rot, TINYGLTF_TYPE_VEC4, meshes.node[0], "rotation");
+  }
+  b->model.animations.push_back(std::move(anim));
+  return Status::success();
+}
 
 }  // namespace
 
 Status export_gltf(const Face& face, const Rig& rig, const ExportAnimation* animation, const ExportOptions& options,
                    std::vector<std::uint8_t>* out) {
   if (Status s = check_inputs(face, rig, animation, options); !s) return s;
-  const std::size_t num_meshes = face.meshes.size();
   const bool skinned = !options.baked;
-  const std::size_t keys = animation ? animation->poses.size() : 0;
-
-  Builder b(options.max_bytes);
-  tg::Model& model = b.model;
-  model.asset.version = "2.0";
-  model.asset.generator = options.generator;
-  tg::Scene scene;
-  scene.name = face.name.empty() ? "face" : face.name;
-
-  // Textures, as the face writer stores them (PNG in the buffer).
-  std::vector<int> gltf_texture(face.textures.size(), -1);
-  if (!face.textures.empty()) {
-    tg::Sampler sampler;
-    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
-    sampler.wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT;
-    sampler.wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
-    model.samplers.push_back(sampler);
-  }
-  for (std::size_t t = 0; t < face.textures.size(); ++t) {
-    const Image& image = face.textures[t];
-    if (image.width <= 0 || image.height <= 0) continue;  // nothing to embed
-    std::vector<std::uint8_t> png;
-    if (Status st = encode_png(image, PngOptions{}, &png); !st)
-      return Status::error(st.code, "export: texture " + std::to_string(t) + ": " + st.message);
-    tg::Image img;
-    img.name = "texture" + std::to_string(t);
-    img.mimeType = "image/png";
-    img.bufferView = b.add_view(png.data(), png.size(), 0);
-    model.images.push_back(img);
-    tg::Texture tex;
-    tex.source = static_cast<int>(model.images.size() - 1);
-    tex.sampler = 0;
-    model.textures.push_back(tex);
-    gltf_texture[t] = static_cast<int>(model.textures.size() - 1);
-  }
-
-  // Feature points: vertex-bound ones in their mesh's extras, others in the scene's.
-  std::vector<tg::Value::Object> mesh_fps(num_meshes);
-  tg::Value::Object scene_fps;
-  for (int d = 0; d < kNumFeaturePoints; ++d) {
-    const auto& fp = face.fps[static_cast<std::size_t>(d)];
-    if (!fp) continue;
-    const std::string key = to_string(fp_from_dense_index(d));
-    if (fp->mesh >= 0 && fp->mesh < static_cast<int>(num_meshes) && fp->vertex >= 0 &&
-        fp->vertex < static_cast<int>(face.meshes[static_cast<std::size_t>(fp->mesh)].positions.size())) {
-      mesh_fps[static_cast<std::size_t>(fp->mesh)][key] = tg::Value(fp->vertex);
-    } else {
-      tg::Value::Object o;
-      o["position"] = vec3_value(fp->position);
-      scene_fps[key] = tg::Value(o);
-    }
-  }
-
-  // Morph targets per mesh.
-  std::vector<MeshTargets> targets(num_meshes);
-  if (skinned)
-    for (std::size_t f = 0; f < rig.fields.size(); ++f)
-      for (const FieldPart& part : rig.fields[f].parts)
-        if (!part.vertices.empty()) {
-          std::vector<int>& list = targets[static_cast<std::size_t>(part.mesh)].fields;
-          if (list.empty() || list.back() != static_cast<int>(f)) list.push_back(static_cast<int>(f));
-        }
-  // Baked: positions of every key, evaluated once per key (all meshes).
-  std::vector<std::vector<std::vector<glm::vec3>>> baked_delta;  // [key][mesh] -> dense deltas
-  std::vector<bool> baked_moves(num_meshes, false);
-  if (options.baked) {
-    MeshPositions positions = make_positions(rig);
-    baked_delta.resize(keys);
-    for (std::size_t k = 0; k < keys; ++k) {
-      evaluate(rig, animation->poses[k], &positions);
-      baked_delta[k].resize(num_meshes);
-      for (std::size_t m = 0; m < num_meshes; ++m) {
-        std::vector<glm::vec3>& d = baked_delta[k][m];
-        d.resize(positions[m].size());
-        for (std::size_t v = 0; v < d.size(); ++v) {
-          d[v] = positions[m][v] - rig.neutral[m][v];
-          if (d[v] != glm::vec3(0.0f)) baked_moves[m] = true;
-        }
-      }
-    }
-  }
-
-  std::vector<std::uint32_t> sparse_index;
-  std::vector<glm::vec3> sparse_delta;
-  std::vector<int> mesh_node(num_meshes, -1);
-  std::vector<std::size_t> mesh_target_count(num_meshes, 0);
-  for (std::size_t mi = 0; mi < num_meshes; ++mi) {
-    const Mesh& m = face.meshes[mi];
-    const std::size_t n = m.positions.size();
-    tg::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = b.add_vec3(m.positions, TINYGLTF_TARGET_ARRAY_BUFFER);
-    {
-      const std::vector<glm::vec3> normals = unit_normals(m);
-      const int view = b.add_view(normals.data(), normals.size() * sizeof(glm::vec3), TINYGLTF_TARGET_ARRAY_BUFFER);
-      prim.attributes["NORMAL"] = b.add_accessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-    }
-    const bool has_uv = m.uvs.size() == n;
-    if (has_uv) {
-      const int view = b.add_view(m.uvs.data(), n * sizeof(glm::vec2), TINYGLTF_TARGET_ARRAY_BUFFER);
-      prim.attributes["TEXCOORD_0"] = b.add_accessor(view, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
-    }
-    if (skinned) {
-      std::vector<std::uint8_t> joints;
-      std::vector<float> weights;
-      skin_attributes(rig.skins[mi], n, &joints, &weights);
-      const int jview = b.add_view(joints.data(), joints.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
-      prim.attributes["JOINTS_0"] = b.add_accessor(jview, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, n);
-      const int wview = b.add_view(weights.data(), weights.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-      prim.attributes["WEIGHTS_0"] = b.add_accessor(wview, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
-    }
-    if (!m.triangles.empty()) {
-      int iview;
-      int component;
-      if (n <= 65535) {
-        std::vector<std::uint16_t> idx;
-        idx.reserve(m.triangles.size() * 3);
-        for (const glm::uvec3& t : m.triangles)
-          for (int c = 0; c < 3; ++c) idx.push_back(static_cast<std::uint16_t>(t[c]));
-        iview = b.add_view(idx.data(), idx.size() * 2, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-        component = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-      } else {
-        iview = b.add_view(m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3),
-                           TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-        component = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-      }
-      prim.indices = b.add_accessor(iview, component, TINYGLTF_TYPE_SCALAR, m.triangles.size() * 3);
-    }
-
-    std::vector<std::string> target_names;
-    if (skinned) {
-      for (int f : targets[mi].fields) {
-        const DisplacementField& field = rig.fields[static_cast<std::size_t>(f)];
-        for (const FieldPart& part : field.parts)
-          if (part.mesh == static_cast<int>(mi)) {
-            std::map<std::string, int> t;
-            t["POSITION"] = b.add_target(n, part.vertices.data(), part.deltas.data(), part.vertices.size());
-            prim.targets.push_back(std::move(t));
-            break;
-          }
-        target_names.push_back(field.name);
-      }
-    } else if (baked_moves[mi]) {
-      for (std::size_t k = 0; k < keys; ++k) {
-        const std::vector<glm::vec3>& d = baked_delta[k][mi];
-        sparse_index.clear();
-        sparse_delta.clear();
-        for (std::size_t v = 0; v < n; ++v)
-          if (d[v] != glm::vec3(0.0f)) {
-            sparse_index.push_back(static_cast<std::uint32_t>(v));
-            sparse_delta.push_back(d[v]);
-          }
-        std::map<std::string, int> t;
-        t["POSITION"] = b.add_target(n, sparse_index.data(), sparse_delta.data(), sparse_index.size());
-        prim.targets.push_back(std::move(t));
-        char name[32];
-        std::snprintf(name, sizeof(name), "frame_%05zu", k);
-        target_names.emplace_back(name);
-        std::vector<glm::vec3>().swap(baked_delta[k][mi]);  // written: free it
-      }
-    }
-    mesh_target_count[mi] = prim.targets.size();
-    if (b.over_budget())
-      return Status::error(Errc::kInvalidArgument, "export: the file would exceed " +
-                                                       std::to_string(options.max_bytes >> 20) + " MiB");
-
-    tg::Material mat;
-    mat.name = m.name;
-    mat.pbrMetallicRoughness.baseColorFactor = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
-    mat.pbrMetallicRoughness.metallicFactor = 0.0;
-    mat.pbrMetallicRoughness.roughnessFactor = 0.8;
-    if (has_uv && m.texture >= 0 && m.texture < static_cast<int>(gltf_texture.size()) &&
-        gltf_texture[static_cast<std::size_t>(m.texture)] >= 0)
-      mat.pbrMetallicRoughness.baseColorTexture.index = gltf_texture[static_cast<std::size_t>(m.texture)];
-    if (m.base_color.a < 1.0f) mat.alphaMode = "BLEND";
-    // Hair and other single-layer meshes show both sides. The skin stays
-    // single-sided: its back faces (the mouth's inside) are culled, so the teeth
-    // and tongue show through an open mouth as in our renderer.
-    mat.doubleSided = m.role == MeshRole::kOther;
-    model.materials.push_back(mat);
-    prim.material = static_cast<int>(model.materials.size() - 1);
-
-    tg::Mesh gm;
-    gm.name = m.name;
-    gm.primitives.push_back(std::move(prim));
-    if (mesh_target_count[mi] > 0) gm.weights.assign(mesh_target_count[mi], 0.0);
-    tg::Value::Object mx;
-    mx["role"] = tg::Value(std::string(to_string(m.role)));
-    if (m.role == MeshRole::kOther) mx["follows"] = tg::Value(std::string(m.follows == Attachment::kSkin ? "skin" : "head"));
-    if (!mesh_fps[mi].empty()) mx["feature_points"] = tg::Value(mesh_fps[mi]);
-    tg::Value::Object extras;
-    extras["mpeg4"] = tg::Value(mx);
-    if (!target_names.empty()) extras["targetNames"] = string_array(target_names);
-    gm.extras = tg::Value(extras);
-    model.meshes.push_back(std::move(gm));
-
-    tg::Node node;
-    node.name = m.name;
-    node.mesh = static_cast<int>(model.meshes.size() - 1);
-    if (skinned) node.skin = 0;
-    model.nodes.push_back(std::move(node));
-    mesh_node[mi] = static_cast<int>(model.nodes.size() - 1);
-    scene.nodes.push_back(mesh_node[mi]);
-  }
-  baked_delta.clear();
-
-  // Joints and the skin.
+  GltfBuilder b(options.generator, options.max_bytes);
+  ExportedMeshes meshes;
+  if (Status s = add_meshes(face, rig, animation, options, &b, &meshes); !s) return s;
+  std::vector<int> scene_nodes = meshes.node;
   std::array<int, kNumJoints> joint_node{};
-  if (skinned) {
-    for (int j = 0; j < kNumJoints; ++j) {
-      const Joint& joint = rig.joints[static_cast<std::size_t>(j)];
-      tg::Node node;
-      node.name = joint.name ? joint.name : "joint";
-      const glm::vec3 t = joint_translation(rig, j, JointPose{});
-      node.translation = {t.x, t.y, t.z};
-      tg::Value::Object jx;
-      jx["feature_point"] = tg::Value(std::string(kJointFeaturePoint[j]));
-      jx["pivot"] = vec3_value(joint.pivot);
-      jx["note"] = tg::Value(std::string(kJointPivotNote[j]));
-      tg::Value::Object extras;
-      extras["mpeg4"] = tg::Value(jx);
-      node.extras = tg::Value(extras);
-      model.nodes.push_back(std::move(node));
-      joint_node[static_cast<std::size_t>(j)] = static_cast<int>(model.nodes.size() - 1);
-    }
-    for (int j = 0; j < kNumJoints; ++j) {
-      const int parent = rig.joints[static_cast<std::size_t>(j)].parent;
-      if (parent >= 0)
-        model.nodes[static_cast<std::size_t>(joint_node[static_cast<std::size_t>(parent)])].children.push_back(
-            joint_node[static_cast<std::size_t>(j)]);
-      else
-        scene.nodes.push_back(joint_node[static_cast<std::size_t>(j)]);
-    }
-    std::vector<float> ibm;
-    ibm.reserve(16 * kNumJoints);
-    for (int j = 0; j < kNumJoints; ++j) {
-      const glm::vec3 p = rig.joints[static_cast<std::size_t>(j)].pivot;
-      // Column-major T(-pivot).
-      const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -p.x, -p.y, -p.z, 1};
-      ibm.insert(ibm.end(), m, m + 16);
-    }
-    tg::Skin skin;
-    skin.name = "face_rig";
-    skin.inverseBindMatrices = b.add_floats(ibm, TINYGLTF_TYPE_MAT4, kNumJoints, false);
-    for (int j = 0; j < kNumJoints; ++j) skin.joints.push_back(joint_node[static_cast<std::size_t>(j)]);
-    for (int j = 0; j < kNumJoints; ++j)
-      if (rig.joints[static_cast<std::size_t>(j)].parent < 0) skin.skeleton = joint_node[static_cast<std::size_t>(j)];
-    model.skins.push_back(std::move(skin));
-  }
-
-  // The animation.
-  if (animation != nullptr) {
-    tg::Animation anim;
-    anim.name = animation->name.empty() ? "animation" : animation->name;
-    std::vector<float> times(keys);
-    for (std::size_t k = 0; k < keys; ++k) times[k] = static_cast<float>(double(k) / animation->frame_rate);
-    for (std::size_t k = 1; k < keys; ++k)
-      if (!(times[k] > times[k - 1]))
-        return Status::error(Errc::kInvalidArgument, "export: key times collapse in float (too many frames for the rate)");
-    const int input = b.add_floats(times, TINYGLTF_TYPE_SCALAR, keys, true);
-    auto add_channel = [&](const std::vector<float>& values, int type, int node, const char* path) {
-      tg::AnimationSampler s;
-      s.input = input;
-      s.interpolation = "LINEAR";
-      const std::size_t count = type == TINYGLTF_TYPE_SCALAR ? values.size() : keys;
-      s.output = b.add_floats(values, type, count, false);
-      anim.samplers.push_back(s);
-      tg::AnimationChannel c;
-      c.sampler = static_cast<int>(anim.samplers.size() - 1);
-      c.target_node = node;
-      c.target_path = path;
-      anim.channels.push_back(c);
-    };
-    std::vector<float> values;
-    for (std::size_t mi = 0; mi < num_meshes; ++mi) {
-      const std::size_t nt = mesh_target_count[mi];
-      if (nt == 0) continue;
-      values.assign(keys * nt, 0.0f);
-      for (std::size_t k = 0; k < keys; ++k) {
-        if (skinned) {
-          const std::vector<float>& w = animation->poses[k].weights;
-          for (std::size_t t = 0; t < nt; ++t) {
-            const float x = w[static_cast<std::size_t>(targets[mi].fields[t])];
-            values[k * nt + t] = std::isfinite(x) ? x : 0.0f;
-          }
-        } else {
-          values[k * nt + k] = 1.0f;
-        }
-      }
-      add_channel(values, TINYGLTF_TYPE_SCALAR, mesh_node[mi], "weights");
-    }
-    if (skinned) {
-      for (int j = 0; j < kNumJoints; ++j) {
-        std::vector<float> tr(keys * 3), rot(keys * 4);
-        bool moves_t = false, moves_r = false;
-        glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
-        const glm::vec3 rest = joint_translation(rig, j, JointPose{});
-        for (std::size_t k = 0; k < keys; ++k) {
-          const JointPose& jp = animation->poses[k].joints[static_cast<std::size_t>(j)];
-          glm::vec3 t = joint_translation(rig, j, jp);
-          if (!finite(t)) t = rest;
-          glm::quat q = unit_quat(jp.rotation);
-          // Same hemisphere as the previous key, so slerp takes the short way.
-          if (k > 0 && glm::dot(q, previous) < 0.0f) q = -q;
-          previous = q;
-          tr[k * 3] = t.x, tr[k * 3 + 1] = t.y, tr[k * 3 + 2] = t.z;
-          rot[k * 4] = q.x, rot[k * 4 + 1] = q.y, rot[k * 4 + 2] = q.z, rot[k * 4 + 3] = q.w;
-          if (t != rest) moves_t = true;
-          if (q.x != 0.0f || q.y != 0.0f || q.z != 0.0f) moves_r = true;
-        }
-        const int node = joint_node[static_cast<std::size_t>(j)];
-        if (moves_t) add_channel(tr, TINYGLTF_TYPE_VEC3, node, "translation");
-        if (moves_r || (j == kJointHead && anim.channels.empty())) add_channel(rot, TINYGLTF_TYPE_VEC4, node, "rotation");
-      }
-    }
-    if (anim.channels.empty()) {  // baked face that never moves: an explicit still key
-      // A node with no mesh cannot take weights; animate the first mesh node's
-      // (absent) rotation instead: identity, the node's rest state.
-      std::vector<float> rot(keys * 4, 0.0f);
-      for (std::size_t k = 0; k < keys; ++k) rot[k * 4 + 3] = 1.0f;
-      add_channel(rot, TINYGLTF_TYPE_VEC4, mesh_node[0], "rotation");
-    }
-    model.animations.push_back(std::move(anim));
-  }
+  if (skinned) joint_node = add_skeleton(rig, &b, &scene_nodes);
+  if (animation != nullptr)
+    if (Status s = add_animation(rig, *animation, meshes, joint_node, skinned, &b); !s) return s;
   if (b.over_budget())
     return Status::error(Errc::kInvalidArgument,
                          "export: the file would exceed " + std::to_string(options.max_bytes >> 20) + " MiB");
-
-  tg::Value::Object sx;
-  sx["version"] = tg::Value(1);
-  if (!scene_fps.empty()) sx["feature_points"] = tg::Value(scene_fps);
-  tg::Value::Object sextras;
-  sextras["mpeg4"] = tg::Value(sx);
-  scene.extras = tg::Value(sextras);
-  model.scenes.push_back(std::move(scene));
-  model.defaultScene = 0;
-
-  std::ostringstream stream;
-  tg::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&model, stream, !options.binary, options.binary))
-    return Status::error(Errc::kIoError, "export: tinygltf could not serialise the model");
-  const std::string bytes = stream.str();
-  out->assign(bytes.begin(), bytes.end());
+  add_face_scene(face, std::move(scene_nodes), meshes.scene_fps, &b);
+  if (Status s = serialise_gltf(b, options.binary, out); !s) return Status::error(s.code, "export: " + s.message);
   return Status::success();
 }
 

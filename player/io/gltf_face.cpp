@@ -19,7 +19,7 @@
 
 #include "codec/atomic_file.h"
 #include "player/io/image_file.h"
-#include "player/render/png.h"
+#include "player/gltf/gltf_writer.h"
 
 namespace fba::player {
 namespace {
@@ -421,161 +421,29 @@ Status read_gltf_face(const std::string& path, Face* face, std::vector<std::stri
   return Status::success();
 }
 
-namespace {
-
-// Appends bytes to buffer 0 (4-byte aligned) and returns a new buffer view.
-int add_view(tg::Model& model, const void* data, size_t size, int target) {
-  auto& buf = model.buffers[0].data;
-  while (buf.size() % 4) buf.push_back(0);
-  const size_t offset = buf.size();
-  const auto* p = static_cast<const std::uint8_t*>(data);
-  buf.insert(buf.end(), p, p + size);
-  tg::BufferView bv;
-  bv.buffer = 0;
-  bv.byteOffset = offset;
-  bv.byteLength = size;
-  if (target) bv.target = target;
-  model.bufferViews.push_back(bv);
-  return static_cast<int>(model.bufferViews.size() - 1);
-}
-
-int add_accessor(tg::Model& model, int view, int component_type, int type, size_t count,
-                 std::vector<double> min_v = {}, std::vector<double> max_v = {}) {
-  tg::Accessor a;
-  a.bufferView = view;
-  a.componentType = component_type;
-  a.type = type;
-  a.count = count;
-  a.minValues = std::move(min_v);
-  a.maxValues = std::move(max_v);
-  model.accessors.push_back(a);
-  return static_cast<int>(model.accessors.size() - 1);
-}
-
-}  // namespace
-
 Status write_gltf_face(const Face& face, const std::string& path, const GltfWriteOptions& options) {
-  tg::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = options.generator;
-  model.buffers.resize(1);
-  tg::Scene scene;
-  scene.name = face.name;
-
-  // Textures: Face texture -> glTF texture index.
-  std::vector<int> gltf_texture(face.textures.size(), -1);
-  if (!face.textures.empty()) {
-    tg::Sampler sampler;
-    sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
-    model.samplers.push_back(sampler);
-  }
-  for (size_t t = 0; t < face.textures.size(); ++t) {
-    std::vector<std::uint8_t> png;
-    if (Status st = encode_png(face.textures[t], PngOptions{}, &png); !st)
-      return Status::error(st.code, path + ": texture " + std::to_string(t) + ": " + st.message);
-    tg::Image img;
-    img.name = "texture" + std::to_string(t);
-    img.mimeType = "image/png";
-    img.bufferView = add_view(model, png.data(), png.size(), 0);
-    model.images.push_back(img);
-    tg::Texture tex;
-    tex.source = static_cast<int>(model.images.size() - 1);
-    tex.sampler = 0;
-    model.textures.push_back(tex);
-    gltf_texture[t] = static_cast<int>(model.textures.size() - 1);
-  }
-
-  // Vertex-bound FPs per mesh; the others in the scene extras.
-  std::vector<tg::Value::Object> mesh_fps(face.meshes.size());
-  tg::Value::Object scene_fps;
-  for (int d = 0; d < kNumFeaturePoints; ++d) {
-    const auto& fp = face.fps[static_cast<size_t>(d)];
-    if (!fp) continue;
-    const std::string key = to_string(fp_from_dense_index(d));
-    if (fp->mesh >= 0) {
-      if (fp->mesh >= static_cast<int>(face.meshes.size()) || fp->vertex < 0 ||
-          fp->vertex >= static_cast<int>(face.meshes[static_cast<size_t>(fp->mesh)].positions.size()))
-        return Status::error(Errc::kInvalidArgument, path + ": feature point " + key + ": mesh/vertex out of range");
-      mesh_fps[static_cast<size_t>(fp->mesh)][key] = tg::Value(fp->vertex);
-    } else {
-      tg::Value::Object o;
-      o["position"] = tg::Value(tg::Value::Array{tg::Value(double(fp->position.x)), tg::Value(double(fp->position.y)),
-                                                 tg::Value(double(fp->position.z))});
-      scene_fps[key] = tg::Value(o);
-    }
-  }
-
-  for (size_t mi = 0; mi < face.meshes.size(); ++mi) {
-    const Mesh& m = face.meshes[mi];
-    if (m.positions.empty()) return Status::error(Errc::kInvalidArgument, path + ": mesh '" + m.name + "' has no vertices");
-    std::vector<double> lo(3, 1e300), hi(3, -1e300);
-    for (const glm::vec3& p : m.positions)
-      for (int k = 0; k < 3; ++k) {
-        lo[static_cast<size_t>(k)] = std::min(lo[static_cast<size_t>(k)], double(p[k]));
-        hi[static_cast<size_t>(k)] = std::max(hi[static_cast<size_t>(k)], double(p[k]));
-      }
-    tg::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    const int pview = add_view(model, m.positions.data(), m.positions.size() * sizeof(glm::vec3), TINYGLTF_TARGET_ARRAY_BUFFER);
-    prim.attributes["POSITION"] = add_accessor(model, pview, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, m.positions.size(), lo, hi);
-    if (m.normals.size() == m.positions.size()) {
-      const int nview = add_view(model, m.normals.data(), m.normals.size() * sizeof(glm::vec3), TINYGLTF_TARGET_ARRAY_BUFFER);
-      prim.attributes["NORMAL"] = add_accessor(model, nview, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, m.normals.size());
-    }
-    if (m.uvs.size() == m.positions.size()) {
-      const int tview = add_view(model, m.uvs.data(), m.uvs.size() * sizeof(glm::vec2), TINYGLTF_TARGET_ARRAY_BUFFER);
-      prim.attributes["TEXCOORD_0"] = add_accessor(model, tview, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, m.uvs.size());
-    }
-    if (!m.triangles.empty()) {
-      const int iview = add_view(model, m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3), TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-      prim.indices = add_accessor(model, iview, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, m.triangles.size() * 3);
-    }
-    tg::Material mat;
-    mat.name = m.name;
-    mat.pbrMetallicRoughness.baseColorFactor = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
-    mat.pbrMetallicRoughness.metallicFactor = 0.0;
-    mat.pbrMetallicRoughness.roughnessFactor = 0.8;
-    if (m.texture >= 0 && m.texture < static_cast<int>(gltf_texture.size()))
-      mat.pbrMetallicRoughness.baseColorTexture.index = gltf_texture[static_cast<size_t>(m.texture)];
-    if (m.base_color.a < 1.0f) mat.alphaMode = "BLEND";
-    model.materials.push_back(mat);
-    prim.material = static_cast<int>(model.materials.size() - 1);
-
-    tg::Mesh gm;
-    gm.name = m.name;
-    gm.primitives.push_back(prim);
-    tg::Value::Object mx;
-    mx["role"] = tg::Value(std::string(to_string(m.role)));
-    if (m.role == MeshRole::kOther) mx["follows"] = tg::Value(std::string(m.follows == Attachment::kSkin ? "skin" : "head"));
-    if (!mesh_fps[mi].empty()) mx["feature_points"] = tg::Value(mesh_fps[mi]);
-    tg::Value::Object extras;
-    extras["mpeg4"] = tg::Value(mx);
-    gm.extras = tg::Value(extras);
-    model.meshes.push_back(gm);
-
-    tg::Node node;
-    node.name = m.name;
-    node.mesh = static_cast<int>(model.meshes.size() - 1);
-    model.nodes.push_back(node);
-    scene.nodes.push_back(static_cast<int>(model.nodes.size() - 1));
-  }
-  tg::Value::Object sx;
-  sx["version"] = tg::Value(1);
-  if (!scene_fps.empty()) sx["feature_points"] = tg::Value(scene_fps);
-  tg::Value::Object sextras;
-  sextras["mpeg4"] = tg::Value(sx);
-  scene.extras = tg::Value(sextras);
-  model.scenes.push_back(scene);
-  model.defaultScene = 0;
-
-  std::ostringstream out;
-  tg::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToStream(&model, out, !options.binary, options.binary))
-    return Status::error(Errc::kIoError, path + ": cannot serialise glTF");
+  // The shared writer core (player/gltf/gltf_writer.h) writes what the exporter writes.
+  auto fail = [&](Status s) {
+    s.message = path + ": " + s.message;
+    return s;
+  };
+  if (Status s = check_face_meshes(face); !s) return fail(Status::error(Errc::kInvalidArgument, s.message));
+  FeaturePointExtras fps;
+  if (Status s = feature_point_extras(face, &fps); !s) return fail(s);
+  GltfBuilder b(options.generator);
+  std::vector<int> texture_of;
+  if (Status s = add_face_textures(face, &b, &texture_of); !s) return fail(s);
+  std::vector<int> nodes;
+  for (std::size_t mi = 0; mi < face.meshes.size(); ++mi)
+    nodes.push_back(add_face_mesh_node(face.meshes[mi], face_primitive(face, mi, texture_of, &b), fps.mesh[mi], {}, {},
+                                       &b));
+  add_face_scene(face, std::move(nodes), fps.scene, &b);
+  if (b.over_budget()) return fail(Status::error(Errc::kInvalidArgument, "the file would exceed 2 GiB"));
+  std::vector<std::uint8_t> bytes;
+  if (Status s = serialise_gltf(b, options.binary, &bytes); !s) return fail(s);
   codec::AtomicFile file;
   if (Status st = file.open(path); !st) return st;
-  file.write(out.str());
+  file.write(bytes.data(), bytes.size());
   return file.commit();
 }
 

@@ -24,10 +24,11 @@
 // or normalised unsigned byte/short VEC2; indices unsigned byte/short/int.
 // Base colour factor and base colour texture (decoded to RGBA8) are kept.
 //
-// Writing: one node + mesh + primitive per fba::Mesh (no transform), the
-// extras above, textures embedded as PNG (player/render/png.h) in the GLB's buffer,
-// a material per mesh (base colour, metallic 0, roughness 0.8). Vertices are
-// written as they are, so FP vertex indices survive a round trip.
+// Writing: the glTF writer core shared with the exporter
+// (player/gltf/gltf_writer.h says exactly what): one node + mesh + primitive
+// per fba::Mesh (no transform), the extras above, textures embedded as PNG in
+// the GLB's buffer, a material per mesh. Vertices are written as they are, so
+// FP vertex indices survive a round trip; normals are written unit length.
 #pragma once
 
 #include <string>
@@ -51,8 +52,8 @@ struct GltfWriteOptions {
 
 // Writes a static face atomically (temp file + rename). Feature points bound
 // to a vertex go to their mesh's extras; others to the scene's extras.
-// Errors: kInvalidArgument (an FP vertex out of range, a mesh without
-// positions), kIoError (cannot write).
+// Errors: kInvalidArgument (an FP's mesh or vertex out of range, a mesh without
+// positions, a non-finite position, a triangle past its mesh), kIoError (cannot write).
 Status write_gltf_face(const Face& face, const std::string& path, const GltfWriteOptions& options = {});
 
 }  // namespace fba::player
