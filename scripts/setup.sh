@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package fba needs (build, tests, video, glTF validation).
+# Installs every Debian package fba needs (build, tests, video, glTF validation,
+# the viewers the export is checked in: Blender and Chromium for three.js).
 # Run as root on Debian 12 (uses sudo when not root). Installs only what is missing.
 set -euo pipefail
 
@@ -9,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   ffmpeg pngcheck time
+  blender chromium
 )
 # Node.js + npm run the Khronos glTF validator in the tests; keep a Node.js
 # that is already installed (e.g. from NodeSource, which bundles npm).

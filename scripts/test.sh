@@ -4,11 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-# The Khronos glTF validator (npm registry) for the export tests; three.js only
-# matters where Debian's chromium is installed (the silhouette test skips otherwise).
+# The Khronos glTF validator and three.js (npm registry) for the export tests
+# (three.js runs in Debian's chromium, which the setup installs).
 npm ci --prefix tests/gltf_validator --no-audit --no-fund --loglevel=error
-if command -v chromium >/dev/null 2>&1; then
-  npm ci --prefix tests/threejs --no-audit --no-fund --loglevel=error
-fi
+npm ci --prefix tests/threejs --no-audit --no-fund --loglevel=error
 bash scripts/build.sh -DFBA_BUILD_TESTS=ON "$@"
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j"$(nproc)"

@@ -87,3 +87,5 @@ if(FBA_SANITIZE)  # the installed static libraries need the sanitizer runtimes a
 endif()
 add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.sh ${PROJECT_BINARY_DIR} ${FBA_CONSUMER_ARGS})
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "open_jaw=512")
+fba_add_test(test_gltf_blender test_gltf_blender.cpp)
+add_dependencies(test_gltf_blender fbaplayer)
