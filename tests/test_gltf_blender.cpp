@@ -28,12 +28,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "fba/animate.h"
-#include "fba/fap_mapping.h"
-#include "fba/rig.h"
-#include "player/face_io.h"
-#include "player/playback.h"
-#include "tests/shared_data.h"
+#include "fba/mapping/animate.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/mapping/fap_mapping.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
+#include "player/playback/playback.h"
+#include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {

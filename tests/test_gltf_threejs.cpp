@@ -1,12 +1,23 @@
 // The exported glTF plays elsewhere: three.js (npm `three`, tests/threejs/) in
-// headless Chromium loads the .glb from a localhost server, renders the
-// animation's silhouettes at a few times through fbaplayer's own camera
-// matrices, and each must overlap our renderer's silhouette of animate() at
-// that time by more than 95% (intersection over union).
+// headless Chromium (Debian's chromium, software WebGL) loads the .glb from a
+// localhost server and renders the animation at a few times through
+// fbaplayer's own camera matrices, in two passes:
+//   - silhouettes: each must overlap our renderer's silhouette of animate() at
+//     that time by more than 95% (intersection over union);
+//   - normals inside the face: three.js draws the view-space normal of the
+//     triangle under each pixel (flat shading from the deformed, skinned
+//     positions); we rasterize animate()'s positions with the same matrices
+//     (player/render/rasterizer.h) and compute the same normal per pixel. Around the
+//     lips, the eyes and the brows (boxes around their feature points, where
+//     both drew) the mean angle between the two must stay under
+//     kMaxMeanAngleDeg. A wrong morph target inside the silhouette moves these
+//     normals: the test exports a second file with the target that moves the
+//     left lip corner most turned around (the negative control) and requires
+//     its lips to fail the same bound, every run.
 //
 // FBA_KEEP_THREEJS=1 keeps the frames (ours, three.js, diff) in the temp folder.
-// Skips cleanly when chromium, node or the three package is missing:
-//   apt-get install -y chromium && npm ci --prefix tests/threejs
+// Chromium, node and three.js are part of the set-up (scripts/setup.sh,
+// scripts/test.sh): missing, the test fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,13 +40,14 @@
 #include <nlohmann/json.hpp>
 
 #include "fba/mapping/animate.h"
-#include "fba/mapping/fap_mapping.h"
 #include "fba/mapping/build_rig.h"
+#include "fba/mapping/fap_mapping.h"
 #include "fba/rig/rig.h"
 #include "player/render/camera.h"
 #include "player/gltf/gltf_export.h"
 #include "player/io/image_file.h"
 #include "player/render/png.h"
+#include "player/render/rasterizer.h"
 #include "player/render/renderer.h"
 #include "tests/support/rig_test_faces.h"
 #include "tests/support/shared_data.h"
@@ -132,13 +144,133 @@ FapValues motion(int frame) {
   return v;
 }
 
-TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
+// Inside a face region: the mean angle between three.js's normals and ours, and
+// the share of pixels more than 10 degrees apart (today's figures on Song:
+// at most 0.43 deg and 0.7%; the broken lip target: 2.04 deg and 4.9%).
+constexpr double kMaxMeanAngleDeg = 1.0;
+constexpr double kMaxShareOver10 = 0.02;
+
+// Our reference normal pass: animate()'s positions rasterized with the camera;
+// per pixel the view-space unit normal of the nearest triangle, turned to face
+// the viewer (as three.js's flat shading does), or 0 where nothing is drawn.
+std::vector<glm::vec3> normal_pass(const MeshPositions& positions, const Face& face, const player::Camera& cam,
+                                   int size) {
+  player::Rasterizer raster;
+  raster.resize(size, size);
+  raster.clear();
+  std::vector<std::pair<int, int>> tri;  // id -> (mesh, triangle)
+  for (size_t m = 0; m < face.meshes.size(); ++m)
+    for (size_t t = 0; t < face.meshes[m].triangles.size(); ++t) {
+      const glm::uvec3& tr = face.meshes[m].triangles[t];
+      player::ScreenVertex v[3];
+      for (int c = 0; c < 3; ++c)
+        v[c] = player::to_screen(cam.view_projection * glm::vec4(positions[m][tr[c]], 1.0f), size, size);
+      if (!v[0].valid || !v[1].valid || !v[2].valid) continue;
+      raster.draw(v[0], v[1], v[2], static_cast<std::uint32_t>(tri.size()));
+      tri.emplace_back(static_cast<int>(m), static_cast<int>(t));
+    }
+  std::vector<glm::vec3> out(static_cast<size_t>(size) * static_cast<size_t>(size), glm::vec3(0.0f));
+  for (size_t p = 0; p < out.size(); ++p) {
+    const std::uint32_t id = raster.ids()[p];
+    if (id == player::kNoTriangle) continue;
+    const auto [m, t] = tri[id];
+    const glm::uvec3& tr = face.meshes[static_cast<size_t>(m)].triangles[static_cast<size_t>(t)];
+    glm::dvec3 q[3];
+    for (int c = 0; c < 3; ++c)
+      q[c] = glm::dvec3(cam.view * glm::vec4(positions[static_cast<size_t>(m)][tr[c]], 1.0f));
+    glm::dvec3 n = glm::cross(q[1] - q[0], q[2] - q[0]);
+    const double len = glm::length(n);
+    if (!(len > 0.0)) continue;
+    n /= len;
+    if (glm::dot(n, -q[0]) < 0.0) n = -n;
+    out[p] = glm::vec3(n);
+  }
+  return out;
+}
+
+// A pixel box around some feature points (where they are at this frame),
+// padded by `pad` pixels; empty when the face has none of them on a vertex.
+struct Box {
+  std::string name;
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+
+Box fp_box(const std::string& name, const std::vector<FpId>& fps, const Face& face, const MeshPositions& positions,
+           const player::Camera& cam, int size, int pad) {
+  Box b{name, size, size, -1, -1};
+  for (FpId id : fps) {
+    if (!face.has_fp(id)) continue;
+    const FeaturePoint& fp = *face.fps[static_cast<size_t>(fp_dense_index(id))];
+    if (fp.mesh < 0) continue;
+    const player::ScreenVertex v = player::to_screen(
+        cam.view_projection * glm::vec4(positions[static_cast<size_t>(fp.mesh)][static_cast<size_t>(fp.vertex)], 1.0f),
+        size, size);
+    b.x0 = std::min(b.x0, static_cast<int>(v.x) - pad);
+    b.y0 = std::min(b.y0, static_cast<int>(v.y) - pad);
+    b.x1 = std::max(b.x1, static_cast<int>(v.x) + pad);
+    b.y1 = std::max(b.y1, static_cast<int>(v.y) + pad);
+  }
+  b.x0 = std::max(b.x0, 0), b.y0 = std::max(b.y0, 0);
+  b.x1 = std::min(b.x1, size - 1), b.y1 = std::min(b.y1, size - 1);
+  return b;
+}
+
+std::vector<FpId> fp_range(int group, int first, int last) {
+  std::vector<FpId> out;
+  for (int i = first; i <= last; ++i) out.push_back(FpId{static_cast<std::uint8_t>(group), static_cast<std::uint8_t>(i)});
+  return out;
+}
+
+// Mean angle (degrees) between three.js's normals and ours inside the box,
+// over the pixels both drew; `pixels` gets their count.
+double mean_angle(const Image& theirs, const std::vector<glm::vec3>& ours, const Box& b, int size, long* pixels,
+                  double* share_over_10) {
+  double sum = 0.0;
+  long n = 0, over = 0;
+  for (int y = b.y0; y <= b.y1; ++y)
+    for (int x = b.x0; x <= b.x1; ++x) {
+      const size_t p = static_cast<size_t>(y) * static_cast<size_t>(size) + static_cast<size_t>(x);
+      const std::uint8_t* c = &theirs.rgba[p * 4];
+      if (c[0] == 0 && c[1] == 0 && c[2] == 0) continue;  // background
+      if (ours[p] == glm::vec3(0.0f)) continue;
+      glm::dvec3 t(c[0] / 127.5 - 1.0, c[1] / 127.5 - 1.0, c[2] / 127.5 - 1.0);
+      const double len = glm::length(t);
+      if (!(len > 0.0)) continue;
+      const double d = std::clamp(glm::dot(t / len, glm::dvec3(ours[p])), -1.0, 1.0);
+      const double deg = std::acos(d) * 180.0 / M_PI;
+      sum += deg;
+      over += deg > 10.0;
+      ++n;
+    }
+  *pixels = n;
+  *share_over_10 = n ? double(over) / double(n) : 1.0;
+  return n ? sum / double(n) : 180.0;
+}
+
+// The field that moves FP 8.3 (left lip corner) most at this pose, or -1.
+int lip_corner_field(const Face& face, const Rig& rig, const Pose& pose) {
+  const FpId corner{8, 3};
+  if (!face.has_fp(corner)) return -1;
+  const FeaturePoint& fp = *face.fps[static_cast<size_t>(fp_dense_index(corner))];
+  int best = -1;
+  double most = 0.0;
+  for (size_t f = 0; f < rig.fields.size(); ++f)
+    for (const FieldPart& part : rig.fields[f].parts) {
+      if (part.mesh != fp.mesh) continue;
+      const auto it = std::lower_bound(part.vertices.begin(), part.vertices.end(), static_cast<std::uint32_t>(fp.vertex));
+      if (it == part.vertices.end() || *it != static_cast<std::uint32_t>(fp.vertex)) continue;
+      const double moved = std::abs(pose.weights[f]) * glm::length(part.deltas[static_cast<size_t>(it - part.vertices.begin())]);
+      if (moved > most) most = moved, best = static_cast<int>(f);
+    }
+  return best;
+}
+
+TEST(GltfThreejs, RendersTheFaceAsOurRenderer) {
   const fs::path threejs = test::source_dir() / "tests/threejs";
-  if (run_quiet("chromium --version") != 0)
-    GTEST_SKIP() << "chromium not installed (apt-get install -y chromium)";
-  if (run_quiet("node --version") != 0) GTEST_SKIP() << "node not installed";
-  if (!fs::exists(threejs / "node_modules/three/build/three.module.js"))
-    GTEST_SKIP() << "three.js not installed: npm ci --prefix " << threejs;
+  ASSERT_EQ(run_quiet("chromium --version"), 0) << "chromium missing: bash scripts/setup.sh";
+  ASSERT_EQ(run_quiet("node --version"), 0) << "node missing: bash scripts/setup.sh";
+  ASSERT_TRUE(fs::exists(threejs / "node_modules/three/build/three.module.js"))
+      << "three.js missing: npm ci --prefix " << threejs;
 
   // FBA_THREEJS_FACE=path picks another face (e.g. a face being developed).
   std::vector<std::pair<std::string, Face>> faces;
@@ -149,7 +281,7 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   } else {
     faces = test::rig_test_faces();
   }
-  if (faces.empty()) GTEST_SKIP() << "no test face";
+  ASSERT_FALSE(faces.empty()) << "no test face";
   const std::string face_name = faces[0].first;
   const Face& face = faces[0].second;
   Rig rig;
@@ -170,8 +302,18 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   ASSERT_TRUE(player::write_gltf_export(face, rig, &anim, player::ExportOptions{}, (dir / "anim.glb").string()).ok());
+  // The negative control: the same export with the target that moves the left
+  // lip corner most (at frame 12, mid-smile) turned around.
+  const int broken_field = lip_corner_field(face, rig, anim.poses[12]);
+  ASSERT_GE(broken_field, 0) << "no field moves FP 8.3";
+  Rig broken = rig;
+  for (FieldPart& part : broken.fields[static_cast<size_t>(broken_field)].parts)
+    for (glm::vec3& d : part.deltas) d = -d;
+  ASSERT_TRUE(
+      player::write_gltf_export(face, broken, &anim, player::ExportOptions{}, (dir / "broken.glb").string()).ok());
+  std::printf("negative control: field '%s' turned around\n", rig.fields[static_cast<size_t>(broken_field)].name.c_str());
 
-  constexpr int kSize = 256;
+  constexpr int kSize = 320;
   player::RenderOptions ro;
   ro.width = ro.height = kSize;
   ro.supersample = 1;
@@ -183,7 +325,7 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   std::string times;
   for (int f : frames) times += (times.empty() ? "" : ",") + std::to_string(f / 25.0);
 
-  // Serve the page and the file on localhost.
+  // Serve the page and the files on localhost.
   const int port = 20000 + static_cast<int>(::getpid() % 20000);
   Server server;
   server.pid = fork();
@@ -199,14 +341,15 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_NE(slurp(dir / "server.log").find("listening"), std::string::npos) << slurp(dir / "server.log");
 
-  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/silhouette.html?file=/data/anim.glb&w=" +
-                          std::to_string(kSize) + "&h=" + std::to_string(kSize) + "&times=" + times +
-                          "&view=" + matrix_param(cam.view) + "&proj=" + matrix_param(cam.projection);
+  const std::string url = "http://127.0.0.1:" + std::to_string(port) +
+                          "/silhouette.html?files=/data/anim.glb,/data/broken.glb&w=" + std::to_string(kSize) +
+                          "&h=" + std::to_string(kSize) + "&times=" + times + "&view=" + matrix_param(cam.view) +
+                          "&proj=" + matrix_param(cam.projection);
   const std::string cmd =
-      "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-      "--disable-component-update --disable-sync --no-first-run --enable-unsafe-swiftshader "
+      "timeout 240 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync --enable-unsafe-swiftshader "
       "--use-angle=swiftshader --user-data-dir=" +
-      quote(dir / "profile") + " --virtual-time-budget=60000 --dump-dom '" + url + "' > " + quote(dir / "dom.html") +
+      quote(dir / "profile") + " --virtual-time-budget=120000 --dump-dom '" + url + "' > " + quote(dir / "dom.html") +
       " 2> " + quote(dir / "chromium.log");
   // One retry: on a loaded machine the page can miss chromium's virtual-time budget.
   std::string dom;
@@ -225,23 +368,36 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
   ASSERT_FALSE(text.empty()) << "the page did not finish:\n" << slurp(dir / "chromium.log");
   const nlohmann::json result = nlohmann::json::parse(text);
   ASSERT_TRUE(result.at("ok").get<bool>()) << result.dump();
-  EXPECT_EQ(result.at("animation").get<std::string>(), "motion");
-  EXPECT_EQ(result.at("meshes").get<int>(), static_cast<int>(face.meshes.size()));
-  EXPECT_EQ(result.at("skinned").get<int>(), static_cast<int>(face.meshes.size()));
-  ASSERT_EQ(result.at("frames").size(), frames.size());
+  ASSERT_EQ(result.at("files").size(), 2u);
+  for (const nlohmann::json& file : result.at("files")) {
+    EXPECT_EQ(file.at("animation").get<std::string>(), "motion");
+    EXPECT_EQ(file.at("meshes").get<int>(), static_cast<int>(face.meshes.size()));
+    EXPECT_EQ(file.at("skinned").get<int>(), static_cast<int>(face.meshes.size()));
+    ASSERT_EQ(file.at("frames").at("silhouette").size(), frames.size());
+    ASSERT_EQ(file.at("frames").at("normal").size(), frames.size());
+  }
+  auto frame_image = [&](int file, const char* pass, size_t i) {
+    const std::string data_url = result.at("files")[static_cast<size_t>(file)].at("frames").at(pass)[i].get<std::string>();
+    const std::vector<std::uint8_t> png = base64_decode(data_url.substr(data_url.find(',') + 1));
+    Image img;
+    EXPECT_TRUE(player::decode_image(png.data(), png.size(), "three.js frame", &img).ok());
+    EXPECT_EQ(img.width, kSize);
+    EXPECT_EQ(img.height, kSize);
+    return img;
+  };
 
+  const bool keep = std::getenv("FBA_KEEP_THREEJS") != nullptr;
+  const int pad = kSize / 40;
   RigFrame rf = make_frame(rig);
   Image ours;
+  double worst_good = 0.0, broken_lips = 0.0, worst_share = 0.0, broken_share = 0.0;
   for (size_t i = 0; i < frames.size(); ++i) {
-    const std::string data_url = result.at("frames")[i].get<std::string>();
-    const std::vector<std::uint8_t> png = base64_decode(data_url.substr(data_url.find(',') + 1));
-    Image theirs;
-    ASSERT_TRUE(player::decode_image(png.data(), png.size(), "three.js frame", &theirs).ok());
-    ASSERT_EQ(theirs.width, kSize);
-    ASSERT_EQ(theirs.height, kSize);
-    animate(rig, values[static_cast<size_t>(frames[i])], &rf);
+    const int frame = frames[i];
+    animate(rig, values[static_cast<size_t>(frame)], &rf);
     ASSERT_TRUE(renderer.render(rf.positions, &ours).ok());
     // Silhouettes: ours = not the background colour; three.js = white on black.
+    const Image theirs = frame_image(0, "silhouette", i);
+    ASSERT_EQ(theirs.rgba.size(), ours.rgba.size());
     long both = 0, either = 0;
     Image diff = ours;
     for (int p = 0; p < kSize * kSize; ++p) {
@@ -251,22 +407,65 @@ TEST(GltfThreejs, SilhouettesMatchOurRenderer) {
       both += in_ours && in_theirs;
       either += in_ours || in_theirs;
       std::uint8_t* d = &diff.rgba[static_cast<size_t>(p) * 4];
-      d[0] = in_ours && !in_theirs ? 255 : 0;        // red: only ours
-      d[1] = in_ours && in_theirs ? 160 : 0;         // green: both
-      d[2] = in_theirs && !in_ours ? 255 : 0;        // blue: only three.js
+      d[0] = in_ours && !in_theirs ? 255 : 0;  // red: only ours
+      d[1] = in_ours && in_theirs ? 160 : 0;   // green: both
+      d[2] = in_theirs && !in_ours ? 255 : 0;  // blue: only three.js
       d[3] = 255;
     }
     const double iou = either ? double(both) / double(either) : 0.0;
-    std::printf("%s frame %d (t = %.2f s): silhouette overlap %.4f\n", face_name.c_str(), frames[i],
-                frames[i] / 25.0, iou);
-    EXPECT_GT(iou, 0.95) << "frame " << frames[i];
-    if (std::getenv("FBA_KEEP_THREEJS")) {
-      (void)player::write_png((dir / ("ours_" + std::to_string(frames[i]) + ".png")).string(), ours);
-      (void)player::write_png((dir / ("threejs_" + std::to_string(frames[i]) + ".png")).string(), theirs);
-      (void)player::write_png((dir / ("diff_" + std::to_string(frames[i]) + ".png")).string(), diff);
+    EXPECT_GT(iou, 0.95) << "frame " << frame;
+
+    // Normals inside the face.
+    const std::vector<glm::vec3> reference = normal_pass(rf.positions, face, cam, kSize);
+    const std::vector<Box> boxes = {
+        fp_box("lips", [] { auto v = fp_range(8, 1, 10); auto w = fp_range(2, 2, 9); v.insert(v.end(), w.begin(), w.end()); return v; }(),
+               face, rf.positions, cam, kSize, pad),
+        fp_box("left eye", fp_range(3, 1, 14), face, rf.positions, cam, kSize, pad),
+        fp_box("brows", fp_range(4, 1, 6), face, rf.positions, cam, kSize, pad)};
+    std::printf("%s frame %d (t = %.2f s): silhouette overlap %.4f; mean normal angle", face_name.c_str(), frame,
+                frame / 25.0, iou);
+    for (int file = 0; file < 2; ++file) {
+      const Image normals = frame_image(file, "normal", i);
+      std::printf(file == 0 ? "" : "; broken file");
+      for (const Box& box : boxes) {
+        if (box.x1 < box.x0) continue;
+        long pixels = 0;
+        double share = 0.0;
+        const double angle = mean_angle(normals, reference, box, kSize, &pixels, &share);
+        std::printf(" %s %.2f deg (%ld px, %.1f%% over 10 deg)", box.name.c_str(), angle, pixels, 100.0 * share);
+        if (file == 0) {
+          EXPECT_GT(pixels, 50) << box.name << " frame " << frame;
+          EXPECT_LT(angle, kMaxMeanAngleDeg) << box.name << " frame " << frame;
+          EXPECT_LT(share, kMaxShareOver10) << box.name << " frame " << frame;
+          worst_good = std::max(worst_good, angle);
+          worst_share = std::max(worst_share, share);
+        } else if (box.name == "lips" && frame == 12) {
+          broken_lips = angle;
+          broken_share = share;
+        }
+      }
+      if (keep) (void)player::write_png((dir / ("threejs_normal_" + std::to_string(file) + "_" + std::to_string(frame) + ".png")).string(), normals);
+    }
+    std::printf("\n");
+    if (keep) {
+      Image ref = ours;
+      for (size_t p = 0; p < reference.size(); ++p)
+        for (int c = 0; c < 3; ++c)
+          ref.rgba[p * 4 + static_cast<size_t>(c)] =
+              reference[p] == glm::vec3(0.0f) ? 0 : static_cast<std::uint8_t>(std::lround(127.5 * (reference[p][c] + 1.0)));
+      (void)player::write_png((dir / ("ours_normal_" + std::to_string(frame) + ".png")).string(), ref);
+      (void)player::write_png((dir / ("ours_" + std::to_string(frame) + ".png")).string(), ours);
+      (void)player::write_png((dir / ("threejs_" + std::to_string(frame) + ".png")).string(), theirs);
+      (void)player::write_png((dir / ("diff_" + std::to_string(frame) + ".png")).string(), diff);
     }
   }
-  if (std::getenv("FBA_KEEP_THREEJS"))
+  std::printf("worst mean normal angle %.2f deg (limit %.1f), %.1f%% over 10 deg (limit %.0f%%); broken lip target at "
+              "frame 12: %.2f deg, %.1f%%\n",
+              worst_good, kMaxMeanAngleDeg, 100.0 * worst_share, 100.0 * kMaxShareOver10, broken_lips,
+              100.0 * broken_share);
+  EXPECT_GT(broken_lips, kMaxMeanAngleDeg) << "a wrong lip target does not fail the normal check";
+  EXPECT_GT(broken_share, kMaxShareOver10) << "a wrong lip target does not fail the normal check";
+  if (keep)
     std::printf("images kept in %s\n", dir.c_str());
   else
     fs::remove_all(dir);
