@@ -21,10 +21,16 @@ add_library(fba_player
   render/video.cpp
   gltf/gltf_writer.cpp
   gltf/gltf_export.cpp
+  gltf/html_viewer.cpp
   playback/playback.cpp
   playback/conform.cpp
 )
 add_library(fba::player ALIAS fba_player)
+# Where fbaplayer export --html finds three.js (player/gltf/html_viewer.h).
+include(GNUInstallDirs)
+set_property(SOURCE gltf/html_viewer.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  "FBA_THREEJS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}/tests/threejs/node_modules/three\""
+  "FBA_THREEJS_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/fba/three\"")
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
 target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings ZLIB::ZLIB TinyGLTF::TinyGLTF Threads::Threads)
 

@@ -89,3 +89,5 @@ add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "open_jaw=512")
 fba_add_test(test_gltf_blender test_gltf_blender.cpp)
 add_dependencies(test_gltf_blender fbaplayer)
+fba_add_test(test_gltf_html test_gltf_html.cpp)
+add_dependencies(test_gltf_html fbaplayer)

@@ -13,6 +13,7 @@
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
 #include "player/io/face_io.h"
+#include "player/gltf/html_viewer.h"
 #include "player/gltf/gltf_export.h"
 #include "player/playback/playback.h"
 
@@ -22,9 +23,10 @@ namespace {
 constexpr const char* kUsage =
     "usage: fbaplayer export IN --face FACE -o OUT.glb|OUT.gltf [options]\n"
     "  Writes the face, its rig and the stream's animation as a glTF 2.0 file: the\n"
-    "  rig's displacement fields as named morph targets, the head, jaw and eyeball\n"
-    "  joints as a skin, and an animation (named after IN) at the stream's frame\n"
-    "  rate. IN: .fap or .fba. OUT appears only when everything succeeded.\n"
+    "  rig's displacement fields as named morph targets (weights within [0, 1]: a\n"
+    "  signed field is a '<name>' and a '<name>_neg' target), the head, jaw and\n"
+    "  eyeball joints as a skin, and an animation (named after IN) at the stream's\n"
+    "  frame rate. IN: .fap or .fba. OUT appears only when everything succeeded.\n"
     "options:\n"
     "  --face FACE      face .glb/.gltf/.obj/.off/.wrl (default: the bundled Song face)\n"
     "  --fdp FILE       sidecar feature points for the face (.json or Xface .fdp)\n"
@@ -33,7 +35,17 @@ constexpr const char* kUsage =
     "  --fps F          resample to F keys per second (FAP values interpolated linearly)\n"
     "  --baked          one morph target per frame (evaluated positions), no skin:\n"
     "                   for tools without skinning; much larger\n"
-    "  --no-animation   just the rigged face (named morph targets and joints); IN may be omitted\n";
+    "  --no-animation   just the rigged face (named morph targets and joints); IN may be omitted\n"
+    "  --html           also write OUT's name with .html: a page that plays the file in a\n"
+    "                   browser, offline (three.js and the model inside; play/pause, time slider)\n"
+    "  --audio FILE     with --html: the sound track the page plays in sync (linked, not copied)\n"
+    "  --threejs DIR    with --html: the npm package three to embed (default: $FBA_THREEJS_DIR,\n"
+    "                   else the source tree's tests/threejs/node_modules/three)\n"
+    "checked viewers (tests/test_gltf_*.cpp, every CI run): Blender 3.4 (Debian 12; import,\n"
+    "  shape keys + armature evaluated: every vertex within 1e-4 of the head's size of the\n"
+    "  player), three.js r170 in headless Chromium (silhouettes and normals inside the face\n"
+    "  against our renderer; the --html page loads, plays and shows the face), the Khronos\n"
+    "  glTF validator (no errors or warnings).\n";
 
 }  // namespace
 
@@ -41,7 +53,8 @@ int cli_export(const Args& args) {
   ParsedArgs a;
   const std::vector<OptionSpec> specs = {
       {"face", true}, {"fdp", true}, {"output", true, "o"}, {"frames", true},
-      {"fps", true},  {"baked", false}, {"no-animation", false},
+      {"fps", true},  {"baked", false}, {"no-animation", false}, {"html", false}, {"audio", true},
+      {"threejs", true},
   };
   if (int code = 0; !parse_command(args, specs, kUsage, 0, 1, {"output"}, &a, &code)) return code;
   const bool animate = !a.has("no-animation");
@@ -53,6 +66,19 @@ int cli_export(const Args& args) {
   const std::string out_path = *a.get("output");
   if (baked && !animate)
     return report_error(Status::error(Errc::kInvalidArgument, "--baked needs the animation (drop --no-animation)"));
+  const bool html = a.has("html");
+  if (!html && (a.has("audio") || a.has("threejs")))
+    return report_error(Status::error(Errc::kInvalidArgument, "--audio and --threejs go with --html"));
+  if (auto audio = a.get("audio"); audio && !std::filesystem::is_regular_file(*audio))
+    return report_error(Status::error(Errc::kIoError, *audio + ": cannot open (no such file)"));
+  HtmlViewerOptions viewer;
+  if (html) {
+    viewer.three_dir = a.get_or("threejs", find_threejs());
+    if (viewer.three_dir.empty() || !std::filesystem::is_regular_file(viewer.three_dir + "/build/three.module.min.js"))
+      return report_error(Status::error(
+          Errc::kIoError, (viewer.three_dir.empty() ? std::string("--html") : viewer.three_dir) +
+                              ": three.js not found (npm ci --prefix tests/threejs, or --threejs DIR of the npm package three)"));
+  }
   {
     const std::string ext = std::filesystem::path(out_path).extension().string();
     if (ext != ".glb" && ext != ".gltf" && ext != ".GLB" && ext != ".GLTF")
@@ -112,17 +138,29 @@ int cli_export(const Args& args) {
 
   ExportOptions options;
   options.baked = baked;
-  if (Status s = write_gltf_export(face, rig, animate ? &animation : nullptr, options, out_path); !s)
+  std::size_t targets = 0;
+  if (Status s = write_gltf_export(face, rig, animate ? &animation : nullptr, options, out_path, &targets); !s)
     return report_error(s);
   std::error_code ec;
   const auto size = std::filesystem::file_size(out_path, ec);
   if (animate)
     std::printf("%s: %zu keys at %g fps, %zu morph targets%s, %.1f KiB\n", out_path.c_str(), animation.poses.size(),
-                animation.frame_rate, baked ? animation.poses.size() : rig.fields.size(), baked ? " (baked)" : "",
-                ec ? 0.0 : double(size) / 1024.0);
+                animation.frame_rate, targets, baked ? " (baked)" : "", ec ? 0.0 : double(size) / 1024.0);
   else
-    std::printf("%s: rigged face, %zu morph targets, %.1f KiB\n", out_path.c_str(), rig.fields.size(),
+    std::printf("%s: rigged face, %zu morph targets, %.1f KiB\n", out_path.c_str(), targets,
                 ec ? 0.0 : double(size) / 1024.0);
+  if (html) {
+    const std::filesystem::path html_path = std::filesystem::path(out_path).replace_extension(".html");
+    viewer.model_path = out_path;
+    viewer.title = animate ? animation.name : std::filesystem::path(out_path).stem().string();
+    if (auto audio = a.get("audio")) {
+      const std::filesystem::path base = std::filesystem::absolute(html_path).parent_path();
+      viewer.audio_url = std::filesystem::absolute(*audio).lexically_relative(base).generic_string();
+      if (viewer.audio_url.empty()) viewer.audio_url = std::filesystem::absolute(*audio).generic_string();
+    }
+    if (Status s = write_html_viewer(viewer, html_path.string()); !s) return report_error(s);
+    std::printf("%s: viewer page (open it in a browser)\n", html_path.c_str());
+  }
   return 0;
 }
 

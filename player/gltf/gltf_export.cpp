@@ -509,7 +509,7 @@ Status add_animation(const Rig& rig, const ExportAnimation& animation, const Exp
 }  // namespace
 
 Status export_gltf(const Face& face, const Rig& rig, const ExportAnimation* animation, const ExportOptions& options,
-                   std::vector<std::uint8_t>* out) {
+                   std::vector<std::uint8_t>* out, std::size_t* morph_targets) {
   if (Status s = check_inputs(face, rig, animation, options); !s) return s;
   const bool skinned = !options.baked;
   GltfBuilder b(options.generator, options.max_bytes);
@@ -525,11 +525,15 @@ Status export_gltf(const Face& face, const Rig& rig, const ExportAnimation* anim
                          "export: the file would exceed " + std::to_string(options.max_bytes >> 20) + " MiB");
   add_face_scene(face, std::move(scene_nodes), meshes.scene_fps, &b);
   if (Status s = serialise_gltf(b, options.binary, out); !s) return Status::error(s.code, "export: " + s.message);
+  if (morph_targets != nullptr) {
+    *morph_targets = 0;
+    for (std::size_t n : meshes.target_count) *morph_targets += n;
+  }
   return Status::success();
 }
 
 Status write_gltf_export(const Face& face, const Rig& rig, const ExportAnimation* animation, ExportOptions options,
-                         const std::string& path) {
+                         const std::string& path, std::size_t* morph_targets) {
   std::string ext;
   if (const std::size_t dot = path.rfind('.'); dot != std::string::npos && path.find('/', dot) == std::string::npos)
     ext = path.substr(dot);
@@ -541,7 +545,7 @@ Status write_gltf_export(const Face& face, const Rig& rig, const ExportAnimation
   else
     return Status::error(Errc::kInvalidArgument, path + ": the output must end in .glb or .gltf");
   std::vector<std::uint8_t> bytes;
-  if (Status s = export_gltf(face, rig, animation, options, &bytes); !s) {
+  if (Status s = export_gltf(face, rig, animation, options, &bytes, morph_targets); !s) {
     s.message = path + ": " + s.message;
     return s;
   }

@@ -7,10 +7,19 @@
 //     indices, a material (base colour factor, base colour texture embedded as
 //     PNG, metallic 0, roughness 0.8; double-sided only for kOther meshes);
 //   - morph targets: every rig DisplacementField with a part on the mesh, in
-//     Rig::fields order, POSITION deltas in model units per unit weight; a
-//     sparse accessor (no bufferView, so unlisted vertices are 0) when that is
-//     smaller than a dense one. Names in mesh.extras.targetNames (the field
-//     names: "zygomaticus_major_l", "deform_2.2_z", ...); mesh.weights all 0;
+//     Rig::fields order, as one or two targets whose weights stay in [0, 1] at
+//     every key: "<field>" = the field's deltas × s+ and, when the field also
+//     takes negative weights, "<field>_neg" = its deltas × −s−, where s+ (s−)
+//     is the largest positive weight (magnitude of the most negative one) the
+//     field takes in the animation or with any single FAP at ±its default range
+//     (fba/eval/fap_fidelity.h fap_default_range; fold limiting only lowers them);
+//     a field that never moves gives one target, scale 1. So target weight 1
+//     means "this field as far as the FAPs' default ranges or the stream take
+//     it". POSITION deltas in model units per unit weight; a sparse accessor
+//     (no bufferView, so unlisted vertices are 0) when that is smaller than a
+//     dense one. Names in mesh.extras.targetNames, and per target in
+//     mesh.extras.mpeg4.targets [{"field": name, "scale": s}] (field weight =
+//     s × target weight; s < 0 for "_neg"); mesh.weights all 0;
 //   - one skin with the joints `head`, `jaw`, `eye_l`, `eye_r` (Rig::joints
 //     order; head the root and skeleton, the others its children), each node's
 //     extras.mpeg4 naming the feature point it pivots on; node translation =
@@ -20,7 +29,9 @@
 //   - one animation named after the stream: key k at k / frame_rate seconds,
 //     LINEAR samplers: each mesh node's morph weights = Pose::weights, each
 //     joint's translation (pivot − parent pivot + t) and rotation (q) — joint
-//     channels only for joints that move.
+//     channels only for joints that move. Target weights: max(0, w / s) of
+//     the pose's field weight w (exact: at a key only one of a field's two
+//     targets is non-zero, and interpolating them interpolates w).
 //   - the face's roles and feature points in extras.mpeg4 as player/io/gltf_face.h
 //     writes them, so the exported file loads back as a face.
 // Baked export (options.baked): no skin, no rig targets; every key k becomes
@@ -74,15 +85,16 @@ struct ExportOptions {
 // of weights, no keys or a bad frame rate, baked without animation, output over
 // max_bytes), kInvalidMesh (a triangle indexing past its mesh, non-finite
 // positions), kIoError (PNG encoding failed, tinygltf could not serialise).
+// `morph_targets` (optional) gets the number of morph targets written (all meshes).
 Status export_gltf(const fba::Face& face, const fba::Rig& rig, const ExportAnimation* animation,
-                   const ExportOptions& options, std::vector<std::uint8_t>* out);
+                   const ExportOptions& options, std::vector<std::uint8_t>* out, std::size_t* morph_targets = nullptr);
 
 // export_gltf() written atomically to `path` (temp file + rename: nothing
 // appears on error). The container follows the extension: ".glb" binary,
 // ".gltf" JSON (options.binary is ignored). Errors: those of export_gltf,
 // kInvalidArgument for another extension, kIoError naming the path.
 Status write_gltf_export(const fba::Face& face, const fba::Rig& rig, const ExportAnimation* animation,
-                         ExportOptions options, const std::string& path);
+                         ExportOptions options, const std::string& path, std::size_t* morph_targets = nullptr);
 
 // --- Sampling a stream into keys -------------------------------------------
 //
