@@ -110,7 +110,8 @@ TEST(GltfHtml, PagePlaysOfflineAndShowsTheFace) {
   std::string dom;
   for (int attempt = 0; attempt < 3 && dom.find("\"ready\":true") == std::string::npos; ++attempt) {
     fs::remove_all(dir / "profile");
-    ASSERT_EQ(run(chromium(dir / "profile") + "--virtual-time-budget=5000 --dump-dom " + quote("file://" + page.string()) +
+    ASSERT_EQ(run(chromium(dir / "profile") + "--window-size=240,180 --virtual-time-budget=2000 --dump-dom " +
+                  quote("file://" + page.string()) +
                   " > " + quote(dir / "dom.html") + " 2> " + quote(dir / "chromium.log")),
               0)
         << slurp(dir / "chromium.log");
@@ -120,7 +121,7 @@ TEST(GltfHtml, PagePlaysOfflineAndShowsTheFace) {
   const size_t b = dom.find("</pre>", a);
   ASSERT_TRUE(a != std::string::npos && b != std::string::npos) << dom.substr(0, 1000);
   const nlohmann::json state = nlohmann::json::parse(dom.substr(a + 16, b - a - 16));
-  std::printf("page state after 5 s (virtual): %s\n", state.dump().c_str());
+  std::printf("page state after 2 s (virtual): %s\n", state.dump().c_str());
   ASSERT_TRUE(state.at("ready").get<bool>()) << state.dump();
   EXPECT_EQ(state.at("error").get<std::string>(), "");
   EXPECT_NEAR(state.at("duration").get<double>(), 107.0 / 25.0, 1e-3);  // joy.fap: 108 frames at 25 fps

@@ -129,7 +129,12 @@ try {
   key.position.set(-1, 1, 2);
   scene.add(key);
   gltf.scene.traverse((o) => { if (o.isMesh) o.frustumCulled = false; });
-  let camera, controls = null;
+  // Frames are drawn only while playing or after a change; idle, the page does nothing.
+  let camera, controls = null, dirty = true, looping = false, frame = null;
+  const kick = () => {
+    dirty = true;
+    if (!looping && frame) { looping = true; requestAnimationFrame(frame); }
+  };
   if (frag.get('view')) {  // the player's camera (tests)
     camera = new THREE.PerspectiveCamera();
     camera.matrixAutoUpdate = false;
@@ -145,10 +150,12 @@ try {
     controls = new OrbitControls(camera, renderer.domElement);
     controls.target.copy(c);
     controls.update();
+    controls.addEventListener('change', kick);
   }
   addEventListener('resize', () => {
     renderer.setSize(innerWidth, innerHeight);
     if (controls) { camera.aspect = innerWidth / innerHeight; camera.updateProjectionMatrix(); }
+    kick();
   });
   const mixer = new THREE.AnimationMixer(gltf.scene);
   if (gltf.animations.length) {
@@ -167,12 +174,14 @@ try {
     slider.value = String(t);
     clock.textContent = t.toFixed(2) + ' / ' + state.duration.toFixed(2) + ' s';
     state.time = t;
+    kick();
   };
   const play = () => {
     if (t >= state.duration) setTime(0);
     playing = state.playing = true;
     button.textContent = 'Pause';
     last = performance.now();
+    kick();
     if (audio) { audio.currentTime = t; audio.play().catch(() => {}); }  // autoplay may be refused: the clock drives
   };
   const pause = () => {
@@ -184,24 +193,28 @@ try {
   slider.addEventListener('input', () => { setTime(Number(slider.value)); if (audio) audio.currentTime = t; });
   addEventListener('keydown', (e) => { if (e.code === 'Space') { e.preventDefault(); button.click(); } });
   if (frag.get('ui') === '0') document.getElementById('bar').style.display = 'none';
-  const frame = (now) => {
+  frame = (now) => {
     if (playing) {
       if (audio && !audio.paused && !audio.ended && audio.currentTime <= state.duration) setTime(audio.currentTime);
       else setTime(t + (now - last) / 1000);
       if (t >= state.duration) pause();
     }
     last = now;
-    if (controls) controls.update();
-    renderer.render(scene, camera);
+    if (dirty) {
+      renderer.render(scene, camera);
+      dirty = false;
+    }
     report();
-    requestAnimationFrame(frame);
+    if (playing) requestAnimationFrame(frame);
+    else looping = false;
   };
   if (frag.has('t')) { setTime(Number(frag.get('t'))); pause(); } else { setTime(0); play(); }
   renderer.render(scene, camera);
+  dirty = false;
   state.ready = true;
   report();
   document.title = 'ready';
-  requestAnimationFrame(frame);
+  if (playing) { looping = true; requestAnimationFrame(frame); }
 } catch (e) {
   state.error = String(e && e.stack || e);
   report();
