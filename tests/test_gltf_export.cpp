@@ -786,6 +786,10 @@ TEST(GltfExportCli, BadInputFailsWithoutOutput) {
   EXPECT_EQ(run(exe + " export " + quote(stream) + " --face " + quote(face_glb) + " -o " + quote(dir / "x.png")), 2);
   EXPECT_EQ(run(exe + " export " + quote(stream) + " --face " + quote(face_glb)), 2);  // no -o
   EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --bogus"), 2);
+  // --html: its options alone, no three.js there, a missing audio file: nothing written (not even OUT).
+  EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --audio " + quote(stream)), 2);
+  EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --html --threejs " + quote(dir / "none")), 1);
+  EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --html --audio " + quote(dir / "none.wav")), 1);
   EXPECT_NE(run(exe + " export " + quote(stream) + " --face " + quote(face_glb) + " -o " + quote(dir / "no/dir/x.glb")),
             0);
   std::vector<std::string> left;

@@ -328,6 +328,7 @@ TEST(GltfThreejs, RendersTheFaceAsOurRenderer) {
   // Serve the page and the files on localhost.
   const int port = 20000 + static_cast<int>(::getpid() % 20000);
   Server server;
+  std::fflush(stdout);  // the child must not print our buffered lines again
   server.pid = fork();
   ASSERT_GE(server.pid, 0);
   if (server.pid == 0) {
@@ -351,9 +352,9 @@ TEST(GltfThreejs, RendersTheFaceAsOurRenderer) {
       "--use-angle=swiftshader --user-data-dir=" +
       quote(dir / "profile") + " --virtual-time-budget=120000 --dump-dom '" + url + "' > " + quote(dir / "dom.html") +
       " 2> " + quote(dir / "chromium.log");
-  // One retry: on a loaded machine the page can miss chromium's virtual-time budget.
+  // Retries: on a loaded machine the page can miss chromium's virtual-time budget.
   std::string dom;
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  for (int attempt = 0; attempt < 3; ++attempt) {
     fs::remove_all(dir / "profile");
     const int rc = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "chromium failed:\n" << slurp(dir / "chromium.log");

@@ -205,37 +205,50 @@ struct MorphTarget {
 };
 
 // The targets of every mesh (skinned export). Each field with a part on the
-// mesh gives a positive target when it takes positive weights (in the
-// animation or over the default ranges) and a negative one ("<name>_neg") when
-// it takes negative ones, each scaled by the largest such weight, so that every
-// exported weight is in [0, 1]; a field that never moves gives one target of
-// scale 1.
+// mesh gives a positive target when it takes positive weights and a negative
+// one ("<name>_neg") when it takes negative ones: in the animation, or for a
+// rig without one over the FAPs' default ranges; a field the animation never
+// moves keeps one target (positive unless the ranges only drive it negative),
+// so the rig stays complete. Each target is scaled by the largest weight of its
+// sign in the animation and over the default ranges (1 when there is none), so
+// every exported weight is in [0, 1] and a target means the same in every
+// export of a face unless a stream goes past the default ranges.
 std::vector<std::vector<MorphTarget>> plan_morph_targets(const Rig& rig, const ExportAnimation* animation) {
-  std::vector<float> pos, neg;
-  default_range_weights(rig, &pos, &neg);
-  for (std::size_t f = 0; f < rig.fields.size(); ++f) {
-    if (pos[f] < kRangeNoise) pos[f] = 0.0f;
-    if (neg[f] < kRangeNoise) neg[f] = 0.0f;
-  }
+  std::vector<float> range_pos, range_neg;
+  default_range_weights(rig, &range_pos, &range_neg);
+  std::vector<float> file_pos(rig.fields.size(), 0.0f), file_neg(rig.fields.size(), 0.0f);
   if (animation != nullptr)
     for (const Pose& p : animation->poses)
       for (std::size_t f = 0; f < rig.fields.size(); ++f) {
         const float w = p.weights[f];
         if (!std::isfinite(w)) continue;
-        pos[f] = std::max(pos[f], w);
-        neg[f] = std::max(neg[f], -w);
+        file_pos[f] = std::max(file_pos[f], w);
+        file_neg[f] = std::max(file_neg[f], -w);
       }
   std::vector<std::vector<MorphTarget>> targets(rig.neutral.size());
   for (std::size_t f = 0; f < rig.fields.size(); ++f) {
+    const float rp = range_pos[f] >= kRangeNoise ? range_pos[f] : 0.0f;
+    const float rn = range_neg[f] >= kRangeNoise ? range_neg[f] : 0.0f;
+    bool want_pos, want_neg;
+    if (animation != nullptr && (file_pos[f] > 0.0f || file_neg[f] > 0.0f)) {
+      want_pos = file_pos[f] > 0.0f;
+      want_neg = file_neg[f] > 0.0f;
+    } else if (animation == nullptr && (rp > 0.0f || rn > 0.0f)) {
+      want_pos = rp > 0.0f;
+      want_neg = rn > 0.0f;
+    } else {  // never moves here: one target
+      want_neg = rn > 0.0f && rp == 0.0f;
+      want_pos = !want_neg;
+    }
+    const float sp = std::max(file_pos[f], rp), sn = std::max(file_neg[f], rn);
     const DisplacementField& field = rig.fields[f];
     for (const FieldPart& part : field.parts) {
       if (part.vertices.empty()) continue;
       std::vector<MorphTarget>& list = targets[static_cast<std::size_t>(part.mesh)];
       if (!list.empty() && list.back().field == static_cast<int>(f)) continue;  // one part per mesh counts
       const int fi = static_cast<int>(f);
-      if (pos[f] > 0.0f) list.push_back({fi, double(pos[f]), field.name});
-      if (neg[f] > 0.0f) list.push_back({fi, -double(neg[f]), field.name + "_neg"});
-      if (pos[f] == 0.0f && neg[f] == 0.0f) list.push_back({fi, 1.0, field.name});
+      if (want_pos) list.push_back({fi, sp > 0.0f ? double(sp) : 1.0, field.name});
+      if (want_neg) list.push_back({fi, sn > 0.0f ? -double(sn) : -1.0, field.name + "_neg"});
     }
   }
   return targets;

@@ -8,14 +8,16 @@
 //     PNG, metallic 0, roughness 0.8; double-sided only for kOther meshes);
 //   - morph targets: every rig DisplacementField with a part on the mesh, in
 //     Rig::fields order, as one or two targets whose weights stay in [0, 1] at
-//     every key: "<field>" = the field's deltas × s+ and, when the field also
-//     takes negative weights, "<field>_neg" = its deltas × −s−, where s+ (s−)
-//     is the largest positive weight (magnitude of the most negative one) the
-//     field takes in the animation or with any single FAP at ±its default range
-//     (fba/eval/fap_fidelity.h fap_default_range; fold limiting only lowers them);
-//     a field that never moves gives one target, scale 1. So target weight 1
-//     means "this field as far as the FAPs' default ranges or the stream take
-//     it". POSITION deltas in model units per unit weight; a sparse accessor
+//     every key: "<field>" = the field's deltas × s+ when the field takes
+//     positive weights in the animation, "<field>_neg" = its deltas × −s− when
+//     it takes negative ones (a rig without animation: the signs it takes with
+//     any single FAP at ±its default range, fba/eval/fap_fidelity.h
+//     fap_default_range; a field the animation never moves: one target). s+
+//     (s−) is the largest weight of that sign in the animation and over the
+//     default ranges (fold limiting only lowers them), 1 if none. So target
+//     weight 1 means "this field as far as the FAPs' default ranges (or the
+//     stream, if further) take it". POSITION deltas in model units per unit
+//     weight; a sparse accessor
 //     (no bufferView, so unlisted vertices are 0) when that is smaller than a
 //     dense one. Names in mesh.extras.targetNames, and per target in
 //     mesh.extras.mpeg4.targets [{"field": name, "scale": s}] (field weight =
