@@ -31,6 +31,16 @@ include(GNUInstallDirs)
 set_property(SOURCE gltf/html_viewer.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   "FBA_THREEJS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}/tests/threejs/node_modules/three\""
   "FBA_THREEJS_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/fba/three\"")
+# Installed with the files the page embeds, when the npm package is there at configure time.
+set(fba_three "${PROJECT_SOURCE_DIR}/tests/threejs/node_modules/three")
+if(EXISTS "${fba_three}/build/three.module.min.js")
+  install(FILES "${fba_three}/LICENSE" DESTINATION ${CMAKE_INSTALL_DATADIR}/fba/three)
+  install(FILES "${fba_three}/build/three.module.min.js" DESTINATION ${CMAKE_INSTALL_DATADIR}/fba/three/build)
+  foreach(f utils/BufferGeometryUtils.js loaders/GLTFLoader.js controls/OrbitControls.js)
+    get_filename_component(d "${f}" DIRECTORY)
+    install(FILES "${fba_three}/examples/jsm/${f}" DESTINATION ${CMAKE_INSTALL_DATADIR}/fba/three/examples/jsm/${d})
+  endforeach()
+endif()
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
 target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings ZLIB::ZLIB TinyGLTF::TinyGLTF Threads::Threads)
 

@@ -34,7 +34,8 @@ struct HtmlViewerOptions {
 
 // The folder of the local three.js copy: $FBA_THREEJS_DIR when set, else the
 // source tree's tests/threejs/node_modules/three (FBA_SOURCE_DIR at build
-// time), else an installed share/fba/three. Empty when none has
+// time), else an installed share/fba/three (installed with the library when the
+// npm package was there at configure time). Empty when none has
 // build/three.module.min.js.
 std::string find_threejs();
 
