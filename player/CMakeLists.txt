@@ -1,6 +1,6 @@
 # fba_player: files and pixels. Subfolders are subsystems:
 #   io/ face files (glTF, OBJ, OFF, VRML, FDP sidecars)   render/ camera, rasterizer, PNG, video
-#   gltf/ the glTF exporter   playback/ streams -> frames, conformance runs
+#   gltf/ the glTF writer core and exporter   playback/ streams -> frames, conformance runs
 #   cli/ the fbaplayer command line (the executable only, not the installed library)
 add_library(fba_player
   io/image_file.cpp
@@ -19,11 +19,28 @@ add_library(fba_player
   render/text_overlay.cpp
   render/contact_sheet.cpp
   render/video.cpp
+  gltf/gltf_writer.cpp
   gltf/gltf_export.cpp
+  gltf/html_viewer.cpp
   playback/playback.cpp
   playback/conform.cpp
 )
 add_library(fba::player ALIAS fba_player)
+# Where fbaplayer export --html finds three.js (player/gltf/html_viewer.h).
+include(GNUInstallDirs)
+set_property(SOURCE gltf/html_viewer.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  "FBA_THREEJS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}/tests/threejs/node_modules/three\""
+  "FBA_THREEJS_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/fba/three\"")
+# Installed with the files the page embeds, when the npm package is there at configure time.
+set(fba_three "${PROJECT_SOURCE_DIR}/tests/threejs/node_modules/three")
+if(EXISTS "${fba_three}/build/three.module.min.js")
+  install(FILES "${fba_three}/LICENSE" DESTINATION ${CMAKE_INSTALL_DATADIR}/fba/three)
+  install(FILES "${fba_three}/build/three.module.min.js" DESTINATION ${CMAKE_INSTALL_DATADIR}/fba/three/build)
+  foreach(f utils/BufferGeometryUtils.js loaders/GLTFLoader.js controls/OrbitControls.js)
+    get_filename_component(d "${f}" DIRECTORY)
+    install(FILES "${fba_three}/examples/jsm/${f}" DESTINATION ${CMAKE_INSTALL_DATADIR}/fba/three/examples/jsm/${d})
+  endforeach()
+endif()
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
 target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings ZLIB::ZLIB TinyGLTF::TinyGLTF Threads::Threads)
 

@@ -4,8 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-# The Khronos glTF validator and three.js (npm registry) for the export tests;
-# the set-up installs chromium, so nothing skips.
+# The Khronos glTF validator and three.js (npm registry) for the export tests
+# (three.js runs in Debian's chromium, which the setup installs).
 npm ci --prefix tests/gltf_validator --no-audit --no-fund --loglevel=error
 npm ci --prefix tests/threejs --no-audit --no-fund --loglevel=error
 bash scripts/build.sh -DFBA_BUILD_TESTS=ON "$@"
