@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   ffmpeg pngcheck time
+  python3-numpy
 )
 # Node.js + npm run the Khronos glTF validator in the tests; keep a Node.js
 # that is already installed (e.g. from NodeSource, which bundles npm).

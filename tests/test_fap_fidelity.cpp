@@ -176,14 +176,32 @@ TEST(FapFidelityCli, JsonHasTheIssueFormat) {
   ASSERT_EQ(j.size(), rows.size());
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& o = j[i];
-    ASSERT_EQ(o.size(), 8u) << o.dump();
-    for (const char* key : {"fap", "name", "fp", "value", "target", "moved", "cosine", "ok"}) EXPECT_TRUE(o.contains(key)) << key;
+    ASSERT_EQ(o.size(), rows[i].reason.empty() ? 10u : 11u) << o.dump();
+    for (const char* key : {"fap", "name", "fp", "value", "target", "moved", "cosine", "ok", "muscle_share", "drive"})
+      EXPECT_TRUE(o.contains(key)) << key;
     EXPECT_EQ(o["fap"].get<int>(), rows[i].fap);
     EXPECT_EQ(o["name"].get<std::string>(), fap_info(rows[i].fap).name);
     EXPECT_EQ(o["fp"].get<std::string>(), to_string(rows[i].fp));
     EXPECT_DOUBLE_EQ(o["value"].get<double>(), rows[i].value);
     EXPECT_NEAR(o["target"].get<double>(), rows[i].target, 1e-5 * (1 + std::abs(rows[i].target)));
-    EXPECT_EQ(o["ok"].get<bool>(), rows[i].ok);
+    // Rows the face cannot show: "ok": null and the reason.
+    if (!rows[i].shown) {
+      EXPECT_TRUE(o["ok"].is_null()) << o.dump();
+      EXPECT_FALSE(o["reason"].get<std::string>().empty()) << o.dump();
+    } else {
+      EXPECT_EQ(o["ok"].get<bool>(), rows[i].ok);
+    }
+    // The drive: its fields and shares, whose muscle part is muscle_share.
+    ASSERT_EQ(o["drive"].size(), rows[i].drive.size()) << o.dump();
+    double muscle = 0.0;
+    for (size_t k = 0; k < rows[i].drive.size(); ++k) {
+      EXPECT_EQ(o["drive"][k]["field"].get<std::string>(), rows[i].drive[k].field);
+      if (o["drive"][k]["muscle"].get<bool>()) muscle += o["drive"][k]["share"].get<double>();
+    }
+    if (std::isfinite(rows[i].muscle_share))
+      EXPECT_NEAR(o["muscle_share"].get<double>(), muscle, 1e-4) << o.dump();
+    else
+      EXPECT_TRUE(o["muscle_share"].is_null()) << o.dump();
   }
 }
 

@@ -86,7 +86,8 @@ TEST(MuscleTable, PaperRowsAsPrinted) {
 TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
   const std::set<std::string> changed = {"zygomaticus_major_r", "zygomaticus_major_l", "depressor_anguli_oris_r",
                                          "depressor_anguli_oris_l", "mentalis_r", "mentalis_l", "cheek_inf_r",
-                                         "cheek_inf_l", "cheek_center_r", "cheek_center_l", "cheek_sup_r", "cheek_sup_l"};
+                                         "cheek_inf_l", "cheek_center_r", "cheek_center_l", "cheek_sup_r", "cheek_sup_l",
+                                         "orbicularis_oculi_r", "orbicularis_oculi_l"};
   for (int i = 0; i < kNumMuscles; ++i) {
     const MuscleDef& p = muscle_table(MuscleVariant::kPaper)[i];
     const MuscleDef& c = muscle_table(MuscleVariant::kCorrected)[i];
@@ -269,7 +270,7 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
     const MuscleDef& def = muscle_table(variant)[mi.def];
     const DisplacementField& f = rig.fields[mi.field];
     const FieldPart& part = f.parts[0];
-    std::string why;
+    std::string why, why_note;
     if (part.vertices.empty()) why += " empty";
     // Direction: towards AP (linear) or the epicentre (sphincter), at every vertex.
     int wrong = 0;
@@ -280,14 +281,26 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
     }
     if (wrong) why += " " + std::to_string(wrong) + " vertices pushed away";
     // Cuts: no vertex across the mouth or in an eyelid it must not move.
-    int crossed = 0;
+    // A corner muscle (insertion at a lip corner) carries the other lip along
+    // at the commissure, within 0.75 muscle lengths of the insertion
+    // (carry_field_across_commissure); never farther.
+    const bool corner = mi.kind == MuscleKind::kLinear && is_lip_corner_insertion(def.key[1]);
+    const Region other_lip = def.cut == ZoneCut::kAboveMouth ? Region::kLowerLip : Region::kUpperLip;
+    int crossed = 0, carried = 0;
     for (std::uint32_t v : part.vertices) {
       const Region r = rig.regions.label[v];
+      if (corner && r == other_lip &&
+          glm::length(glm::dvec3(skin.positions[v]) - mi.linear.insertion) <=
+              0.75 * glm::length(mi.linear.insertion - mi.linear.attachment)) {
+        ++carried;
+        continue;
+      }
       if (!region_allowed(def.cut, def.side, r)) ++crossed;
       if (mi.half == SphincterHalf::kUpper && (r == Region::kLowerLidL || r == Region::kLowerLidR)) ++crossed;
       if (mi.half == SphincterHalf::kLower && (r == Region::kUpperLidL || r == Region::kUpperLidR)) ++crossed;
     }
     if (crossed) why += " " + std::to_string(crossed) + " vertices across an opening";
+    if (carried) why_note = ", " + std::to_string(carried) + " carried across the commissure";
     // Full contraction: the peak displacement is kFullContraction (10%) of the muscle's size
     // (its length L, or the sphincter's semi-major axis), about what a real facial
     // muscle shortens; no triangle may flip.
@@ -318,7 +331,7 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
     }
     char buf[300];
     std::snprintf(buf, sizeof buf, "  %-28s zone %4zu (paper %4zu, %3d outside its region)%s\n", f.name.c_str(),
-                  part.vertices.size(), mi.paper_zone.size(), paper_leaks, (why.empty() ? " ok" + flip_note : why + flip_note).c_str());
+                  part.vertices.size(), mi.paper_zone.size(), paper_leaks, (why.empty() ? " ok" + why_note + flip_note : why + flip_note).c_str());
     report += buf;
     if (!why.empty()) ++failing;
   }

@@ -102,6 +102,43 @@ int count_flipped_skinned(const Rig& rig, const Pose& pose, int mesh, const std:
 
 int fap_test_value(int n) { return fap_default_range(n) / 4; }
 
+// Based on: the linearity of the rig in the field weights (Wang summation):
+// the FP's motion is the sum of each term's gain·|v|·delta at the FP.
+double fap_drive_shares(const Rig& rig, int n, double v, int mesh, int vertex, std::vector<DriveShare>* out) {
+  out->clear();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (n < 1 || n > kNumFaps || v == 0.0) return kNaN;
+  const FapInfo& f = fap_info(n);
+  const FapDrive& drive = rig.drives[n - 1];
+  if (drive.action != FapAction::kFields || f.motion != Motion::kTranslation || f.axis == Axis::kNone) return kNaN;
+  const glm::dvec3 e = axis_vector(f.axis) * static_cast<double>(f.sign);
+  const double target = v * rig.fapu.unit(f.unit);  // along e
+  if (!(std::abs(target) > 0.0)) return kNaN;
+  const auto& terms = v > 0 ? drive.positive : drive.negative;
+  double muscle = 0.0;
+  for (const FapTerm& t : terms) {
+    if (t.field >= rig.fields.size()) continue;
+    const DisplacementField& field = rig.fields[t.field];
+    glm::dvec3 d(0.0);
+    for (const FieldPart& p : field.parts) {
+      if (p.mesh != mesh) continue;
+      auto it = std::lower_bound(p.vertices.begin(), p.vertices.end(), static_cast<std::uint32_t>(vertex));
+      if (it != p.vertices.end() && *it == static_cast<std::uint32_t>(vertex))
+        d = glm::dvec3(p.deltas[it - p.vertices.begin()]);
+    }
+    d *= static_cast<double>(t.gain) * std::abs(v);
+    DriveShare s;
+    s.field = field.name;
+    s.muscle = field.kind == FieldKind::kMuscle;
+    const double along = glm::dot(d, e);
+    s.share = along / target;
+    s.off_axis = glm::length(d - along * e) / std::abs(target);
+    if (s.muscle) muscle += s.share;
+    out->push_back(std::move(s));
+  }
+  return muscle;
+}
+
 Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows, bool limit_folds) {
   if (Status s = check_rig_matches(face, rig); !s) return s;
   RigFrame frame = make_frame(rig);
@@ -128,6 +165,7 @@ Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFi
         continue;
       }
       row.shown = true;
+      row.muscle_share = fap_drive_shares(rig, n, row.value, mesh, vertex, &row.drive);
       values.clear();
       values.set(n, row.value);
       animate(rig, values, &frame);

@@ -30,6 +30,7 @@
 // Units: model units and radians (as the JSON of `fbaplayer eval`).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,17 @@ namespace fba {
 int fap_default_range(int n);
 int fap_test_value(int n);
 
+// One field of a FAP drive and its share of the FP's motion along the FAP's
+// axis at the test value (fap_drive_shares): share = (gain·|v|·D(FP))·e / (target
+// motion along e), so the shares of a drive sum to moved/target on the neutral
+// mesh; `off_axis` = |the field's motion at the FP across the axis| / |target|.
+struct DriveShare {
+  std::string field;   // the field's name ("zygomaticus_major_l", "deform_2.4_x")
+  bool muscle = false; // FieldKind::kMuscle
+  double share = 0;    // of the on-axis target motion
+  double off_axis = 0; // off-axis motion at the FP / |target|
+};
+
 struct FapFidelityRow {
   int fap = 0;
   double value = 0;   // FAPU counts (or AU)
@@ -56,7 +68,18 @@ struct FapFidelityRow {
   bool ok = false;
   int folded = 0;      // skin triangles the fold limiter found folded (and scaled back) at this value
   std::string reason;  // why not shown / not ok; empty when ok
+  // Field drives (translation FAPs): the fields at the test value and the sum of
+  // the muscle fields' shares (NaN for joint drives and rows not shown).
+  std::vector<DriveShare> drive;
+  double muscle_share = std::numeric_limits<double>::quiet_NaN();
 };
+
+// The fields FAP n moves at value v (FAPU counts, v != 0) and their shares of
+// the motion of FP `fp` (mesh, vertex) along the FAP's axis, on the neutral
+// mesh (the drive is linear in the weights; no joint, no fold limiter).
+// Returns the muscle fields' total share (NaN when the FAP is not field-driven
+// or the target is 0).
+double fap_drive_shares(const Rig& rig, int n, double v, int mesh, int vertex, std::vector<DriveShare>* out);
 
 // Evaluates every FAP 3..68 on the rig at +v and (bidirectional) -v, each FAP
 // alone from the neutral face. Rows in FAP order, + before -. Errors: kInvalidArgument

@@ -114,6 +114,7 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
   constexpr double kFoldMargin = 1.25;
   constexpr double kFadeWidth = 2.0;
   constexpr int kFoldIterations = 400;
+  constexpr double kMinApproach = 0.25;
   for (int mi = 0; mi < kNumMuscles; ++mi) {
     const MuscleDef& def = table[mi];
     glm::dvec3 k[3];
@@ -147,24 +148,67 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
       if (part.vertices.empty()) rig.notes.push_back(std::string(def.name) + ": empty zone");
       {
         // The cut: vertices of the paper's zone that the muscle's zone leaves out.
-        // The fade is kFadeWidth times as wide as the largest of them would move
-        // at full contraction: a raised-cosine ramp of width W has slope at most
-        // π/(2W), so skin pulled towards the cut compresses by at most π/4 < 1
-        // and cannot fold.
+        // The other lip (across the mouth from the muscle's own side) is not a
+        // cut to fade towards: the field moves its own lip fully up to the
+        // opening, and at the commissure, where the lips join, the other lip is
+        // carried along by a ramp (carry_field_across_commissure); fading
+        // towards it zeroed exactly the lip corners the corner muscles move.
+        // Every other cut (the lids, unconnected islands) fades: kFadeWidth
+        // times as wide as the largest cut vertex would move at full
+        // contraction, so a raised-cosine ramp of width W (slope at most
+        // π/(2W)) compresses skin pulled towards the cut by at most π/4 < 1.
+        // Carried across: only the corner muscles, whose insertion is a lip
+        // corner (zygomaticus major, depressor anguli oris); the others raise
+        // or lower their own lip and fade towards the other one.
+        const bool corner_muscle = is_lip_corner_insertion(def.key[1]);
+        const Region other = !corner_muscle                    ? Region::kNone
+                             : def.cut == ZoneCut::kAboveMouth ? Region::kLowerLip
+                             : def.cut == ZoneCut::kBelowMouth ? Region::kUpperLip
+                                                               : Region::kNone;
         std::vector<char> in(skin.positions.size(), 0);
         for (std::uint32_t v : part.vertices) in[rig.skin_topology.canon(v)] = 1;
-        std::vector<std::uint32_t> cut;
-        double cut_max = 0.0, zone_max = 0.0;
+        std::vector<std::uint32_t> cut, across;
+        std::vector<glm::vec3> across_deltas;
+        double cut_max = 0.0, across_max = 0.0, zone_max = 0.0;
         for (const glm::vec3& d : part.deltas) zone_max = std::max(zone_max, static_cast<double>(glm::length(d)));
-        for (std::uint32_t v : inst.paper_zone)
-          if (!in[rig.skin_topology.canon(v)]) {
-            cut.push_back(v);
-            cut_max = std::max(cut_max, glm::length(displacement(inst.linear, glm::dvec3(skin.positions[v]))));
+        for (std::uint32_t v : inst.paper_zone) {
+          if (in[rig.skin_topology.canon(v)]) continue;
+          const glm::dvec3 d = displacement(inst.linear, glm::dvec3(skin.positions[v]));
+          if (other != Region::kNone && rig.regions.label[v] == other) {
+            if (rig.skin_topology.component[v] < 0 || !(glm::length(d) > 0.0)) continue;
+            across.push_back(v);
+            across_deltas.push_back(glm::vec3(d));
+            across_max = std::max(across_max, glm::length(d));
+            continue;
           }
-        if (zone_max > 0.0 && cut_max > 0.0) {
-          const double width = kFadeWidth * kFullContraction * glm::length(k[1] - k[0]) * cut_max / zone_max;
-          fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, width, &part.deltas);
+          cut.push_back(v);
+          cut_max = std::max(cut_max, glm::length(d));
         }
+        const double full = kFadeWidth * kFullContraction * glm::length(k[1] - k[0]);
+        // Skin pulled away from a cut stretches and cannot fold: the ramp's
+        // width only bounds the compression of skin pulled towards the cut, so
+        // it scales with how much the pull (IP -> AP) points at the cut (the
+        // cut vertices' centroid seen from IP), down to kMinApproach of it.
+        // (Frontalis pulls the brows up, away from the lids: the brows move
+        // fully instead of sitting in a ramp as wide as the brow's lift.)
+        // Only for the brow muscles: the cheek muscles, pulled away from the
+        // lips, stretched the skin at the narrower ramp (MediaPipe's puff_cheek
+        // fell back to its deformer).
+        double approach = 1.0;
+        if (!cut.empty() && def.cut == ZoneCut::kAboveEyes) {
+          glm::dvec3 centroid(0.0);
+          for (std::uint32_t v : cut) centroid += glm::dvec3(skin.positions[v]);
+          centroid /= static_cast<double>(cut.size());
+          const glm::dvec3 to_cut = centroid - k[1], pull = k[0] - k[1];
+          if (glm::length(to_cut) > 0.0 && glm::length(pull) > 0.0)
+            approach = std::clamp(glm::dot(glm::normalize(to_cut), glm::normalize(pull)), kMinApproach, 1.0);
+        }
+        if (zone_max > 0.0 && across_max > 0.0)
+          carry_field_across_commissure(skin, rig.skin_topology, rig.regions, other, across, across_deltas,
+                                        full * across_max / zone_max, &part.vertices, &part.deltas);
+        if (zone_max > 0.0 && cut_max > 0.0)
+          fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, approach * full * cut_max / zone_max,
+                             &part.deltas);
       }
       relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
                         kFullContraction * glm::length(k[1] - k[0]), kFoldMargin, kFoldIterations, &part.deltas);
@@ -196,7 +240,8 @@ Status build_rig(const Face& face, const RigOptions& options, Rig* out) {
         FieldPart part;
         part.mesh = rig.skin_mesh;
         for (std::uint32_t v : compute_zone(skin, rig.skin_topology, rig.regions, sm, half, def.cut, def.side)) {
-          const glm::dvec3 d = displacement(sm, glm::dvec3(skin.positions[v]), half);
+          // The zone tells the halves apart (by the lid labels when the face has them).
+          const glm::dvec3 d = displacement(sm, glm::dvec3(skin.positions[v]), SphincterHalf::kWhole);
           if (glm::length(d) <= 0.0) continue;
           part.vertices.push_back(v);
           part.deltas.push_back(glm::vec3(d));

@@ -382,16 +382,21 @@ struct Builder {
         }
       }
     double worst = 0.0;
+    // Edges shorter than the fold test's smallest checked triangle (Song's
+    // slivers at the lip corners, fold_min_edge) are not checked either: they
+    // stretch by a large ratio over a distance nobody sees.
+    if (strain_min_edge < 0.0) strain_min_edge = fold_min_edge(rig.neutral[rig.skin_mesh], rig.triangles[rig.skin_mesh]);
     for (const TopoEdge& e : topo.edges) {
       if (crosses_opening(rig.regions.label[e.a], rig.regions.label[e.b])) continue;
       const double len = glm::length(glm::dvec3(skin.positions[e.a]) - glm::dvec3(skin.positions[e.b]));
-      if (!(len > 0.0)) continue;
+      if (!(len > 0.0) || len < strain_min_edge) continue;
       worst = std::max(worst, glm::length(scratch[e.a] - scratch[e.b]) / len);
     }
     return worst;
   }
   std::vector<glm::dvec3> scratch;
   std::vector<char> seen_scratch;
+  double strain_min_edge = -1.0;
 
   // Smallest amplitude a in (0, cap] (FAPU counts) at which the fields
   // Σ gain·D, scaled by a, fold a triangle of any mesh they move, by the fold
@@ -818,7 +823,7 @@ glm::dvec3 fap_target_displacement(const Fapu& fapu, int n, double v) {
 // senses from fba/standard/fap_table.h).
 Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* rig) {
   if (!rig || rig->skin_mesh < 0) return Status::error(Errc::kInvalidArgument, "calibrate_fap_mapping: rig has no skin");
-  Builder b{face, options, *rig, {}, {}, {}, {}, {}, {}};
+  Builder b{face, options, *rig, {}, {}, -1.0, {}, {}, {}, {}};
   const int tongue = face.find_mesh(MeshRole::kTongue);
 
   for (int n = 3; n <= kNumFaps; ++n) {

@@ -95,7 +95,11 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
   for (size_t v = 0; v < n; ++v) {
     const glm::dvec3 p = skin.positions[v];
     if (topo.component[v] < 0) continue;  // used by no triangle
-    if (!in_zone(m, p, half)) continue;
+    // With lid labels the halves are told apart by them (the plane through
+    // EP across v tilts with the lower lid's fold 3.9, and puts a protruding
+    // upper lid margin on the lower side): the whole ellipsoid, then the labels.
+    const bool by_label = cut == ZoneCut::kEyelids && eye_labels;
+    if (!in_zone(m, p, by_label ? SphincterHalf::kWhole : half)) continue;
     const Region r = regions.label[v];
     if (cut == ZoneCut::kEyelids && eye_labels) {
       if (!region_allowed(cut, side, r)) continue;
@@ -196,6 +200,67 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
   for (size_t i = 0; i < vertices.size(); ++i) {
     const double t = std::min(g[topo.canon(vertices[i])] / width, 1.0);
     (*deltas)[i] *= static_cast<float>(0.5 * (1.0 - std::cos(kPi * t)));
+  }
+}
+
+// Based on: Dijkstra's shortest paths over the mesh edges (as geodesic_from,
+// with the lip seam's edges left out) and the raised-cosine ramp bound of
+// fade_field_at_cuts.
+void carry_field_across_commissure(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
+                                   Region other, const std::vector<std::uint32_t>& other_vertices,
+                                   const std::vector<glm::vec3>& other_deltas, double width,
+                                   std::vector<std::uint32_t>* vertices, std::vector<glm::vec3>* deltas) {
+  if (vertices->empty() || other_vertices.empty() || !(width > 0.0)) return;
+  const std::uint32_t n = topo.num_vertices;
+  std::vector<char> in_field(n, 0), allowed(n, 0);
+  for (std::uint32_t v : *vertices) in_field[topo.canon(v)] = 1;
+  for (std::uint32_t v : other_vertices)
+    if (!in_field[topo.canon(v)] && regions.label[v] == other) allowed[topo.canon(v)] = 1;
+  auto seam = [&](std::uint32_t a, std::uint32_t b) {
+    const Region ra = regions.label[a], rb = regions.label[b];
+    return (ra == Region::kUpperLip && rb == Region::kLowerLip) || (ra == Region::kLowerLip && rb == Region::kUpperLip);
+  };
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::uint32_t c = 0; c < n; ++c)
+    if (in_field[c] && topo.canon(c) == c)
+      for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb)
+        if (allowed[*nb] && !seam(c, *nb)) {
+          g[c] = 0.0;
+          queue.push({0.0, c});
+          break;
+        }
+  while (!queue.empty()) {
+    const auto [d, c] = queue.top();
+    queue.pop();
+    if (d > g[c] || d >= width) continue;
+    for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
+      if (!allowed[*nb] || seam(c, *nb)) continue;
+      const double nd = d + glm::length(glm::dvec3(skin.positions[*nb]) - glm::dvec3(skin.positions[c]));
+      if (nd < g[*nb]) {
+        g[*nb] = nd;
+        queue.push({nd, *nb});
+      }
+    }
+  }
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<std::pair<std::uint32_t, glm::vec3>> merged;
+  merged.reserve(vertices->size() + other_vertices.size());
+  for (size_t i = 0; i < vertices->size(); ++i) merged.push_back({(*vertices)[i], (*deltas)[i]});
+  for (size_t i = 0; i < other_vertices.size(); ++i) {
+    const std::uint32_t c = topo.canon(other_vertices[i]);
+    if (!allowed[c] || !(g[c] < width)) continue;
+    const double w = 0.5 * (1.0 + std::cos(kPi * g[c] / width));
+    if (w <= 0.0) continue;
+    merged.push_back({other_vertices[i], static_cast<float>(w) * other_deltas[i]});
+  }
+  std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  vertices->clear();
+  deltas->clear();
+  for (const auto& [v, d] : merged) {
+    vertices->push_back(v);
+    deltas->push_back(d);
   }
 }
 

@@ -61,6 +61,23 @@ std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& top
 void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
                         const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas);
 
+// Carries a field cut at the mouth across the commissure: a muscle that may not
+// move `other` (the lip across the opening from its own side) keeps its full
+// field on its own side up to the opening's edge, and where the lips join (the
+// lip corners, the commissure band no lip label claims) the other lip follows
+// with a raised-cosine ramp ½(1 + cos(π·min(g/width, 1))) of its analytic
+// delta (`other_deltas` of `other_vertices`), g the shortest edge path from the
+// field's vertices through `other`'s vertices, never along an edge joining the
+// two lips (a closed mouth's seam, meant to stretch). So the lip corner moves
+// fully with the corner muscles, the other lip is carried along near the corner
+// only, and the ramp (slope ≤ π/(2·width)) compresses that lip by at most π/4
+// of what the corner moves over width. Appends the reached vertices (delta 0
+// beyond the ramp is left out) and keeps `vertices` ascending.
+void carry_field_across_commissure(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
+                                   Region other, const std::vector<std::uint32_t>& other_vertices,
+                                   const std::vector<glm::vec3>& other_deltas, double width,
+                                   std::vector<std::uint32_t>* vertices, std::vector<glm::vec3>* deltas);
+
 // Relaxes a field (deltas of `vertices`, a zone) until no skin triangle folds
 // at weights up to `max_weight`: a triangle folds at weight k when its normal
 // turns by more than 90° (n0 · n(k) < 0, n(k) the normal of the triangle moved

@@ -101,6 +101,14 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   row("cheek_center_l").key = {kKInfL, P(5, 1), P(2, 13)};
   row("cheek_sup_r").key = {kKSupR, P(5, 2) + (P(5, 4) - P(5, 2)) / 2, P(5, 4)};
   row("cheek_sup_l").key = {kKSupL, P(5, 1) + (P(5, 3) - P(5, 1)) / 2, P(5, 3)};
+  // Orbicularis oculi: the printed epicentre, midway between the eye corners,
+  // lies deep in the socket on faces whose corners are the eye loop's x
+  // extremes (Song: 9 mm behind the lid margins), so the lids were pulled into
+  // the eyeball and the margins 3.1/3.3 sat near the ellipsoid's rim. The
+  // epicentre is the middle of the lid margins, (3.1 + 3.3)/2: the margins meet
+  // there when the lids close.
+  row("orbicularis_oculi_r").key[2] = (P(3, 2) + P(3, 4)) / 2;
+  row("orbicularis_oculi_l").key[2] = (P(3, 1) + P(3, 3)) / 2;
   return t;
 }
 
@@ -146,6 +154,12 @@ std::string to_string(const FpCombination& c) {
 
 const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant) {
   return variant == MuscleVariant::kPaper ? kPaper : kCorrected;
+}
+
+bool is_lip_corner_insertion(const FpCombination& c) {
+  if (c.count != 1 || c.coef[0] != 1.0) return false;
+  const FpId f = c.fp[0];
+  return f == FpId{8, 3} || f == FpId{8, 4} || f == FpId{2, 4} || f == FpId{2, 5};
 }
 
 int find_muscle(const char* name) {

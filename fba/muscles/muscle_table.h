@@ -111,6 +111,11 @@ constexpr int kNumMuscles = 31;
 // 6 cheek (3 per side), 3 sphincters (oculi right, oculi left, oris).
 const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant);
 
+// True when the key point is one of the lip corners (8.3, 8.4, 2.4, 2.5) alone:
+// the insertion of a corner muscle (zygomaticus major and depressor anguli oris
+// in the corrected table), whose field moves the commissure where the lips join.
+bool is_lip_corner_insertion(const FpCombination& c);
+
 // Index of a muscle by name in muscle_table(), or -1.
 int find_muscle(const char* name);
 

@@ -1,5 +1,6 @@
 // fbaplayer eval FACE [--json] [--variant corrected|paper] [--extremes]: the FAP
 // fidelity table of issue 6 (fba/eval/fap_fidelity.h).
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -22,7 +23,10 @@ constexpr const char* kUsage =
     "  cosine = direction cosine with the axis (model units); rotations in radians.\n"
     "  ok: within 10% (rotations 5%) and cosine >= 0.95.\n"
     "  --json      one object per FAP and sign: {\"fap\":N,\"name\":..,\"fp\":\"x.y\",\"value\":v,\n"
-    "              \"target\":t,\"moved\":m,\"cosine\":c,\"ok\":true}, as a JSON array\n"
+    "              \"target\":t,\"moved\":m,\"cosine\":c,\"ok\":true,\"muscle_share\":s,\n"
+    "              \"drive\":[{\"field\":..,\"muscle\":b,\"share\":s,\"off_axis\":o}]}, as a JSON array;\n"
+    "              rows the face cannot show: \"ok\":null and a \"reason\"; muscle_share null\n"
+    "              when the FAP is not driven by fields (share: of the FP's on-axis target motion)\n"
     "  --variant   muscle key points: corrected (default) or paper (Tables 1-2 as printed)\n"
     "  --extremes  also check every FAP at its range extremes (flips, exploded vertices)\n";
 
@@ -52,13 +56,33 @@ int cli_eval(const Args& args) {
     if (Status s = check_fap_extremes(face, rig, &extremes); !s) return report_error(s);
 
   if (a.has("json")) {
+    auto escaped = [](const std::string& in) {
+      std::string o;
+      for (char c : in) {
+        if (c == '"' || c == '\\') o += '\\';
+        if (static_cast<unsigned char>(c) >= 0x20) o += c;
+      }
+      return o;
+    };
+    auto number = [](double x) {
+      if (!std::isfinite(x)) return std::string("null");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", x);
+      return std::string(buf);
+    };
     std::printf("[\n");
     for (size_t i = 0; i < rows.size(); ++i) {
       const FapFidelityRow& r = rows[i];
+      std::string drive;
+      for (const DriveShare& d : r.drive)
+        drive += std::string(drive.empty() ? "" : ",") + "{\"field\":\"" + escaped(d.field) + "\",\"muscle\":" +
+                 (d.muscle ? "true" : "false") + ",\"share\":" + number(d.share) + ",\"off_axis\":" + number(d.off_axis) + "}";
       std::printf("{\"fap\":%d,\"name\":\"%s\",\"fp\":\"%s\",\"value\":%.6g,\"target\":%.6g,\"moved\":%.6g,"
-                  "\"cosine\":%.6g,\"ok\":%s}%s\n",
+                  "\"cosine\":%.6g,\"ok\":%s,\"muscle_share\":%s,\"drive\":[%s]%s}%s\n",
                   r.fap, fap_info(r.fap).name, to_string(r.fp).c_str(), r.value, r.target, r.moved, r.cosine,
-                  r.ok ? "true" : "false", i + 1 < rows.size() ? "," : "");
+                  !r.shown ? "null" : r.ok ? "true" : "false", number(r.muscle_share).c_str(), drive.c_str(),
+                  r.reason.empty() ? "" : (",\"reason\":\"" + escaped(r.reason) + "\"").c_str(),
+                  i + 1 < rows.size() ? "," : "");
     }
     std::printf("]\n");
     return 0;

@@ -167,6 +167,8 @@ int cli_muscles(const Args& args) {
   if (Status s = write_png(a.get_or("image", ""), img); !s) return report_error(s);
   if (!a.has("quiet")) {
     for (const std::string& n : rig.notes) std::printf("note: %s\n", n.c_str());
+    for (int n = 3; n <= kNumFaps; ++n)
+      if (!rig.drives[n - 1].note.empty()) std::printf("drive %d: %s\n", n, rig.drives[n - 1].note.c_str());
     std::printf("wrote %s (%d muscle fields, %s key points)\n", a.get_or("image", "").c_str(), drawn, variant.c_str());
   }
   return 0;

@@ -223,6 +223,17 @@ void check_field(const Face& face, const Rig& rig, const MuscleDef& def, int fie
   int outside = 0, other_mesh = 0, wrong_side = 0, towards_bad = 0, moved = 0;
   std::array<int, kNumRegions> wrong_count{};
   const std::array<bool, kNumRegions> no = forbidden(def, field.name);
+  // A corner muscle (insertion at a lip corner) carries the other lip along at
+  // the commissure (carry_field_across_commissure): the other lip may move near
+  // the corner, within kCommissureReach muscle lengths of the insertion, never
+  // farther (its middle stays).
+  constexpr double kCommissureReach = 0.75;
+  const bool corner = def.kind == MuscleKind::kLinear && is_lip_corner_insertion(def.key[1]);
+  auto carried = [&](int g, const glm::dvec3& p0) {
+    if (!corner || !((def.cut == ZoneCut::kAboveMouth && g == kLowerLip) || (def.cut == ZoneCut::kBelowMouth && g == kUpperLip)))
+      return false;
+    return glm::length(p0 - *k1) <= kCommissureReach * glm::length(*k1 - *k0);
+  };
   for (size_t m = 0; m < rig.neutral.size(); ++m) {
     // Meshes that follow the skin move with it: brows and lashes, and the rim
     // of a mouth bag next to the lips (Rig::skin_bindings).
@@ -240,7 +251,7 @@ void check_field(const Face& face, const Rig& rig, const MuscleDef& def, int fie
       if (!in) ++outside;
       if (def.kind == MuscleKind::kSphincter && glm::dot(d, sm.epicenter - p0) <= 0) ++towards_bad;
       for (int g = 0; g < kNumRegions; ++g)
-        if (no[g] && regions[g].contains(rig.neutral[m][v])) {
+        if (no[g] && regions[g].contains(rig.neutral[m][v]) && !carried(g, p0)) {
           ++wrong_side;
           ++wrong_count[g];
           if (std::getenv("FBA_RECOGNITION_DEBUG"))
