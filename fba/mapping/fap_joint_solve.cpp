@@ -44,6 +44,87 @@ constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-condit
 // per-pass solve.
 // Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
 // (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
+// Second stage: what the FAPs leave of their own rows' targets (FAPs whose
+// fields are one muscle cannot tell two FPs apart: on MediaPipe both corner
+// FAPs 12 and 59 drive depressor anguli oris, whose ratio at 2.4 and 8.3 is
+// the muscle's, not the targets') is fitted by the correctors of those rows,
+// with the FAPs' values fixed, each corrector capped at kCorrectorShare of its
+// row's target. The muscles keep the motion; a deformer only trims it (issue 15:
+// a corrector contributes at most 20% of the FP's on-axis motion). Fitting the
+// correctors together with the FAPs instead lets the deformers take over the
+// muscles' work wherever the two are near collinear.
+// Based on: block-coordinate least squares (fix one block, solve the other);
+// Tikhonov regularisation as the first stage.
+constexpr double kCorrectorShare = 0.2;
+
+void fit_remainder_with_correctors(int nf, int nr, int nc, const std::array<int, kMaxGroupRows>& rows,
+                                   const std::array<double, kMaxGroupRows>& t,
+                                   const std::array<int, kMaxGroupRows>& corr,
+                                   std::array<char, kMaxJointUnknowns>& on, std::array<double, kMaxJointUnknowns>& x,
+                                   JointSolveScratch* s) {
+  // The targeted rows' correctors still off, and where their rows sit.
+  std::array<int, kMaxGroupRows> idx{}, own{};
+  int k = 0;
+  for (int c = 0; c < nc; ++c) {
+    if (on[nf + c]) continue;
+    int r = 0;
+    while (r < nr && rows[r] != corr[c]) ++r;
+    if (r == nr || t[r] == 0.0) continue;
+    idx[k] = nf + c;
+    own[k++] = r;
+  }
+  if (k == 0) return;
+  auto& at = s->at;
+  std::array<double, kMaxGroupRows> res{};
+  for (int r = 0; r < nr; ++r) {
+    double p = 0.0;
+    for (int a = 0; a < nf + nc; ++a)
+      if (on[a] && at[r][a] != 0.0) p += at[r][a] * x[a];
+    res[r] = t[r] - p;
+  }
+  double* m = s->m.data();
+  std::array<double, kMaxGroupRows> y{};
+  for (int p = 0; p < k; ++p) {
+    double b = 0.0;
+    for (int r = 0; r < nr; ++r) b += at[r][idx[p]] * res[r];
+    y[p] = b;
+    for (int q = 0; q <= p; ++q) {
+      double g = 0.0;
+      for (int r = 0; r < nr; ++r) g += at[r][idx[p]] * at[r][idx[q]];
+      m[p * k + q] = g;
+    }
+    m[p * k + p] += kJointRegularisation;
+  }
+  // Dense Cholesky L·Lᵀ (lower triangle in place), then L·z = b, Lᵀ·y = z.
+  for (int i = 0; i < k; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      double sum = m[i * k + j];
+      for (int q = 0; q < j; ++q) sum -= m[i * k + q] * m[j * k + q];
+      if (i == j) {
+        if (!(sum > 0.0)) return;  // cannot happen with λ > 0
+        m[i * k + i] = std::sqrt(sum);
+      } else {
+        m[i * k + j] = sum / m[j * k + j];
+      }
+    }
+  }
+  for (int i = 0; i < k; ++i) {
+    for (int q = 0; q < i; ++q) y[i] -= m[i * k + q] * y[q];
+    y[i] /= m[i * k + i];
+  }
+  for (int i = k - 1; i >= 0; --i) {
+    for (int q = i + 1; q < k; ++q) y[i] -= m[q * k + i] * y[q];
+    y[i] /= m[i * k + i];
+  }
+  for (int p = 0; p < k; ++p) {
+    const double unit = at[own[p]][idx[p]];  // the corrector's motion of its own row per unit
+    if (unit == 0.0) continue;
+    const double cap = kCorrectorShare * std::abs(t[own[p]] / unit);
+    x[idx[p]] = std::clamp(y[p], -cap, cap);
+    on[idx[p]] = 1;
+  }
+}
+
 void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
                  std::array<double, kNumFaps>* eff, float* w, size_t nw, JointSolveScratch* s) {
   int nf = 0;
@@ -265,6 +346,7 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
     }
     if (!changed) break;
   }
+  fit_remainder_with_correctors(nf, nr, nc, rows, t, corr, on, x, s);
   double vmax = 0.0;
   for (int a = 0; a < nf; ++a) {
     const double cap = kMaxEffectiveGain * std::abs(v[a]);
