@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -103,22 +105,20 @@ TEST_P(FapFidelity, RangeExtremesNeitherFlipNorExplode) {
                         << (c.finite ? "" : ", non-finite");
 }
 
-// FAPs acting together (the default expressions and visemes): every FP still
-// moves by what its own FAPs ask (10%), the lips riding on the jaw.
-// DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
-// not met yet: FP rows off by more than 10% over the expressions and visemes, as
-// the player shows them (fold limiter on), are Song 14/354, MediaPipe 31/358,
-// cgal-head 36/364 (sadness: the joint solve's lower lip; anger's lids and
-// brows and viseme ou: FAPs that fold together although each alone does not;
-// README "Known gaps"). The test still runs on demand:
-//   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*CombinedFaps*'
-TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
-  FBA_REQUIRE_SAMPLE_FACES();
+// The default expressions and visemes at full intensity, one frame each, as the
+// player shows them (fold limiter on): per frame the FPs its translation FAPs
+// address and how far each is off (fba/eval/fap_fidelity.h). Returns the rows
+// off by more than 10%, printing one line per frame; a failed evaluation is a
+// test failure.
+int combined_rows_off(const std::string& face_name, bool expect_none) {
   Face face;
-  ASSERT_TRUE(eval::load_sample_face(fba::test::source_dir(), GetParam(), &face));
   Rig rig;
-  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  if (!eval::load_sample_face(fba::test::source_dir(), face_name, &face) || !build_rig(face, RigOptions{}, &rig)) {
+    ADD_FAILURE() << face_name << ": face does not load or rig";
+    return 1 << 20;
+  }
   const HighLevelTable& table = default_high_level_table();
+  int total = 0;
   for (int k = 1; k < kNumExpressions + kNumVisemes - 1; ++k) {
     FapValues values;
     std::string name;
@@ -132,24 +132,56 @@ TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
     }
     add_high_level_faps(table, &values);
     std::vector<CombinedFpRow> rows;
-    ASSERT_TRUE(evaluate_combined_fidelity(face, rig, values, &rows));
+    EXPECT_TRUE(evaluate_combined_fidelity(face, rig, values, &rows));
+    EXPECT_FALSE(rows.empty()) << face_name << " " << name;
     double worst = 0, ratio = 0;
     std::string worst_fp;
     int bad = 0;
     for (const CombinedFpRow& r : rows) {
       ratio += glm::length(r.moved) / glm::length(r.target);
-      if (r.error > 0.10) ++bad;
+      // The verdict from the positions: |moved - target| / |target|.
+      if (glm::length(r.moved - r.target) > 0.10 * glm::length(r.target)) ++bad;
       if (r.error > worst) {
         worst = r.error;
         worst_fp = to_string(r.fp);
       }
     }
     std::printf("%s %-10s %2zu FPs, mean |moved|/|target| %.2f, %d off by > 10%%, worst %.0f%% at %s\n",
-                GetParam().c_str(), name.c_str(), rows.size(), rows.empty() ? 0.0 : ratio / rows.size(), bad,
+                face_name.c_str(), name.c_str(), rows.size(), rows.empty() ? 0.0 : ratio / rows.size(), bad,
                 100 * worst, worst_fp.c_str());
-    EXPECT_EQ(bad, 0) << GetParam() << " " << name << ": " << bad << " of " << rows.size()
-                      << " FPs off by more than 10% (worst " << 100 * worst << "% at " << worst_fp << ")";
+    if (expect_none) {
+      EXPECT_EQ(bad, 0) << face_name << " " << name << ": " << bad << " of " << rows.size()
+                        << " FPs off by more than 10% (worst " << 100 * worst << "% at " << worst_fp << ")";
+    }
+    total += bad;
   }
+  return total;
+}
+
+// FAPs acting together (the default expressions and visemes): every FP still
+// moves by what its own FAPs ask (10%), the lips riding on the jaw.
+// DISABLED_ (a known failure, not a loosened check): this criterion of issue 6 is
+// not met yet: FP rows off by more than 10% over the expressions and visemes, as
+// the player shows them (fold limiter on), are Song 13/354, MediaPipe 20/358,
+// cgal-head 28/364 (CombinedFapRowsRatchet; README "Known gaps"). The test still
+// runs on demand:
+//   build/tests/test_fap_fidelity --gtest_also_run_disabled_tests --gtest_filter='*CombinedFaps*'
+TEST_P(FapFidelity, DISABLED_CombinedFapsMoveEachFeaturePointByItsOwnFaps) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  combined_rows_off(GetParam(), true);
+}
+
+// The ratchet of the known gap above: today's counts are the bounds (issue 15:
+// "combined-FAP rows off by > 10% no more than today"). Measured after the joint
+// solve's corrector stage (fap_joint_solve.cpp fit_remainder_with_correctors);
+// before it: Song 14, MediaPipe 35, cgal-head 36.
+TEST_P(FapFidelity, CombinedFapRowsOffNoMoreThanToday) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  const std::map<std::string, int> bound = {{"song", 13}, {"mediapipe", 20}, {"cgal-head", 28}};
+  const auto it = bound.find(GetParam());
+  ASSERT_NE(it, bound.end()) << "no bound for sample face " << GetParam();
+  const int off = combined_rows_off(GetParam(), false);
+  EXPECT_LE(off, it->second) << GetParam() << ": combined-FAP rows off by > 10%";
 }
 
 // `fbaplayer eval FACE --json`: one object per FAP and sign with exactly the
