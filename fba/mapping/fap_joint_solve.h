@@ -8,8 +8,11 @@
 // FAP targets; targets are v_i·FAPU along FAP i's axis (a lip corner drawn in
 // also forward, FapGroup::forward) and 0 on the other rows.
 // Solved as regularised least squares with sign constraints (the solver
-// header comment in fap_joint_solve.cpp gives the method and λ). A group with
-// fewer than two non-zero FAPs is left as given.
+// header comment in fap_joint_solve.cpp gives the method and λ). Then, the FAPs
+// fixed, the correctors of the FAPs' own rows fit what the FAPs leave of their
+// targets, each moving its row by at most 20% of the row's target
+// (fit_remainder_with_correctors). A group with fewer than two non-zero FAPs is
+// left as given.
 #pragma once
 
 #include <array>
