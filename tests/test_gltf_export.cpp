@@ -538,11 +538,25 @@ TEST(GltfExport, RigOnlyIsNeutralAndLoadsBackAsAFace) {
   EXPECT_EQ(m.skins.size(), 1u);
   const MeshPositions neutral = rig.neutral;
   EXPECT_LT(max_error(evaluate_gltf(m, -1, 0.0), neutral), 1e-6 * rig.fapu.es0);
-  // A morph target at weight 1 reproduces its field exactly (checks each delta).
+  // A morph target at weight 1 reproduces its field at the target's recorded
+  // scale s (mesh.extras.mpeg4.targets[i].scale: field weight = s x target
+  // weight) exactly (checks each delta).
   const int field = rig.find_field("zygomaticus_major_l");
   ASSERT_GE(field, 0);
+  double scale = 0.0;
+  for (const tg::Mesh& sm : m.meshes) {
+    if (!sm.extras.Has("targetNames")) continue;
+    const tg::Value& names = sm.extras.Get("targetNames");
+    for (int i = 0; i < static_cast<int>(names.ArrayLen()); ++i)
+      if (names.Get(i).Get<std::string>() == "zygomaticus_major_l") {
+        const tg::Value& s = sm.extras.Get("mpeg4").Get("targets").Get(i).Get("scale");
+        scale = s.IsInt() ? s.Get<int>() : s.Get<double>();
+      }
+    if (scale != 0.0) break;
+  }
+  ASSERT_GT(scale, 0.0) << "zygomaticus_major_l has no scaled target";
   Pose pose = make_pose(rig);
-  pose.weights[static_cast<size_t>(field)] = 1.0f;
+  pose.weights[static_cast<size_t>(field)] = static_cast<float>(scale);
   MeshPositions expected = make_positions(rig);
   evaluate(rig, pose, &expected);
   // Every mesh the field reaches carries it as a target (the skin, and the

@@ -28,7 +28,7 @@ TEST(Rig, BuildsOnMediapipeWithEveryDriveExplained) {
   const Status s = build_rig(face, RigOptions{}, &rig);
   ASSERT_TRUE(s.ok()) << s.message;
   constexpr int kMinDriven = 49;  // measured: 49 of 66 (no eyeballs 23-30, tongue 43-47, ears 65-68)
-  constexpr size_t kMinFields = 122;  // measured
+  constexpr size_t kMinFields = 120;  // measured (122 before the corner muscles drove FAPs 12, 13, 59, 60: two deformers fewer)
   int driven = 0;
   for (int n = 3; n <= 68; ++n) {
     const FapDrive& d = rig.drives[n - 1];

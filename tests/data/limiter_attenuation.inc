@@ -8,24 +8,28 @@
 // Measured on main 8275a35. Plain-geometry folds that count_flipped_skinned does
 // not count: Song head 1-2 triangles (fear, yes_0, headmotion_long), Song's
 // upper eyebrow 1 (angry_0), MediaPipe 1-2 (angry_0, headmotion_long, partial_0).
+// Re-measured after the merge of issue 15 (muscle-driven lip corners): the
+// corner fields engage the limiter more on real streams (MediaPipe, cgal-head)
+// and cgal-head angry_0 folds up to 5 small triangles (plain geometry) in 10
+// frames: a known regression, bounds raised on purpose (README "Known gaps").
     {"cgal-head", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"cgal-head", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"cgal-head", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"cgal-head", "angry_0.fap", 0.1471, 0.6400, 0},  // limited 15 of 102 frames; plain folds: worst 0
+    {"cgal-head", "angry_0.fap", 0.2157, 0.4096, 10},  // limited 22 of 102 frames; plain folds: worst 5 head:5 (frame 62)
     {"cgal-head", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"cgal-head", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"cgal-head", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
     {"cgal-head", "expression anger", 1.0000, 0.6400, 0},
     {"cgal-head", "expression disgust", 0.0000, 1.0000, 0},
     {"cgal-head", "expression fear", 0.0000, 1.0000, 0},
-    {"cgal-head", "expression joy", 1.0000, 0.8000, 0},
+    {"cgal-head", "expression joy", 0.0000, 1.0000, 0},
     {"cgal-head", "expression sadness", 0.0000, 1.0000, 0},
     {"cgal-head", "expression surprise", 0.0000, 1.0000, 0},
-    {"cgal-head", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
-    {"cgal-head", "headmotion_long.fap", 0.0799, 0.2621, 0},  // limited 180 of 2253 frames; plain folds: worst 0
-    {"cgal-head", "interpolation_emot.fap", 0.7411, 0.4096, 0},  // limited 166 of 224 frames; plain folds: worst 0
+    {"cgal-head", "fear.fap", 0.0561, 0.8000, 1},  // limited 6 of 107 frames; plain folds: worst 1 head:1 (frame 74)
+    {"cgal-head", "headmotion_long.fap", 0.0799, 0.2097, 1},  // limited 180 of 2253 frames; plain folds: worst 1 head:1 (frame 1239)
+    {"cgal-head", "interpolation_emot.fap", 0.6696, 0.4096, 0},  // limited 150 of 224 frames; plain folds: worst 0
     {"cgal-head", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"cgal-head", "partial_0.fap", 0.3821, 0.5120, 0},  // limited 47 of 123 frames; plain folds: worst 0
+    {"cgal-head", "partial_0.fap", 0.0650, 0.4096, 0},  // limited 8 of 123 frames; plain folds: worst 0
     {"cgal-head", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
     {"cgal-head", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
     {"cgal-head", "viseme CH", 0.0000, 1.0000, 0},
@@ -43,13 +47,13 @@
     {"cgal-head", "viseme oh", 0.0000, 1.0000, 0},
     {"cgal-head", "viseme ou", 1.0000, 0.6400, 0},
     {"cgal-head", "yes_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 58 frames; plain folds: worst 0
-    {"mediapipe", "7_basic_emotion.fap", 0.2857, 0.8000, 0},  // limited 2 of 7 frames; plain folds: worst 0
+    {"mediapipe", "7_basic_emotion.fap", 0.0000, 1.0000, 0},  // limited 0 of 7 frames; plain folds: worst 0
     {"mediapipe", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"mediapipe", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"mediapipe", "angry_0.fap", 0.1471, 0.6400, 6},  // limited 15 of 102 frames; plain folds: worst 2 canonical_face_model:2 (frame 28)
+    {"mediapipe", "angry_0.fap", 0.1471, 0.5120, 0},  // limited 15 of 102 frames; plain folds: worst 0
     {"mediapipe", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"mediapipe", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
-    {"mediapipe", "basic_emotion.fap", 0.1538, 0.8000, 0},  // limited 2 of 13 frames; plain folds: worst 0
+    {"mediapipe", "basic_emotion.fap", 0.0000, 1.0000, 0},  // limited 0 of 13 frames; plain folds: worst 0
     {"mediapipe", "expression anger", 0.0000, 1.0000, 0},
     {"mediapipe", "expression disgust", 0.0000, 1.0000, 0},
     {"mediapipe", "expression fear", 0.0000, 1.0000, 0},
@@ -57,10 +61,10 @@
     {"mediapipe", "expression sadness", 0.0000, 1.0000, 0},
     {"mediapipe", "expression surprise", 0.0000, 1.0000, 0},
     {"mediapipe", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
-    {"mediapipe", "headmotion_long.fap", 0.0675, 0.3277, 6},  // limited 152 of 2253 frames; plain folds: worst 1 canonical_face_model:1 (frame 475)
-    {"mediapipe", "interpolation_emot.fap", 0.5357, 0.5120, 0},  // limited 120 of 224 frames; plain folds: worst 0
+    {"mediapipe", "headmotion_long.fap", 0.0786, 0.2621, 1},  // limited 177 of 2253 frames; plain folds: worst 1 canonical_face_model:1 (frame 476)
+    {"mediapipe", "interpolation_emot.fap", 0.5625, 0.5120, 0},  // limited 126 of 224 frames; plain folds: worst 0
     {"mediapipe", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"mediapipe", "partial_0.fap", 0.0325, 0.6400, 1},  // limited 4 of 123 frames; plain folds: worst 1 canonical_face_model:1 (frame 94)
+    {"mediapipe", "partial_0.fap", 0.0488, 0.5120, 0},  // limited 6 of 123 frames; plain folds: worst 0
     {"mediapipe", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
     {"mediapipe", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
     {"mediapipe", "viseme CH", 0.0000, 1.0000, 0},
@@ -78,20 +82,20 @@
     {"mediapipe", "viseme oh", 0.0000, 1.0000, 0},
     {"mediapipe", "viseme ou", 1.0000, 0.8000, 0},
     {"mediapipe", "yes_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 58 frames; plain folds: worst 0
-    {"song", "7_basic_emotion.fap", 0.4286, 0.6400, 0},  // limited 3 of 7 frames; plain folds: worst 0
+    {"song", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"song", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"song", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"song", "angry_0.fap", 0.0490, 0.8000, 5},  // limited 5 of 102 frames; plain folds: worst 1 song_eyeblow_upper:1 (frame 19)
+    {"song", "angry_0.fap", 0.0490, 0.8000, 5},  // limited 5 of 102 frames; plain folds: worst 2 song_eyeblow_upper:2 (frame 70)
     {"song", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"song", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
-    {"song", "basic_emotion.fap", 0.3077, 0.6400, 0},  // limited 4 of 13 frames; plain folds: worst 0
+    {"song", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
     {"song", "expression anger", 1.0000, 0.6400, 0},
     {"song", "expression disgust", 0.0000, 1.0000, 0},
     {"song", "expression fear", 0.0000, 1.0000, 0},
     {"song", "expression joy", 0.0000, 1.0000, 0},
     {"song", "expression sadness", 0.0000, 1.0000, 0},
     {"song", "expression surprise", 0.0000, 1.0000, 0},
-    {"song", "fear.fap", 0.5981, 0.6400, 5},  // limited 64 of 107 frames; plain folds: worst 2 song_head:2 (frame 10)
+    {"song", "fear.fap", 0.5234, 0.6400, 12},  // limited 56 of 107 frames; plain folds: worst 2 song_head:2 (frame 15)
     {"song", "headmotion_long.fap", 0.0617, 0.4096, 1},  // limited 139 of 2253 frames; plain folds: worst 1 song_head:1 (frame 754)
     {"song", "interpolation_emot.fap", 0.6562, 0.3277, 0},  // limited 147 of 224 frames; plain folds: worst 0
     {"song", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
