@@ -1,6 +1,6 @@
 # fba_core: the face (and, later, the body). No file formats, no printing.
 # Subfolders are layers; each includes only the ones before it:
-#   standard -> face -> muscles -> rig -> mapping -> eval
+#   standard -> face -> muscles -> rig -> mapping -> eval  (body uses standard and face)
 # One concept per .h/.cpp pair; add yours to its layer's list.
 add_library(fba_core
   # standard/: the tables and units of ISO/IEC 14496-2 (FAPs, BAPs, FPs, FAPU), FAP state
@@ -38,6 +38,11 @@ add_library(fba_core
   # eval/: checks a user runs on a face: FAP fidelity, per-frame sanity
   eval/fap_fidelity.cpp
   eval/frame_check.cpp
+  # body/: BAPs on an H-Anim skeleton: joint table, BAP semantics, body, body rig
+  body/hanim.cpp
+  body/bap_semantics.cpp
+  body/body.cpp
+  body/body_rig.cpp
 )
 add_library(fba::core ALIAS fba_core)
 set_target_properties(fba_core PROPERTIES EXPORT_NAME core)

@@ -24,6 +24,11 @@ add_library(fba_player
   gltf/html_viewer.cpp
   playback/playback.cpp
   playback/conform.cpp
+  io/body_makehuman.cpp
+  io/body_gltf.cpp
+  io/bvh.cpp
+  render/body_view.cpp
+  playback/body_check.cpp
 )
 add_library(fba::player ALIAS fba_player)
 # Where fbaplayer export --html finds three.js (player/gltf/html_viewer.h).
@@ -60,5 +65,8 @@ add_executable(fbaplayer
   cli/cli_encode.cpp
   cli/cli_export.cpp
   cli/cli_muscles.cpp
+  cli/cli_body.cpp
+  cli/cli_export_body.cpp
+  cli/cli_bap_info.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

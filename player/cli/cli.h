@@ -8,6 +8,10 @@
 
 #include "fba/standard/status.h"
 
+namespace fba {
+struct Body;
+}
+
 namespace fba::player {
 
 using Args = std::vector<std::string>;  // arguments after the sub-command name
@@ -34,6 +38,18 @@ int cli_info_fba(const std::string& path);
 int cli_export(const Args& args);
 int cli_muscles(const Args& args);
 int cli_face(const Args& args);
+int cli_body(const Args& args);
+// One BAP's use in a stream, for print_bap_ranges (player/cli_bap_info.cpp).
+struct BapRange {
+  long long min = 0, max = 0, frames = 0;
+};
+// Prints the BAPs used (frames > 0; ranges[n-1] for BAP n) with joint, axis and
+// range in degrees / mm, then the joints used and their DOFs.
+void print_bap_ranges(const std::vector<BapRange>& ranges);
+// `export ... -o X.bvh` and `export ... --body BODY -o X.glb` (player/cli_export_body.cpp).
+int cli_export_body(const Args& args);
+// A body .glb, or a MakeHuman folder imported (player/cli_body.cpp).
+Status load_body(const std::string& path, Body* body, std::vector<std::string>* notes);
 
 // Prints "error: <message>" to stderr and returns the exit code for `s`
 // (1 for kIoError, 2 for everything else).

@@ -46,6 +46,20 @@ std::string default_face_path() {
   return "samples/faces/song.glb";
 }
 
+std::string default_body_path() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (fs::path dir = exe.parent_path(); !dir.empty(); dir = dir.parent_path()) {
+      for (const fs::path& candidate : {dir / "share/fba/bodies/makehuman.glb", dir / "samples/bodies/makehuman.glb"})
+        if (fs::is_regular_file(candidate, ec)) return candidate.string();
+      if (dir == dir.root_path()) break;
+    }
+  }
+  return "samples/bodies/makehuman.glb";
+}
+
 Status parse_frame_range(const std::string& text, std::int64_t* first, std::int64_t* last) {
   const Status bad = Status::error(Errc::kInvalidArgument,
                                    "--frames needs A:B (inclusive frame numbers, A <= B), got '" + text + "'");

@@ -16,6 +16,9 @@ namespace fba::player {
 // upwards from the executable), else "samples/faces/song.glb" (relative to the
 // working directory).
 std::string default_face_path();
+// The bundled body: <prefix>/share/fba/bodies/makehuman.glb or samples/bodies/makehuman.glb
+// in a directory above the executable (else that relative path).
+std::string default_body_path();
 
 // The preamble every sub-command shares. Parses `args` against `specs`;
 // "--help" prints `usage` to stdout (exit code 0). A bad option, a number of

@@ -2,6 +2,7 @@
 // reference decode; animate every stream on a face and check it stays sane.
 #include <cstdio>
 
+#include "fba/body/body_rig.h"
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
 #include "player/cli/cli.h"
@@ -9,6 +10,7 @@
 #include "player/cli/cli_common.h"
 #include "player/playback/conform.h"
 #include "player/io/face_io.h"
+#include "player/playback/body_check.h"
 
 namespace fba::player {
 namespace {
@@ -22,13 +24,15 @@ constexpr const char* kUsage =
     "  triangle, no exploded vertex. One line per stream, then 'N passed, M failed'.\n"
     "  Exit code 0 when all pass, 1 when any fails, 2 on bad arguments.\n"
     "  --junit OUT.xml   also write a JUnit report for CI systems\n"
-    "  --no-animate      only compare decodes\n";
+    "  --no-animate      only compare decodes\n"
+    "  --body BODY       body for the streams' BAPs (default: the bundled MakeHuman body): every\n"
+    "                    frame skinned, no NaN, no vertex 0.5 m beyond the neutral body's box\n";
 
 }  // namespace
 
 int cli_conform(const Args& args) {
   ParsedArgs a;
-  const std::vector<OptionSpec> specs = {{"face", true}, {"fdp", true}, {"junit", true}, {"no-animate", false}};
+  const std::vector<OptionSpec> specs = {{"face", true}, {"fdp", true}, {"junit", true}, {"no-animate", false}, {"body", true}};
   if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
   const std::string dir = a.positional[0];
   std::vector<ConformCase> cases;
@@ -46,6 +50,15 @@ int cli_conform(const Args& args) {
     if (Status s = build_rig(face, RigOptions{}, &rig); !s.ok()) return report_error(s);
     std::printf("face: %s\n", face_path.c_str());
   }
+  Body body;
+  BodyRig body_rig;
+  if (animate) {
+    const std::string body_path = a.get_or("body", default_body_path());
+    std::vector<std::string> notes;
+    if (Status s = load_body(body_path, &body, &notes); !s.ok()) return report_error(s);
+    if (Status s = body_rig.init(body, BapConvention::kVisage, {}); !s.ok()) return report_error(s);
+    std::printf("body: %s\n", body_path.c_str());
+  }
 
   std::vector<ConformResult> results;
   int passed = 0;
@@ -54,6 +67,11 @@ int cli_conform(const Args& args) {
     std::string what;
     if (r.decode_checked) what = "decode";
     if (r.animate_checked) what += what.empty() ? "animation" : " + animation";
+    if (animate) {
+      const BodyCheck b = check_body_stream(c.stream, body_rig);
+      if (b.checked) what += " + body";
+      if (b.checked && !b.ok && r.message == "ok") r.message = b.message;
+    }
     if (what.empty()) what = "nothing to check";
     if (r.passed()) {
       ++passed;

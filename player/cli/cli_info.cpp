@@ -110,10 +110,9 @@ int info_bap(const std::string& path) {
   int used = 0;
   for (const Range& r : ranges) used += r.frames > 0;
   std::printf("BAPs used:   %d of %d\n", used, reader.bap_count());
-  std::printf("%4s %7s %9s %9s\n", "BAP", "frames", "min", "max");
-  for (int i = 0; i < kNumBaps; ++i)
-    if (ranges[i].frames)
-      std::printf("%4d %7lld %9lld %9lld\n", i + 1, ranges[i].frames, ranges[i].min, ranges[i].max);
+  std::vector<BapRange> table;
+  for (const Range& r : ranges) table.push_back({r.min, r.max, r.frames});
+  print_bap_ranges(table);
   return 0;
 }
 

@@ -124,10 +124,9 @@ int cli_info_fba(const std::string& path) {
     std::printf("BAP groups (first intra plane, type 0 none / 1 mask / 3 all):\n ");
     for (int g = 1; g <= kNumBapGroups; ++g) std::printf(" %d:%d", g, first_bap.bap_mask_type[g - 1]);
     std::printf("\nBAPs used:   %d of %d\n", used, kNumBaps);
-    std::printf("%4s %7s %9s %9s\n", "BAP", "frames", "min", "max");
-    for (int i = 0; i < kNumBaps; ++i)
-      if (bap_ranges[i].frames)
-        std::printf("%4d %7lld %9lld %9lld\n", i + 1, bap_ranges[i].frames, bap_ranges[i].min, bap_ranges[i].max);
+    std::vector<BapRange> table;
+    for (const Range& r : bap_ranges) table.push_back({r.min, r.max, r.frames});
+    print_bap_ranges(table);
   }
   return 0;
 }

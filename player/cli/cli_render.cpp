@@ -32,6 +32,7 @@
 #include "fba/mapping/animate.h"
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
+#include "fba/body/body_rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
@@ -41,6 +42,7 @@
 #include "player/render/png.h"
 #include "player/render/renderer.h"
 #include "player/render/video.h"
+#include "player/render/body_view.h"
 
 namespace fba::player {
 namespace {
@@ -48,11 +50,18 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
-    "usage: fbaplayer render IN [--face FACE] -o DIR [options]\n"
-    "  Plays the FAP stream IN (.fap or .fba) on FACE and writes DIR/frame_00000.png ...,\n"
+    "usage: fbaplayer render IN [--face FACE | --body BODY] -o DIR [options]\n"
+    "  Plays the stream IN (.fap, .bap or .fba) on FACE or BODY and writes DIR/frame_00000.png ...,\n"
     "  one PNG per output frame at the stream's frame rate (frames the stream skips are held).\n"
+    "  A stream with a body part and no face part (a .bap, a body-only .fba) plays on the bundled\n"
+    "  body; a stream with a face part plays on the face unless --body is given.\n"
     "options:\n"
     "  --face FACE          face (.glb/.gltf/.obj/.off/.wrl); default: the bundled Song face\n"
+    "  --body BODY          play the BAPs on a skinned body (.glb, or a MakeHuman folder);\n"
+    "                       default for body-only streams: the bundled MakeHuman body\n"
+    "  --bap X.bap          a .bap played together with a .fap IN\n"
+    "  --view V             body camera: body (default), upper or face\n"
+    "  --bap-convention C   BAP axes and order: visage (default), greta or vreng\n"
     "  --fdp FILE           sidecar feature points for FACE (.json or Xface .fdp)\n"
     "  -o, --output DIR     frame directory (created if missing); may be omitted with --sheet/--video\n"
     "  --size WxH           image size in pixels (default 512x512; one number = square)\n"
@@ -104,6 +113,7 @@ struct Pipeline {
   struct Job {
     std::int64_t index = 0;
     FapValues values;
+    BapValues bap{};
   };
   std::mutex mutex;
   std::condition_variable work_ready;   // workers wait for jobs
@@ -165,7 +175,8 @@ int cli_render(const Args& args) {
       {"face", true},   {"fdp", true},     {"output", true, "o"}, {"size", true},
       {"frames", true}, {"threads", true}, {"sheet", true},       {"video", true},
       {"audio", true},  {"yaw", true},     {"pitch", true},       {"background", true},
-      {"quiet", false}};
+      {"quiet", false},  {"body", true},     {"bap", true},         {"view", true},
+      {"bap-convention", true}};
   if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
   const std::string in = a.positional[0];
   const std::string out_dir = a.get_or("output", "");
@@ -196,10 +207,22 @@ int cli_render(const Args& args) {
   if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_error(s);
 
   // Pass 1: validate the whole stream and find its length before writing anything.
+  const std::string bap_path = a.get_or("bap", "");
+  const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
+  if (!convention)
+    return report_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  const auto view = parse_body_view(a.get_or("view", "body"));
+  if (!view) return report_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
+  if (a.has("body") && a.has("face"))
+    return report_error(Status::error(Errc::kInvalidArgument, "give --face or --body, not both"));
   codec::FapSource probe;
-  if (Status s = probe.open(in); !s) return report_error(s);
-  if (!probe.has_fap())
-    return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no FAPs (a .bap?)"));
+  if (Status s = probe.open(in, bap_path); !s) return report_error(s);
+  // Body mode: --body, or a stream that can carry BAPs but no FAPs.
+  const bool body_mode = a.has("body") || (probe.has_bap() && !probe.has_fap());
+  if (!body_mode && !probe.has_fap())
+    return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no FAPs"));
+  if (body_mode && !probe.has_bap())
+    return report_error(Status::error(Errc::kInvalidArgument, in + ": --body given but the stream carries no BAPs"));
   std::int64_t max_frame = -1;
   {
     codec::StreamFrame f;
@@ -226,8 +249,18 @@ int cli_render(const Args& args) {
     rate = 25.0;
   }
 
-  // The face and its rig.
-  std::string face_path = a.get_or("face", "");
+  // The body and its rig (body mode), else the face and its rig.
+  Body body;
+  BodyRig body_rig;
+  std::string body_path = a.get_or("body", "");
+  if (body_mode) {
+    if (body_path.empty()) body_path = default_body_path();
+    std::vector<std::string> notes;
+    if (Status s = load_body(body_path, &body, &notes); !s) return report_error(s);
+    if (Status s = body_rig.init(body, *convention, default_bap_units(*convention)); !s) return report_error(s);
+    if (Status s = frame_body_view(body, *view, &ro.camera); !s) return report_error(s);
+  }
+  std::string face_path = body_mode ? body_path : a.get_or("face", "");
   if (face_path.empty()) {
     face_path = default_face_path();
     std::error_code ec;
@@ -241,11 +274,15 @@ int cli_render(const Args& args) {
   lo.fdp_path = a.get_or("fdp", "");
   Face face;
   std::vector<std::string> warnings;
-  if (Status s = load_face(face_path, lo, &face, &warnings); !s) return report_error(s);
-  if (!quiet)
-    for (const std::string& w : warnings) report_warning(w);
   Rig rig;
-  if (Status s = build_rig(face, RigOptions{}, &rig); !s) return report_error(s);
+  if (body_mode) {
+    face = body.meshes;
+  } else {
+    if (Status s = load_face(face_path, lo, &face, &warnings); !s) return report_error(s);
+    if (!quiet)
+      for (const std::string& w : warnings) report_warning(w);
+    if (Status s = build_rig(face, RigOptions{}, &rig); !s) return report_error(s);
+  }
   Renderer probe_renderer;  // validates the options once, before any thread starts
   if (Status s = probe_renderer.init(face, ro); !s) return report_error(s);
 
@@ -271,7 +308,7 @@ int cli_render(const Args& args) {
       return report_error(Status::error(Errc::kIoError, out_dir + ": cannot create directory: " + ec.message()));
   }
   Playback playback;
-  if (Status s = playback.open(in); !s) return report_error(s);
+  if (Status s = playback.open(in, PlaybackOptions{}, bap_path); !s) return report_error(s);
 
   Pipeline pipe;
   pipe.window = 2 * threads + 2;
@@ -298,7 +335,9 @@ int cli_render(const Args& args) {
 
   auto worker = [&]() {
     Renderer renderer;
-    RigFrame frame = make_frame(rig);
+    RigFrame frame = body_mode ? RigFrame{} : make_frame(rig);
+    BodyPose body_pose;
+    BodyPositions body_positions;
     Image own;  // this worker's frame buffer when nothing downstream keeps the pixels
     PngEncoder png;
     Status init = renderer.init(face, ro);
@@ -322,8 +361,15 @@ int cli_render(const Args& args) {
         }
       }
       Image& target = keep_images ? image : own;
-      animate(rig, job.values, &frame);
-      Status s = renderer.render(frame.positions, &target);
+      Status s;
+      if (body_mode) {
+        body_rig.pose(job.bap, &body_pose);
+        body_rig.skin(body_pose, &body_positions);
+        s = renderer.render(body_positions, &target);
+      } else {
+        animate(rig, job.values, &frame);
+        s = renderer.render(frame.positions, &target);
+      }
       if (s && !out_dir.empty()) s = png.write(frame_file(out_dir, job.index), target);
       std::lock_guard<std::mutex> lock(pipe.mutex);
       if (!s) {
@@ -349,7 +395,7 @@ int cli_render(const Args& args) {
                            number < pipe.next_emit + pipe.window);
     });
     if (pipe.stop) break;
-    pipe.jobs.push_back({number, values});
+    pipe.jobs.push_back({number, values, playback.bap_values()});
     pipe.work_ready.notify_one();
     if (number + 1 >= last) break;
   }

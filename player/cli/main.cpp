@@ -19,6 +19,7 @@ const std::vector<Command>& commands() {
       {"encode", "encode .fap (and .bap) text as a binary .fba stream", cli_encode},
       {"export", "a stream on a face as a glTF 2.0 animation (morph targets + skin), .glb/.gltf", cli_export},
       {"muscles", "draw the face's muscles (zones, AP->IP arrows, sphincters) like the paper's Fig. 3", cli_muscles},
+      {"body", "describe a skinned body (H-Anim joints, meshes); import MakeHuman, write .glb", cli_body},
       {"face", "describe a face (meshes, roles, FPs, FAPU); place FPs, draw them, convert to .glb", cli_face},
   };
   return kCommands;

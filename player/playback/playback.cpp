@@ -9,6 +9,7 @@ Status Playback::open(const std::string& stream, const PlaybackOptions& options,
   source_done_ = false;
   next_output_ = 0;
   stream_frames_ = 0;
+  bap_.fill(0);
   return source_.open(stream, bap);
 }
 
@@ -27,6 +28,7 @@ bool Playback::next(FapValues* values, std::int64_t* frame_number) {
   // Apply every stream frame whose number has been reached.
   while (have_pending_ && pending_.frame_number <= next_output_) {
     if (pending_.has_fap) state_.apply(pending_.fap);
+    if (pending_.has_bap) apply_bap_frame(pending_.bap, &bap_);
     ++stream_frames_;
     have_pending_ = source_.next(&pending_);
     if (!have_pending_) {

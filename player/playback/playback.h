@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "codec/fap_source.h"
+#include "fba/body/bap_semantics.h"
 #include "fba/standard/fap_state.h"
 #include "fba/standard/fap_values.h"
 #include "fba/standard/high_level_faps.h"
@@ -45,6 +46,13 @@ class Playback {
   // *frame_number. false at the end of the stream or on an error (status()).
   bool next(FapValues* values, std::int64_t* frame_number);
 
+  // The stream can carry BAPs (a .bap, an .fba with a body part, .fap + .bap).
+  bool has_bap() const { return source_.has_bap(); }
+  bool has_fap() const { return source_.has_fap(); }
+  // Complete BAP values of the last output frame: a BAP the stream has not
+  // carried since keeps its last value (0 before the first).
+  const BapValues& bap_values() const { return bap_; }
+
   const Status& status() const { return source_.status(); }
   std::vector<std::string> warnings() const { return source_.warnings(); }
   // The stream frames applied so far (not counting held output frames).
@@ -54,6 +62,7 @@ class Playback {
   codec::FapSource source_;
   const HighLevelTable* table_ = nullptr;
   FapState state_;
+  BapValues bap_{};
   codec::StreamFrame pending_;
   bool have_pending_ = false;
   bool source_done_ = false;

@@ -33,9 +33,14 @@ Status frame_face(const fba::Face& face, const CameraOptions& options, int width
 
   // Points to frame: the feature points, or every vertex when there are too few.
   std::vector<glm::vec3> points;
+  if (options.frame_box) {
+    if (!finite(options.box_lo) || !finite(options.box_hi))
+      return Status::error(Errc::kInvalidArgument, "camera: the framing box must be finite");
+    points = {options.box_lo, options.box_hi};
+  }
   for (const auto& fp : face.fps)
-    if (fp && finite(fp->position)) points.push_back(fp->position);
-  if (points.size() < 3) {
+    if (!options.frame_box && fp && finite(fp->position)) points.push_back(fp->position);
+  if (!options.frame_box && points.size() < 3) {
     points.clear();
     for (const auto& m : face.meshes)
       for (const auto& p : m.positions)

@@ -26,6 +26,10 @@ struct CameraOptions {
   double pitch_deg = 0.0;
   double fov_y_deg = 20.0;  // vertical field of view, degrees (0 < fov < 120)
   double margin = 1.35;     // framed box size / FP box size (>= 1 leaves room around)
+  // When frame_box is set, this box (model units) is framed instead of the
+  // feature points or vertices (bodies: player/render/body_view.h).
+  bool frame_box = false;
+  glm::vec3 box_lo{0.0f}, box_hi{0.0f};
 };
 
 struct Camera {

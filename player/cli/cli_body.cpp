@@ -1,0 +1,68 @@
+// fbaplayer body IN [--write OUT.glb] [--bap-convention C]: describe a skinned
+// body (a body .glb, or a MakeHuman folder with base.obj, default.mhskel and
+// default_weights.mhw, imported in the H-Anim neutral posture) and optionally
+// write it as a body .glb (player/io/body_gltf.h).
+#include <cstdio>
+#include <filesystem>
+
+#include "fba/body/body_rig.h"
+#include "fba/body/hanim.h"
+#include "player/cli/cli.h"
+#include "player/cli/cli_args.h"
+#include "player/io/body_gltf.h"
+#include "player/io/body_makehuman.h"
+
+namespace fba::player {
+
+Status load_body(const std::string& path, Body* body, std::vector<std::string>* notes) {
+  if (std::filesystem::is_directory(path)) return import_makehuman(path, body, notes);
+  return read_gltf_body(path, body, notes);
+}
+
+int cli_body(const Args& args) {
+  constexpr const char* kUsage =
+      "usage: fbaplayer body IN [--write OUT.glb] [--bap-convention visage|greta|vreng]\n"
+      "  IN: a body .glb, or a MakeHuman folder (base.obj, default.mhskel, default_weights.mhw)\n"
+      "  Lists the skeleton (H-Anim joints), meshes and the H-Anim joints the body lacks\n"
+      "  (their BAPs act on the nearest ancestor it has).\n";
+  ParsedArgs a;
+  if (Status s = parse_args(args, {{"write", true}, {"bap-convention", true}}, &a); !s.ok()) {
+    std::fputs(kUsage, stderr);
+    return report_error(s);
+  }
+  if (a.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (a.positional.size() != 1) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
+  if (!convention) return report_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  Body body;
+  std::vector<std::string> notes;
+  if (Status s = load_body(a.positional[0], &body, &notes); !s.ok()) return report_error(s);
+  for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
+  BodyRig rig;
+  if (Status s = rig.init(body, *convention, default_bap_units(*convention)); !s.ok()) return report_error(s);
+  std::printf("body %s: %zu joints, %zu meshes\n", body.name.c_str(), body.joints.size(), body.meshes.meshes.size());
+  for (const auto& m : body.meshes.meshes)
+    std::printf("  mesh %-12s %-12s %6zu vertices %6zu triangles\n", m.name.c_str(), to_string(m.role), m.positions.size(), m.triangles.size());
+  std::printf("joints (name, parent, centre in m):\n");
+  for (const auto& j : body.joints)
+    std::printf("  %-22s %-22s %8.4f %8.4f %8.4f\n", j.name.c_str(),
+                j.parent >= 0 ? body.joints[static_cast<std::size_t>(j.parent)].name.c_str() : "-", j.centre.x, j.centre.y, j.centre.z);
+  std::printf("H-Anim joints with BAPs the body lacks (-> joint that takes their BAPs, %s):\n", to_string(*convention));
+  for (int h : rig.missing_joints()) {
+    const int t = rig.target_joint(h);
+    std::printf("  %-22s -> %s\n", hanim_joint(h).name, t >= 0 ? body.joints[static_cast<std::size_t>(t)].name.c_str() : "(ignored)");
+  }
+  if (a.has("write")) {
+    if (Status s = write_gltf_body(body, *a.get("write")); !s.ok()) return report_error(s);
+    std::printf("wrote %s\n", a.get("write")->c_str());
+  }
+  return 0;
+}
+
+}  // namespace fba::player

@@ -1,0 +1,66 @@
+// fbaplayer export IN [--body BODY] [--bap X.bap] [--bap-convention C] -o X.bvh|X.glb:
+// the body part of a stream as BVH motion (player/io/bvh.h) or as the skinned
+// body with its skeleton animation (player/io/body_gltf.h), one frame/key per
+// output frame, on BODY (default: the bundled MakeHuman body). The face does
+// not ride on the body yet: a stream's FAPs are not exported here.
+#include <cstdio>
+
+#include "fba/body/body_rig.h"
+#include "player/cli/cli.h"
+#include "player/cli/cli_args.h"
+#include "player/cli/cli_common.h"
+#include "player/io/body_gltf.h"
+#include "player/io/bvh.h"
+#include "player/playback/playback.h"
+
+namespace fba::player {
+
+int cli_export_body(const Args& args) {
+  constexpr const char* kUsage =
+      "usage: fbaplayer export IN [--body BODY] [--bap X.bap] [--bap-convention C] -o X.bvh|X.glb|X.gltf\n"
+      "  Writes the body motion of IN (.bap, .fba with a body part, or .fap + --bap) on BODY\n"
+      "  (default: the bundled body) as BVH (H-Anim joint names and offsets in cm, ZXY Euler\n"
+      "  degrees per frame) or as glTF (the skinned body, one rotation key per joint and frame).\n";
+  ParsedArgs a;
+  if (int code = 0; !parse_command(args, {{"body", true}, {"bap", true}, {"bap-convention", true}, {"output", true, "o"}},
+                                   kUsage, 1, 1, {"output"}, &a, &code))
+    return code;
+  const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
+  if (!convention) return report_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  Body body;
+  std::vector<std::string> notes;
+  if (Status s = load_body(a.get_or("body", default_body_path()), &body, &notes); !s.ok()) return report_error(s);
+  BodyRig rig;
+  if (Status s = rig.init(body, *convention, default_bap_units(*convention)); !s.ok()) return report_error(s);
+  Playback pb;
+  const std::string in = a.positional[0];
+  if (Status s = pb.open(in, PlaybackOptions{}, a.get_or("bap", "")); !s.ok()) return report_error(s);
+  if (!pb.has_bap()) return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no BAPs"));
+  const std::string out = *a.get("output");
+  const bool bvh = out.size() > 4 && out.compare(out.size() - 4, 4, ".bvh") == 0;
+  BvhMotion motion = bvh_skeleton(body, pb.frame_rate());
+  BodyAnimation anim;
+  anim.frame_rate = pb.frame_rate();
+  BodyPose pose;
+  FapValues fv;
+  std::int64_t n = 0;
+  while (pb.next(&fv, &n)) {
+    rig.pose(pb.bap_values(), &pose);
+    if (bvh) {
+      std::vector<double> frame;
+      bvh_frame(pose.local, glm::vec3(pose.world[0][3]), &frame);
+      motion.frames.push_back(std::move(frame));
+    } else {
+      anim.local.push_back(pose.local);
+      anim.root.emplace_back(pose.world[0][3]);
+    }
+  }
+  if (!pb.status().ok()) return report_error(pb.status());
+  if (Status s = bvh ? write_bvh(motion, out) : write_gltf_body(body, out, &anim); !s.ok()) return report_error(s);
+  std::printf("wrote %s: %zu frames, %zu joints, %.6g frames/s (%s)\n", out.c_str(),
+              bvh ? motion.frames.size() : anim.local.size(), body.joints.size(),
+              pb.frame_rate(), to_string(*convention));
+  return 0;
+}
+
+}  // namespace fba::player

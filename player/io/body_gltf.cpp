@@ -1,0 +1,426 @@
+// Based on: the glTF 2.0 specification (skins, accessors, GLB container).
+#include "player/io/body_gltf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include <glm/common.hpp>
+#include <tiny_gltf.h>
+
+#include "codec/atomic_file.h"
+
+namespace fba::player {
+namespace {
+
+namespace tg = tinygltf;
+
+struct Writer {
+  tg::Model model;
+  std::vector<unsigned char> data;
+
+  int view(const void* bytes, std::size_t size, int target) {
+    while (data.size() % 4) data.push_back(0);
+    tg::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = data.size();
+    v.byteLength = size;
+    if (target) v.target = target;
+    const auto* b = static_cast<const unsigned char*>(bytes);
+    data.insert(data.end(), b, b + size);
+    model.bufferViews.push_back(v);
+    return static_cast<int>(model.bufferViews.size() - 1);
+  }
+  int accessor(int view_index, int component, int type, std::size_t count) {
+    tg::Accessor a;
+    a.bufferView = view_index;
+    a.componentType = component;
+    a.type = type;
+    a.count = count;
+    model.accessors.push_back(a);
+    return static_cast<int>(model.accessors.size() - 1);
+  }
+};
+
+// Reads accessor `index` as floats, `comps` per element (float or normalised/plain integers).
+Status read_accessor(const tg::Model& model, int index, int comps, std::vector<float>* out, const std::string& ctx) {
+  if (index < 0 || index >= static_cast<int>(model.accessors.size())) return Status::error(Errc::kSyntax, ctx + ": bad accessor");
+  const tg::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
+  if (tg::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)) != comps || a.bufferView < 0)
+    return Status::error(Errc::kSyntax, ctx + ": unexpected accessor type");
+  const tg::BufferView& v = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  const tg::Buffer& b = model.buffers[static_cast<std::size_t>(v.buffer)];
+  const int csize = tg::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+  if (csize <= 0) return Status::error(Errc::kSyntax, ctx + ": bad component type");
+  const std::size_t stride = v.byteStride ? v.byteStride : static_cast<std::size_t>(csize * comps);
+  const std::size_t start = v.byteOffset + a.byteOffset;
+  if (a.count > 0 && start + stride * (a.count - 1) + static_cast<std::size_t>(csize * comps) > b.data.size())
+    return Status::error(Errc::kSyntax, ctx + ": accessor runs past its buffer");
+  out->resize(a.count * static_cast<std::size_t>(comps));
+  for (std::size_t i = 0; i < a.count; ++i)
+    for (int c = 0; c < comps; ++c) {
+      const unsigned char* p = b.data.data() + start + i * stride + static_cast<std::size_t>(c * csize);
+      float value = 0.0f;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&value, p, 4); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: value = a.normalized ? *p / 255.0f : *p; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          std::uint16_t s;
+          std::memcpy(&s, p, 2);
+          value = a.normalized ? s / 65535.0f : s;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+          std::uint32_t s;
+          std::memcpy(&s, p, 4);
+          value = static_cast<float>(s);
+          break;
+        }
+        default: return Status::error(Errc::kSyntax, ctx + ": unsupported component type");
+      }
+      (*out)[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c)] = value;
+    }
+  return Status::success();
+}
+
+}  // namespace
+
+Status write_gltf_body(const Body& body_in, const std::string& path, const BodyAnimation* anim) {
+  Body body = body_in;
+  if (Status s = check_body(&body); !s.ok()) return Status::error(Errc::kInvalidArgument, s.message);
+  Writer w;
+  w.model.asset.version = "2.0";
+  w.model.asset.generator = "fba";
+  tg::Scene scene;
+  // Joint nodes.
+  const std::size_t nj = body.joints.size();
+  for (std::size_t j = 0; j < nj; ++j) {
+    tg::Node n;
+    n.name = body.joints[j].name;
+    glm::vec3 t = body.joints[j].centre;
+    if (body.joints[j].parent >= 0) t -= body.joints[static_cast<std::size_t>(body.joints[j].parent)].centre;
+    n.translation = {t.x, t.y, t.z};
+    w.model.nodes.push_back(n);
+  }
+  int root = 0;
+  for (std::size_t j = 0; j < nj; ++j) {
+    if (body.joints[j].parent >= 0) w.model.nodes[static_cast<std::size_t>(body.joints[j].parent)].children.push_back(static_cast<int>(j));
+    else root = static_cast<int>(j);
+  }
+  scene.nodes.push_back(root);
+  // Skin.
+  std::vector<float> ibm(nj * 16, 0.0f);
+  for (std::size_t j = 0; j < nj; ++j) {
+    float* m = &ibm[j * 16];
+    m[0] = m[5] = m[10] = m[15] = 1.0f;
+    m[12] = -body.joints[j].centre.x;
+    m[13] = -body.joints[j].centre.y;
+    m[14] = -body.joints[j].centre.z;
+  }
+  tg::Skin skin;
+  skin.name = "hanim";
+  skin.skeleton = root;
+  for (std::size_t j = 0; j < nj; ++j) skin.joints.push_back(static_cast<int>(j));
+  skin.inverseBindMatrices = w.accessor(w.view(ibm.data(), ibm.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, nj);
+  w.model.skins.push_back(skin);
+  // Meshes.
+  for (std::size_t m = 0; m < body.meshes.meshes.size(); ++m) {
+    Mesh mesh = body.meshes.meshes[m];
+    if (mesh.normals.size() != mesh.positions.size()) compute_normals(mesh);
+    const SkinWeights& sw = body.skin[m];
+    const std::size_t n = mesh.positions.size();
+    tg::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    const int pa = w.accessor(w.view(mesh.positions.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    w.model.accessors[static_cast<std::size_t>(pa)].minValues = {lo.x, lo.y, lo.z};
+    w.model.accessors[static_cast<std::size_t>(pa)].maxValues = {hi.x, hi.y, hi.z};
+    prim.attributes["POSITION"] = pa;
+    prim.attributes["NORMAL"] = w.accessor(w.view(mesh.normals.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+    prim.attributes["JOINTS_0"] = w.accessor(w.view(sw.joints.data(), n * 8, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n);
+    prim.attributes["WEIGHTS_0"] = w.accessor(w.view(sw.weights.data(), n * 16, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
+    prim.indices = w.accessor(w.view(mesh.triangles.data(), mesh.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.triangles.size() * 3);
+    tg::Material mat;
+    mat.name = mesh.name;
+    const glm::vec4 c = mesh.role == MeshRole::kSkin ? glm::vec4(0.80f, 0.55f, 0.45f, 1.0f)
+                        : (mesh.role == MeshRole::kEyeLeft || mesh.role == MeshRole::kEyeRight) ? glm::vec4(0.9f, 0.9f, 0.9f, 1.0f)
+                        : mesh.role == MeshRole::kTongue ? glm::vec4(0.7f, 0.3f, 0.3f, 1.0f)
+                                                         : glm::vec4(0.9f, 0.88f, 0.8f, 1.0f);
+    mat.pbrMetallicRoughness.baseColorFactor = {c.r, c.g, c.b, c.a};
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;
+    mat.pbrMetallicRoughness.roughnessFactor = 0.8;
+    w.model.materials.push_back(mat);
+    prim.material = static_cast<int>(w.model.materials.size() - 1);
+    tg::Mesh gm;
+    gm.name = mesh.name;
+    gm.primitives.push_back(prim);
+    tg::Value::Object mx;
+    mx["role"] = tg::Value(std::string(to_string(mesh.role)));
+    tg::Value::Object extras;
+    extras["mpeg4"] = tg::Value(mx);
+    gm.extras = tg::Value(extras);
+    w.model.meshes.push_back(gm);
+    tg::Node node;
+    node.name = mesh.name;
+    node.mesh = static_cast<int>(w.model.meshes.size() - 1);
+    node.skin = 0;
+    w.model.nodes.push_back(node);
+    scene.nodes.push_back(static_cast<int>(w.model.nodes.size() - 1));
+  }
+  if (anim && !anim->local.empty()) {
+    const std::size_t nf = anim->local.size();
+    if (anim->root.size() != nf || !(anim->frame_rate > 0.0))
+      return Status::error(Errc::kInvalidArgument, "body animation: one root position per frame and a positive rate needed");
+    std::vector<float> times(nf);
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (anim->local[f].size() != nj) return Status::error(Errc::kInvalidArgument, "body animation: one rotation per joint needed");
+      times[f] = static_cast<float>(static_cast<double>(f) / anim->frame_rate);
+    }
+    const int ta = w.accessor(w.view(times.data(), nf * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, nf);
+    w.model.accessors[static_cast<std::size_t>(ta)].minValues = {times.front()};
+    w.model.accessors[static_cast<std::size_t>(ta)].maxValues = {times.back()};
+    tg::Animation a;
+    a.name = "bap";
+    auto add_channel = [&](int node, const char* target, int output) {
+      tg::AnimationSampler s;
+      s.input = ta;
+      s.output = output;
+      s.interpolation = "LINEAR";
+      a.samplers.push_back(s);
+      tg::AnimationChannel c;
+      c.sampler = static_cast<int>(a.samplers.size() - 1);
+      c.target_node = node;
+      c.target_path = target;
+      a.channels.push_back(c);
+    };
+    for (std::size_t j = 0; j < nj; ++j) {
+      bool moves = false;
+      std::vector<float> q(nf * 4);
+      for (std::size_t f = 0; f < nf; ++f) {
+        glm::quat r = glm::normalize(anim->local[f][j]);
+        if (f > 0 && glm::dot(r, glm::quat(q[(f - 1) * 4 + 3], q[(f - 1) * 4], q[(f - 1) * 4 + 1], q[(f - 1) * 4 + 2])) < 0.0f)
+          r = -r;  // keep consecutive keys in one hemisphere (shortest-path interpolation)
+        q[f * 4] = r.x, q[f * 4 + 1] = r.y, q[f * 4 + 2] = r.z, q[f * 4 + 3] = r.w;
+        moves |= std::abs(r.w) < 1.0f - 1e-7f;
+      }
+      if (!moves) continue;
+      add_channel(static_cast<int>(j), "rotation",
+                  w.accessor(w.view(q.data(), q.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nf));
+    }
+    std::vector<float> t(nf * 3);
+    for (std::size_t f = 0; f < nf; ++f)  // the root has no parent: its translation is its position
+      for (int k = 0; k < 3; ++k) t[f * 3 + static_cast<std::size_t>(k)] = anim->root[f][k];
+    add_channel(root, "translation", w.accessor(w.view(t.data(), t.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nf));
+    w.model.animations.push_back(a);
+  }
+  tg::Value::Object map;
+  for (const auto& [bone, joint] : body.bone_map) map[bone] = tg::Value(joint);
+  tg::Value::Object bx;
+  bx["bone_map"] = tg::Value(map);
+  tg::Value::Object sx;
+  sx["version"] = tg::Value(1);
+  sx["body"] = tg::Value(bx);
+  tg::Value::Object sextras;
+  sextras["mpeg4"] = tg::Value(sx);
+  scene.extras = tg::Value(sextras);
+  w.model.scenes.push_back(scene);
+  w.model.defaultScene = 0;
+  tg::Buffer buffer;
+  buffer.data = std::move(w.data);
+  w.model.buffers.push_back(std::move(buffer));
+
+  std::ostringstream out;
+  tg::TinyGLTF writer;
+  const bool binary = std::filesystem::path(path).extension() != ".gltf";
+  if (!writer.WriteGltfSceneToStream(&w.model, out, !binary, binary))
+    return Status::error(Errc::kIoError, path + ": cannot serialise glTF");
+  codec::AtomicFile file;
+  if (Status st = file.open(path); !st) return st;
+  file.write(out.str());
+  return file.commit();
+}
+
+Status read_gltf_body(const std::string& path, Body* body, std::vector<std::string>* warnings) {
+  if (!std::filesystem::exists(path)) return Status::error(Errc::kIoError, path + ": cannot open (no such file)");
+  tg::TinyGLTF loader;
+  tg::Model model;
+  std::string err, warn;
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool ok = ext == ".gltf" ? loader.LoadASCIIFromFile(&model, &err, &warn, path)
+                                 : loader.LoadBinaryFromFile(&model, &err, &warn, path);
+  if (!warn.empty() && warnings) warnings->push_back(path + ": " + warn);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    return Status::error(Errc::kSyntax, path + ": " + (err.empty() ? std::string("cannot parse glTF") : err));
+  }
+  if (model.skins.empty()) return Status::error(Errc::kUnsupported, path + ": no skin (not a skinned body)");
+  const tg::Skin& skin = model.skins[0];
+  Body out;
+  out.name = std::filesystem::path(path).stem().string();
+  out.meshes.name = out.name;
+  // Joints: skin order; parents from the node tree.
+  std::map<int, int> joint_of_node;
+  for (std::size_t j = 0; j < skin.joints.size(); ++j) joint_of_node[skin.joints[j]] = static_cast<int>(j);
+  std::vector<int> node_parent(model.nodes.size(), -1);
+  for (std::size_t n = 0; n < model.nodes.size(); ++n)
+    for (int c : model.nodes[n].children)
+      if (c >= 0 && c < static_cast<int>(model.nodes.size())) node_parent[static_cast<std::size_t>(c)] = static_cast<int>(n);
+  auto world_t = [&](int node) {
+    glm::dvec3 t(0.0);
+    for (int n = node; n >= 0; n = node_parent[static_cast<std::size_t>(n)]) {
+      const tg::Node& nd = model.nodes[static_cast<std::size_t>(n)];
+      if (nd.translation.size() == 3) t += glm::dvec3(nd.translation[0], nd.translation[1], nd.translation[2]);
+    }
+    return glm::vec3(t);
+  };
+  for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+    const int node = skin.joints[j];
+    if (node < 0 || node >= static_cast<int>(model.nodes.size())) return Status::error(Errc::kSyntax, path + ": skin joint out of range");
+    const tg::Node& nd = model.nodes[static_cast<std::size_t>(node)];
+    for (int n = node; n >= 0; n = node_parent[static_cast<std::size_t>(n)]) {
+      const tg::Node& a = model.nodes[static_cast<std::size_t>(n)];
+      const bool rot = a.rotation.size() == 4 && (std::abs(a.rotation[3]) < 1.0 - 1e-9);
+      const bool scale = a.scale.size() == 3 && (a.scale[0] != 1.0 || a.scale[1] != 1.0 || a.scale[2] != 1.0);
+      if (rot || scale || !a.matrix.empty())
+        return Status::error(Errc::kUnsupported, path + ": joint '" + nd.name + "': rotated or scaled joint frames are not supported (the bind pose must be the neutral posture)");
+    }
+    BodyJoint bj;
+    bj.name = nd.name;
+    bj.centre = world_t(node);
+    for (int p = node_parent[static_cast<std::size_t>(node)]; p >= 0; p = node_parent[static_cast<std::size_t>(p)])
+      if (joint_of_node.count(p)) {
+        bj.parent = joint_of_node[p];
+        break;
+      }
+    out.joints.push_back(bj);
+  }
+  // Meshes of nodes using skin 0.
+  for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+    const tg::Node& nd = model.nodes[n];
+    if (nd.mesh < 0 || nd.skin != 0) continue;
+    const tg::Mesh& gm = model.meshes[static_cast<std::size_t>(nd.mesh)];
+    for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+      const tg::Primitive& prim = gm.primitives[pi];
+      const std::string ctx = path + ": mesh '" + gm.name + "' primitive " + std::to_string(pi);
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) return Status::error(Errc::kUnsupported, ctx + ": only triangles");
+      auto attr = [&](const char* name) {
+        const auto it = prim.attributes.find(name);
+        return it == prim.attributes.end() ? -1 : it->second;
+      };
+      std::vector<float> pos, nor, jts, wts, idx;
+      if (Status s = read_accessor(model, attr("POSITION"), 3, &pos, ctx + " POSITION"); !s.ok()) return s;
+      if (Status s = read_accessor(model, attr("JOINTS_0"), 4, &jts, ctx + " JOINTS_0"); !s.ok()) return s;
+      if (Status s = read_accessor(model, attr("WEIGHTS_0"), 4, &wts, ctx + " WEIGHTS_0"); !s.ok()) return s;
+      if (attr("NORMAL") >= 0)
+        if (Status s = read_accessor(model, attr("NORMAL"), 3, &nor, ctx + " NORMAL"); !s.ok()) return s;
+      if (prim.indices >= 0)
+        if (Status s = read_accessor(model, prim.indices, 1, &idx, ctx + " indices"); !s.ok()) return s;
+      Mesh mesh;
+      mesh.name = gm.primitives.size() > 1 ? gm.name + "_" + std::to_string(pi) : gm.name;
+      const std::size_t nv = pos.size() / 3;
+      if (jts.size() != nv * 4 || wts.size() != nv * 4) return Status::error(Errc::kSyntax, ctx + ": JOINTS_0/WEIGHTS_0 count differs from POSITION");
+      SkinWeights sw;
+      for (std::size_t v = 0; v < nv; ++v) {
+        mesh.positions.emplace_back(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2]);
+        std::array<std::uint16_t, kMaxInfluences> js{};
+        glm::vec4 ws;
+        for (int k = 0; k < 4; ++k) {
+          const float jf = jts[v * 4 + static_cast<std::size_t>(k)];
+          if (!(jf >= 0.0f && jf < static_cast<float>(out.joints.size()))) return Status::error(Errc::kSyntax, ctx + ": joint index out of range at vertex " + std::to_string(v));
+          js[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(jf);
+          ws[k] = wts[v * 4 + static_cast<std::size_t>(k)];
+        }
+        sw.joints.push_back(js);
+        sw.weights.push_back(ws);
+      }
+      if (nor.size() == pos.size())
+        for (std::size_t v = 0; v < nv; ++v) mesh.normals.emplace_back(nor[v * 3], nor[v * 3 + 1], nor[v * 3 + 2]);
+      if (idx.empty())
+        for (std::size_t v = 0; v + 2 < nv; v += 3) idx.insert(idx.end(), {float(v), float(v + 1), float(v + 2)});
+      for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const glm::uvec3 tri(static_cast<unsigned>(idx[t]), static_cast<unsigned>(idx[t + 1]), static_cast<unsigned>(idx[t + 2]));
+        if (tri.x >= nv || tri.y >= nv || tri.z >= nv) return Status::error(Errc::kSyntax, ctx + ": index out of range");
+        mesh.triangles.push_back(tri);
+      }
+      mesh.role = out.meshes.meshes.empty() ? MeshRole::kSkin : MeshRole::kOther;
+      if (gm.extras.IsObject() && gm.extras.Has("mpeg4")) {
+        const tg::Value& mx = gm.extras.Get("mpeg4");
+        if (mx.IsObject() && mx.Has("role") && mx.Get("role").IsString()) {
+          const auto role = parse_mesh_role(mx.Get("role").Get<std::string>());
+          if (!role) return Status::error(Errc::kSyntax, ctx + ": unknown extras.mpeg4.role");
+          mesh.role = *role;
+        }
+      }
+      if (mesh.normals.empty()) compute_normals(mesh);
+      out.meshes.meshes.push_back(std::move(mesh));
+      out.skin.push_back(std::move(sw));
+    }
+  }
+  if (out.meshes.meshes.empty()) return Status::error(Errc::kSyntax, path + ": no mesh uses the skin");
+  // Bone map (informational).
+  if (!model.scenes.empty()) {
+    const tg::Value& ex = model.scenes[0].extras;
+    if (ex.IsObject() && ex.Has("mpeg4") && ex.Get("mpeg4").Has("body") && ex.Get("mpeg4").Get("body").Has("bone_map")) {
+      const tg::Value& map = ex.Get("mpeg4").Get("body").Get("bone_map");
+      for (const auto& key : map.Keys())
+        if (map.Get(key).IsString()) out.bone_map.emplace_back(key, map.Get(key).Get<std::string>());
+    }
+  }
+  if (Status s = check_body(&out); !s.ok()) return Status::error(s.code, path + ": " + s.message);
+  *body = std::move(out);
+  return Status::success();
+}
+
+Status read_gltf_body_animation(const std::string& path, const Body& body, BodyAnimation* out) {
+  tg::TinyGLTF loader;
+  tg::Model model;
+  std::string err, warn;
+  const bool ok = std::filesystem::path(path).extension() == ".gltf" ? loader.LoadASCIIFromFile(&model, &err, &warn, path)
+                                                                      : loader.LoadBinaryFromFile(&model, &err, &warn, path);
+  if (!ok) return Status::error(Errc::kSyntax, path + ": " + err);
+  if (model.animations.empty()) return Status::error(Errc::kSyntax, path + ": no animation");
+  const tg::Animation& a = model.animations[0];
+  std::vector<float> times;
+  std::size_t nf = 0;
+  BodyAnimation anim;
+  for (const auto& c : a.channels) {
+    if (c.sampler < 0 || c.sampler >= static_cast<int>(a.samplers.size()) || c.target_node < 0 ||
+        c.target_node >= static_cast<int>(model.nodes.size()))
+      return Status::error(Errc::kSyntax, path + ": bad animation channel");
+    const tg::AnimationSampler& s = a.samplers[static_cast<std::size_t>(c.sampler)];
+    if (s.interpolation != "LINEAR") return Status::error(Errc::kUnsupported, path + ": only LINEAR samplers");
+    std::vector<float> in;
+    if (Status st = read_accessor(model, s.input, 1, &in, path + ": animation input"); !st.ok()) return st;
+    if (nf == 0) {
+      nf = in.size();
+      times = in;
+      anim.frame_rate = nf > 1 ? (nf - 1) / static_cast<double>(in.back() - in.front()) : 25.0;
+      anim.local.assign(nf, std::vector<glm::quat>(body.joints.size(), glm::quat(1, 0, 0, 0)));
+      anim.root.assign(nf, body.joints[0].centre);
+    }
+    if (in != times) return Status::error(Errc::kUnsupported, path + ": channels with different key times");
+    const int j = body.find_joint(model.nodes[static_cast<std::size_t>(c.target_node)].name);
+    if (j < 0) return Status::error(Errc::kUnsupported, path + ": channel on a node that is no body joint");
+    std::vector<float> v;
+    if (c.target_path == "rotation") {
+      if (Status st = read_accessor(model, s.output, 4, &v, path + ": rotation output"); !st.ok()) return st;
+      if (v.size() != nf * 4) return Status::error(Errc::kSyntax, path + ": rotation keys != times");
+      for (std::size_t f = 0; f < nf; ++f) anim.local[f][static_cast<std::size_t>(j)] = glm::quat(v[f * 4 + 3], v[f * 4], v[f * 4 + 1], v[f * 4 + 2]);
+    } else if (c.target_path == "translation") {
+      if (Status st = read_accessor(model, s.output, 3, &v, path + ": translation output"); !st.ok()) return st;
+      if (v.size() != nf * 3 || j != 0) return Status::error(Errc::kUnsupported, path + ": translation only on the root");
+      for (std::size_t f = 0; f < nf; ++f) anim.root[f] = glm::vec3(v[f * 3], v[f * 3 + 1], v[f * 3 + 2]);
+    } else {
+      return Status::error(Errc::kUnsupported, path + ": channel path '" + c.target_path + "'");
+    }
+  }
+  *out = std::move(anim);
+  return Status::success();
+}
+
+}  // namespace fba::player

@@ -1,0 +1,57 @@
+// Skinned bodies in glTF 2.0 (.glb / .gltf), read and written through tinygltf.
+//
+// Layout written (and expected by the reader):
+//   - one node per body joint, named with its H-Anim name, translation =
+//     centre - parent centre (no rotation or scale: the bind pose is the H-Anim
+//     neutral posture), children as in the skeleton; HumanoidRoot (the root
+//     joint) is a scene root;
+//   - one skin: joints = those nodes in Body::joints order, inverseBindMatrices
+//     = translate(-centre), skeleton = the root joint;
+//   - one node + mesh + primitive per Body mesh, with the skin: POSITION,
+//     NORMAL, JOINTS_0 (unsigned short), WEIGHTS_0 (float), uint32 indices,
+//     meshes[m].extras.mpeg4.role as in player/gltf_face.h;
+//   - scenes[0].extras.mpeg4 = {"version": 1, "body": {"bone_map": {bone: joint}}}.
+// The reader takes the first skin: its joint nodes must carry H-Anim names and
+// no rotation/scale (else kUnsupported: bodies with bind rotations are not
+// handled); every primitive of a node using that skin becomes a mesh; a missing
+// role is "skin" for the first mesh and "other" after it.
+//
+// Based on: the glTF 2.0 specification §3.7.3 (skins, JOINTS_0/WEIGHTS_0,
+// inverse bind matrices).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "fba/body/body.h"
+#include "fba/standard/status.h"
+
+namespace fba::player {
+
+// Errors: kIoError (missing), kSyntax (not glTF, bad accessors), kUnsupported
+// (no skin, joints with rotations), those of check_body.
+Status read_gltf_body(const std::string& path, Body* body, std::vector<std::string>* warnings);
+
+// A skeleton animation: one key per frame at t = frame / frame_rate.
+struct BodyAnimation {
+  double frame_rate = 25.0;
+  std::vector<std::vector<glm::quat>> local;  // [frame][joint]: joint local rotations
+  std::vector<glm::vec3> root;                 // [frame]: the root joint's position (metres)
+};
+
+// Writes atomically, with `animation` (optional) as glTF animation 0 "bap":
+// one LINEAR rotation channel per joint that ever turns and one translation
+// channel for the root (key times in seconds, one per frame), so a glTF
+// client shows the body as fbaplayer render does.
+// Errors: kInvalidArgument (body fails check_body, animation sizes), kIoError.
+Status write_gltf_body(const Body& body, const std::string& path, const BodyAnimation* animation = nullptr);
+
+// Reads animation 0 of a body file written by write_gltf_body back, per body
+// joint (joints without a channel keep the identity / their neutral centre).
+// Errors: as read_gltf_body; kUnsupported for channels other than LINEAR
+// rotation/translation on joint nodes or key times off the frame grid.
+Status read_gltf_body_animation(const std::string& path, const Body& body, BodyAnimation* animation);
+
+}  // namespace fba::player

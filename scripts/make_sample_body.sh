@@ -1,0 +1,39 @@
+#!/bin/sh
+# Regenerates samples/bodies/makehuman.glb from the shared MakeHuman base body
+# (../shared/data/bodies/makehuman), with its licence and a NOTICE of how it was made.
+#   usage: scripts/make_sample_body.sh [BUILD_DIR] [SHARED_DIR]
+# Needs a built fbaplayer (cmake --build BUILD_DIR --target fbaplayer).
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=$(cd "${1:-$here/build}" && pwd)
+cd "$here"
+shared=${2:-../shared}
+player=$build/player/fbaplayer
+src=$shared/data/bodies/makehuman
+out=samples/bodies
+[ -x "$player" ] || { echo "error: $player not found (build the fbaplayer target)" >&2; exit 1; }
+[ -d "$src" ] || { echo "error: $src not found" >&2; exit 1; }
+mkdir -p "$out"
+
+# Import (re-posed from MakeHuman's A-pose to the H-Anim neutral posture), write the .glb,
+# keep the listing (skeleton, joints the body lacks, re-pose notes).
+"$player" body "$src" --write "$out/makehuman.glb" > "$out/makehuman.txt"
+install -m 644 "$src/LICENSE.ASSETS.md" "$out/makehuman.LICENSE.md"
+
+cat > "$out/NOTICE" <<'NOTE'
+Sample body for fba (MPEG-4 body animation), made by scripts/make_sample_body.sh with
+`fbaplayer body ../shared/data/bodies/makehuman --write samples/bodies/makehuman.glb`.
+
+makehuman.glb  from shared/data/bodies/makehuman (MakeHuman 1.x base mesh hm08, default
+               skeleton and weights, commit a8bc2d54ff0ac92e78ff71431b1023eda42bf482),
+               CC0 1.0, see makehuman.LICENSE.md. Skin (`body` group), eyeballs,
+               teeth and tongue from the helper geometry; metres, soles on y = 0.
+               The 163 MakeHuman bones become 69 H-Anim joints (glTF node names,
+               the table is in player/io/body_makehuman.cpp and in the scene's
+               extras.mpeg4.body.bone_map); weights summed per joint, 4 per vertex.
+               Re-posed from MakeHuman's A-pose to the H-Anim neutral posture (arms
+               down, palms facing the thighs; arms 8 degrees out so the hands clear
+               the thighs), which is the bind pose: all-zero BAPs show it.
+makehuman.txt  the command's listing (joints, centres, joints the body lacks).
+NOTE
+echo "wrote $out"

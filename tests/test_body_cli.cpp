@@ -1,0 +1,60 @@
+// The command line with bodies: render plays .bap and body-only .fba streams on
+// the bundled body, .fap + --bap with --body; info describes BAPs by joint and
+// degrees; export -o X.bvh; bad combinations are usage errors.
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/cli_run.h"
+#include "tests/support/shared_data.h"
+
+namespace fba {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(BodyCli, RenderInfoExport) {
+  FBA_REQUIRE_SHARED();
+  const fs::path dir = fs::temp_directory_path() / ("fba_test_body_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string conf = (test::shared_dir() / "conformance/fba").string();
+  const std::string perf = conf + "/streams/perfumist_basicMotion.FBA";
+  // A body-only .fba plays on the bundled body by default.
+  auto r = test::run_fbaplayer("render '" + perf + "' -o '" + (dir / "perf").string() + "' --frames 0:2 --size 64x96 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(dir / "perf/frame_00002.png"));
+  // A .bap alone, upper-body view.
+  r = test::run_fbaplayer("render '" + conf + "/expected/yes_0.bap' --view upper --sheet '" + (dir / "yes.png").string() +
+                          "' --size 64x64 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(dir / "yes.png"));
+  // .fap + --bap on a body given explicitly.
+  r = test::run_fbaplayer("render '" + conf + "/expected/yes_0.fap' --bap '" + conf + "/expected/yes_0.bap' --body '" +
+                          (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --frames 0:0 -o '" +
+                          (dir / "fb").string() + "' --size 64x64 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // --body on a face-only stream, unknown view or convention: usage errors.
+  EXPECT_EQ(test::run_fbaplayer("render '" + conf + "/expected/headmotion_long.fap' --body '" +
+                                (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' -o '" + (dir / "x").string() + "'")
+                .code,
+            2);
+  EXPECT_EQ(test::run_fbaplayer("render '" + perf + "' --view feet -o '" + (dir / "x").string() + "'").code, 2);
+  EXPECT_EQ(test::run_fbaplayer("render '" + perf + "' --bap-convention maya -o '" + (dir / "x").string() + "'").code, 2);
+  // info: names, joints and degrees.
+  r = test::run_fbaplayer("info '" + perf + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("l_wrist_twisting             l_wrist              -Y"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("-0.4..28.9 deg"), std::string::npos) << r.out;  // BAP 46, spec §4.2
+  EXPECT_NE(r.out.find("joints moved (a BAP value other than 0): 14"), std::string::npos) << r.out;
+  // export -o X.bvh
+  r = test::run_fbaplayer("export '" + perf + "' -o '" + (dir / "perf.bvh").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("321 frames, 69 joints"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fba
