@@ -68,5 +68,6 @@ add_executable(fbaplayer
   cli/cli_body.cpp
   cli/cli_export_body.cpp
   cli/cli_bap_info.cpp
+  cli/cli_eval_body.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

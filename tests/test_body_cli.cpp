@@ -53,6 +53,20 @@ TEST(BodyCli, RenderInfoExport) {
   r = test::run_fbaplayer("export '" + perf + "' -o '" + (dir / "perf.bvh").string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("321 frames, 69 joints"), std::string::npos) << r.out;
+  // conform plays the body part of the 5 body streams on the bundled body.
+  r = test::run_fbaplayer("conform '" + conf + "'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::size_t with_body = 0;
+  for (auto p = r.out.find("+ body)"); p != std::string::npos; p = r.out.find("+ body)", p + 1)) ++with_body;
+  EXPECT_EQ(with_body, 5u) << r.out;
+  // eval --body: every rotation BAP measured on the posed sample body, both conventions.
+  for (const char* c : {"visage", "greta"}) {
+    r = test::run_fbaplayer("eval --body '" + (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --bap-convention " + c);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("366 BAP rows, 51 mirror pairs"), std::string::npos) << r.out;  // 183 rotation BAPs, +-
+    EXPECT_NE(r.out.find("joints the body lacks (20): l_subtalar"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\n0 failed"), std::string::npos) << r.out;
+  }
   fs::remove_all(dir);
 }
 

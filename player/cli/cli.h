@@ -48,6 +48,8 @@ struct BapRange {
 void print_bap_ranges(const std::vector<BapRange>& ranges);
 // `export ... -o X.bvh` and `export ... --body BODY -o X.glb` (player/cli_export_body.cpp).
 int cli_export_body(const Args& args);
+// `eval --body BODY` (player/cli/cli_eval_body.cpp).
+int cli_eval_body(const Args& args);
 // A body .glb, or a MakeHuman folder imported (player/cli_body.cpp).
 Status load_body(const std::string& path, Body* body, std::vector<std::string>* notes);
 

@@ -29,6 +29,8 @@ constexpr const char* kUsage =
 }  // namespace
 
 int cli_eval(const Args& args) {
+  for (const std::string& s : args)  // eval --body BODY: the BAP table on a body (player/cli/cli_eval_body.cpp)
+    if (s == "--body" || s.rfind("--body=", 0) == 0) return cli_eval_body(args);
   ParsedArgs a;
   if (int code = 0; !parse_command(args, {{"json", false}, {"variant", true}, {"extremes", false}}, kUsage, 1, 1, {}, &a, &code))
     return code;

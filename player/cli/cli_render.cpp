@@ -259,6 +259,8 @@ int cli_render(const Args& args) {
     if (Status s = load_body(body_path, &body, &notes); !s) return report_error(s);
     if (Status s = body_rig.init(body, *convention, default_bap_units(*convention)); !s) return report_error(s);
     if (Status s = frame_body_view(body, *view, &ro.camera); !s) return report_error(s);
+    if (probe.has_fap() && !quiet)
+      report_warning(in + ": the face part (FAPs) is not played on a body yet; only the BAPs move it");
   }
   std::string face_path = body_mode ? body_path : a.get_or("face", "");
   if (face_path.empty()) {
