@@ -19,9 +19,10 @@ namespace {
 struct Fixture {
   Body body;
   std::vector<BapValues> frames;
+  Status loaded;
   Fixture() {
     std::vector<std::string> w;
-    player::read_gltf_body(std::string(FBA_SOURCE_DIR) + "/samples/bodies/makehuman.glb", &body, &w);
+    loaded = player::read_gltf_body(std::string(FBA_SOURCE_DIR) + "/samples/bodies/makehuman.glb", &body, &w);
     player::Playback pb;
     if (pb.open(std::string(FBA_SHARED_DIR) + "/conformance/fba/streams/perfumist_basicMotion.FBA").ok()) {
       FapValues fv;
@@ -40,7 +41,10 @@ const Fixture& fixture() {
 void BM_BodyPoseAndSkin(benchmark::State& state) {
   const Fixture& f = fixture();
   BodyRig rig;
-  rig.init(f.body, BapConvention::kVisage, {});
+  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, {}).ok()) {
+    state.SkipWithError("cannot load samples/bodies/makehuman.glb");
+    return;
+  }
   BodyPose pose;
   BodyPositions pos;
   std::size_t i = 0;
@@ -56,7 +60,10 @@ BENCHMARK(BM_BodyPoseAndSkin)->Unit(benchmark::kMicrosecond);
 void BM_BodyPoseOnly(benchmark::State& state) {
   const Fixture& f = fixture();
   BodyRig rig;
-  rig.init(f.body, BapConvention::kVisage, {});
+  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, {}).ok()) {
+    state.SkipWithError("cannot load samples/bodies/makehuman.glb");
+    return;
+  }
   BodyPose pose;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -70,11 +77,16 @@ BENCHMARK(BM_BodyPoseOnly)->Unit(benchmark::kMicrosecond);
 void BM_BodyRender512(benchmark::State& state) {
   const Fixture& f = fixture();
   BodyRig rig;
-  rig.init(f.body, BapConvention::kVisage, {});
+  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, {}).ok()) {
+    state.SkipWithError("cannot load samples/bodies/makehuman.glb");
+    return;
+  }
   player::RenderOptions ro;
-  player::frame_body_view(f.body, player::BodyView::kBody, &ro.camera);
   player::Renderer renderer;
-  renderer.init(f.body.meshes, ro);
+  if (!player::frame_body_view(f.body, player::BodyView::kBody, &ro.camera).ok() || !renderer.init(f.body.meshes, ro).ok()) {
+    state.SkipWithError("cannot set up the renderer");
+    return;
+  }
   BodyPose pose;
   BodyPositions pos;
   Image image;
@@ -82,7 +94,10 @@ void BM_BodyRender512(benchmark::State& state) {
   for (auto _ : state) {
     rig.pose(f.frames[i++ % f.frames.size()], &pose);
     rig.skin(pose, &pos);
-    renderer.render(pos, &image);
+    if (!renderer.render(pos, &image).ok()) {
+      state.SkipWithError("render failed");
+      return;
+    }
     benchmark::DoNotOptimize(image.rgba.data());
   }
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
