@@ -1,5 +1,6 @@
 # fba_codec: streams. .fap/.bap text, the binary FBA bitstream.
 add_library(fba_codec
+  read_some.cpp
   text_reader.cpp
   param_text.cpp
   fap_text.cpp

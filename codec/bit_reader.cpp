@@ -4,6 +4,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "codec/read_some.h"
+
 namespace fba::codec {
 
 BitReader::~BitReader() {
@@ -49,10 +51,13 @@ bool BitReader::refill(std::uint64_t need_byte) {
   while (!eof_ && window_end_ <= need_byte) {
     const size_t room = kChunkBytes + kRewindBits / 8 + 8 - static_cast<size_t>(window_end_ - window_start_);
     if (room == 0) break;
-    const size_t got = std::fread(buffer_.get() + (window_end_ - window_start_), 1, room, file_);
+    // read_some: a live pipe or socket delivers what has arrived, without
+    // waiting for a whole chunk (codec/read_some.h).
+    bool failed = false;
+    const size_t got = read_some(file_, buffer_.get() + (window_end_ - window_start_), room, &failed);
     window_end_ += got;
-    if (got < room) {
-      if (std::ferror(file_)) io_error_ = true;
+    if (got == 0) {
+      io_error_ = failed;
       eof_ = true;
     }
   }

@@ -19,6 +19,10 @@ Status sniff_stream_kind(const std::string& path, StreamKind* kind) {
   unsigned char head[4096];
   const size_t n = std::fread(head, 1, sizeof head, f);
   std::fclose(f);
+  return sniff_stream_bytes(head, n, path, kind);
+}
+
+Status sniff_stream_bytes(const unsigned char* head, size_t n, const std::string& path, StreamKind* kind) {
   if (n >= 4 && head[0] == 0 && head[1] == 0 && head[2] == 1 && (head[3] == 0xBA || head[3] == 0x01)) {
     *kind = StreamKind::kFba;
     return Status::success();

@@ -33,6 +33,9 @@ enum class StreamKind { kFapText, kBapText, kFba };
 
 // Sniffs a file's kind from its first bytes. Errors: kIoError, kSyntax (neither).
 Status sniff_stream_kind(const std::string& path, StreamKind* kind);
+// The same from bytes already read (up to the first 4096 of a stream; `name`
+// appears in messages). Errors: kSyntax (neither, or n == 0: empty).
+Status sniff_stream_bytes(const unsigned char* head, size_t n, const std::string& name, StreamKind* kind);
 
 class FapSource {
  public:

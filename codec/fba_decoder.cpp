@@ -91,11 +91,21 @@ bool FbaDecoder::marker_bit(const char* where) {
 
 // nextbits_bytealigned(): the 32 bits after the stuffing that next_start_code()
 // would skip (a whole byte when already aligned). Zeros past the end.
+//
+// Every start code begins 0x00 0x00 0x01, so the bytes are looked at only as
+// long as they can still begin one: the low bytes of the result are then left
+// 0, which no caller can mistake for a start code. A live stream (a pipe, a
+// socket) can then decode a plane without waiting for the first 4 bytes after
+// its start, which for small P planes belong to the planes after it.
 std::uint32_t FbaDecoder::nextbits_bytealigned() {
   const std::uint64_t here = in_.position();
   const std::uint64_t at = (here & 7) == 0 ? here + 8 : (here + 7) & ~std::uint64_t{7};
   in_.seek(at);
-  const std::uint32_t v = in_.peek(32);
+  std::uint32_t v = 0;
+  for (int bytes = 1; bytes <= 4; ++bytes) {
+    v = in_.peek(8 * bytes) << (32 - 8 * bytes);
+    if (bytes == 3 ? (v >> 8) != 1u : bytes < 3 && v != 0u) break;
+  }
   in_.seek(here);
   return v;
 }

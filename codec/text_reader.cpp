@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "codec/read_some.h"
+
 namespace fba::codec {
 namespace {
 
@@ -59,11 +61,13 @@ bool LineReader::fill() {
   end_ = data_ + unread;
   const size_t room = capacity_ - unread;
   if (room == 0) return false;
-  const size_t got = std::fread(buffer_.get() + unread, 1, std::min(room, kChunkBytes), file_);
+  // read_some: a live pipe or socket delivers its lines as they arrive (codec/read_some.h).
+  bool failed = false;
+  const size_t got = read_some(file_, buffer_.get() + unread, std::min(room, kChunkBytes), &failed);
   end_ += got;
   if (got == 0) {
     eof_ = true;
-    if (std::ferror(file_)) status_ = Status::error(Errc::kIoError, name_ + ": read error");
+    if (failed) status_ = Status::error(Errc::kIoError, name_ + ": read error");
     return false;
   }
   return true;

@@ -44,11 +44,26 @@ endif()
 set_target_properties(fba_player PROPERTIES EXPORT_NAME player)
 target_link_libraries(fba_player PUBLIC fba_core fba_codec PRIVATE fba_warnings ZLIB::ZLIB TinyGLTF::TinyGLTF Threads::Threads)
 
+# fba_live: `fbaplayer play` (window, audio clock, live input, render queue).
+# Not installed: it needs SDL2 (Debian libsdl2-dev, installed by scripts/setup.sh).
+find_package(SDL2 REQUIRED)
+add_library(fba_live STATIC
+  live/live_input.cpp
+  live/frame_feed.cpp
+  live/render_queue.cpp
+  live/play_clock.cpp
+  live/audio_clock.cpp
+  live/window.cpp
+)
+target_include_directories(fba_live PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fba_live PUBLIC fba_player fba_codec fba_core Threads::Threads PRIVATE fba_warnings SDL2::SDL2)
+
 add_executable(fbaplayer
   cli/main.cpp
   cli/cli_args.cpp
   cli/cli_common.cpp
   cli/cli_render.cpp
+  cli/cli_play.cpp
   cli/cli_face.cpp
   cli/cli_info.cpp
   cli/cli_info_fba.cpp
@@ -61,4 +76,4 @@ add_executable(fbaplayer
   cli/cli_export.cpp
   cli/cli_muscles.cpp
 )
-target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)
+target_link_libraries(fbaplayer PRIVATE fba_live fba_player fba_codec fba_core fba_warnings)

@@ -22,6 +22,7 @@ struct Command {
 const std::vector<Command>& commands();
 
 int cli_render(const Args& args);
+int cli_play(const Args& args);  // player/cli/cli_play.cpp
 int cli_info(const Args& args);
 int cli_convert(const Args& args);
 int cli_conform(const Args& args);

@@ -68,4 +68,20 @@ Status parse_frame_range(const std::string& text, std::int64_t* first, std::int6
   return Status::success();
 }
 
+Status parse_size(const std::string& text, int* w, int* h) {
+  const auto bad = [&] {
+    return Status::error(Errc::kInvalidArgument,
+                         "option --size needs WxH (16..8192 each), got '" + text + "'");
+  };
+  const auto x = text.find_first_of("xX");
+  const std::string a = text.substr(0, x), b = x == std::string::npos ? a : text.substr(x + 1);
+  auto num = [](const std::string& s, int* out) {
+    if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+    *out = std::stoi(s);
+    return *out >= 16 && *out <= 8192;
+  };
+  if (!num(a, w) || !num(b, h)) return bad();
+  return Status::success();
+}
+
 }  // namespace fba::player

@@ -31,4 +31,7 @@ bool parse_command(const std::vector<std::string>& args, const std::vector<Optio
 // Errors: kInvalidArgument naming the option's text.
 Status parse_frame_range(const std::string& text, std::int64_t* first, std::int64_t* last);
 
+// Parses --size "WxH" or "N" (square), 16..8192 each. Errors: kInvalidArgument.
+Status parse_size(const std::string& text, int* w, int* h);
+
 }  // namespace fba::player

@@ -67,22 +67,6 @@ constexpr const char* kUsage =
 
 constexpr std::int64_t kMaxFrames = 1000000;  // ~11 h at 25 fps: beyond, insist on --frames
 
-Status parse_size(const std::string& text, int* w, int* h) {
-  const auto bad = [&] {
-    return Status::error(Errc::kInvalidArgument,
-                         "option --size needs WxH (16..8192 each), got '" + text + "'");
-  };
-  const auto x = text.find_first_of("xX");
-  const std::string a = text.substr(0, x), b = x == std::string::npos ? a : text.substr(x + 1);
-  auto num = [](const std::string& s, int* out) {
-    if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos) return false;
-    *out = std::stoi(s);
-    return *out >= 16 && *out <= 8192;
-  };
-  if (!num(a, w) || !num(b, h)) return bad();
-  return Status::success();
-}
-
 Status parse_color(const std::string& text, std::uint8_t rgb[3]) {
   std::string t = text;
   if (!t.empty() && t[0] == '#') t = t.substr(1);
