@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package fba needs (build, tests, video, glTF validation,
 # the viewers the export is checked in: Blender, and Chromium for three.js;
-# the `play` window: SDL2, and a virtual X server + xwd to test it).
+# the `play` window: SDL2, and a virtual X server + xwd and xdotool to test it).
 # Run as root on Debian 12 (uses sudo when not root). Installs only what is missing.
 set -euo pipefail
 
@@ -12,7 +12,7 @@ packages=(
   clang libclang-rt-14-dev
   ffmpeg pngcheck time
   blender chromium
-  libsdl2-dev xvfb xauth x11-apps
+  libsdl2-dev xvfb xauth x11-apps xdotool
 )
 # Node.js + npm run the Khronos glTF validator in the tests; keep a Node.js
 # that is already installed (e.g. from NodeSource, which bundles npm).

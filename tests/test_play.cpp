@@ -101,6 +101,7 @@ struct Child {
       ::dup2(o, 1);
       ::dup2(e, 2);
       for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+      if (::chdir(dir.c_str()) != 0) ::_exit(126);  // `s` saves into the test's folder
       if (no_display) ::unsetenv("DISPLAY");
       ::unsetenv("WAYLAND_DISPLAY");
       std::vector<char*> argv;
@@ -415,6 +416,57 @@ TEST(Play, WindowShowsTheSamePixelsAsRender) {
     face += ref[0].rgba[i] != 40 || ref[0].rgba[i + 1] != 44 || ref[0].rgba[i + 2] != 52;
   EXPECT_GT(face, 96 * 80 / 5);
   EXPECT_EQ(c.wait(30), 0) << c.stderr_text();
+}
+
+// Keys through the X server (xdotool: XTEST key events to the focused window).
+void press(const std::string& key) {
+  const std::string cmd = "xdotool key " + key;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+}
+
+TEST(Play, KeysPauseStepSaveRestartQuit) {
+  const fs::path dir = temp_dir("keys");
+  const FapLines f = make_fap(250, 25, 4, 300);  // 10 s: the test quits long before the end
+  write_text(dir / "s.fap", f.all());
+  const fs::path log_path = dir / "log.txt";
+  Child c;
+  ASSERT_TRUE(c.start({"play", "s.fap", "--size", "64x64", "--frame-log", log_path.string()}, dir, false,
+                      kDummyAudio));
+  ASSERT_TRUE(wait_for_frames(log_path, 10, 30)) << c.stderr_text();
+  press("space");  // pause
+  const size_t paused_at = read_frame_log(log_path).size();
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  const std::vector<Shown> paused = read_frame_log(log_path);
+  EXPECT_EQ(paused.size(), paused_at) << "frames went on while paused";
+  const std::int64_t still = paused.back().frame;
+  press("Right");
+  press("Right");
+  press("Left");
+  std::vector<Shown> stepped = read_frame_log(log_path);
+  ASSERT_EQ(stepped.size(), paused_at + 3);
+  EXPECT_EQ(stepped[paused_at].frame, still + 1);
+  EXPECT_EQ(stepped[paused_at + 1].frame, still + 2);
+  EXPECT_EQ(stepped[paused_at + 2].frame, still + 1);
+  press("s");  // saves the frame on screen: render's pixels
+  char name[64];
+  std::snprintf(name, sizeof name, "fbaplayer_frame_%05lld.png", static_cast<long long>(still + 1));
+  fba::Image saved;
+  ASSERT_TRUE(fba::player::read_image_file((dir / name).string(), &saved).ok()) << c.stderr_text();
+  const std::string one = std::to_string(still + 1);
+  const std::vector<fba::Image> ref = render_reference(dir / "s.fap", dir / "ref", "64x64", one + ":" + one);
+  ASSERT_EQ(ref.size(), 1u);
+  EXPECT_EQ(saved.rgba, ref[0].rgba) << "saved frame differs from render's";
+  press("Home");
+  stepped = read_frame_log(log_path);
+  EXPECT_EQ(stepped.back().frame, 0) << "Home shows frame 0";
+  press("space");  // resume: frames go on from 0
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_GT(read_frame_log(log_path).size(), stepped.size() + 3);
+  const std::int64_t t_quit = now_ns();
+  press("q");
+  EXPECT_EQ(c.wait(30), 0) << c.stderr_text();
+  EXPECT_LT((now_ns() - t_quit) * 1e-9, 8.0) << "q quits (the stream had seconds left)";
 }
 
 TEST(Play, FourSecondStreamPlaysInFourSeconds) {
