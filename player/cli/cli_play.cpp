@@ -296,7 +296,8 @@ int cli_play(const Args& args) {
     if (clock.started()) {
       const double t = clock.seconds();
       const auto target = static_cast<std::int64_t>(std::floor(t * rate + lead + 1e-9));
-      if (done && target >= n && !clock.paused()) {
+      // The end: the last frame has had its whole period.
+      if (done && static_cast<std::int64_t>(std::floor(t * rate + 1e-9)) >= n && !clock.paused()) {
         if (floor < n) stats.dropped += n - floor;
         if (!loop) break;
         clock.start(0.0);

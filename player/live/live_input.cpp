@@ -92,7 +92,6 @@ Status LiveInput::start(const LiveAddress& address) {
   switch (address.kind) {
     case LiveAddress::Kind::kStdin:
       source_fd_ = STDIN_FILENO;
-      connected_ = true;
       break;
     case LiveAddress::Kind::kConnect: {
       addrinfo hints{};
@@ -119,7 +118,6 @@ Status LiveInput::start(const LiveAddress& address) {
         errno = last_errno;
         return io_error(address.name, "cannot connect");
       }
-      connected_ = true;
       break;
     }
     case LiveAddress::Kind::kListen: {
@@ -178,11 +176,6 @@ Status LiveInput::start(const LiveAddress& address) {
 
 std::string LiveInput::pipe_path() const { return "/dev/fd/" + std::to_string(pipe_read_); }
 
-bool LiveInput::connected() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return connected_;
-}
-
 std::uint64_t LiveInput::bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return bytes_;
@@ -198,15 +191,6 @@ Status LiveInput::wait_kind(codec::StreamKind* kind) {
   kind_known_.wait(lock, [&] { return have_kind_; });
   *kind = kind_;
   return kind_status_;
-}
-
-void LiveInput::finish(const Status& s) {
-  if (!have_kind_) {
-    have_kind_ = true;
-    kind_status_ = s;
-    kind_known_.notify_all();
-  }
-  ended_ = true;
 }
 
 void LiveInput::relay() {
@@ -235,8 +219,6 @@ void LiveInput::relay() {
       }
     }
     close_fd(&listen_fd_);
-    std::lock_guard<std::mutex> lock(mutex_);
-    connected_ = !stopped;
   }
 
   while (!stopped && !(input_done && pending.empty())) {
@@ -306,7 +288,11 @@ void LiveInput::relay() {
   close_fd(&pipe_write_);  // the decoder sees the end of its input
   std::lock_guard<std::mutex> lock(mutex_);
   if (!error.ok() && status_.ok()) status_ = error;
-  finish(stopped ? Status::error(Errc::kTruncated, address_.name + ": stopped before any data") : error);
+  if (!have_kind_) {  // ended before the kind was known
+    have_kind_ = true;
+    kind_status_ = stopped ? Status::error(Errc::kTruncated, address_.name + ": stopped before any data") : error;
+    kind_known_.notify_all();
+  }
 }
 
 void LiveInput::stop() {

@@ -62,8 +62,6 @@ class LiveInput {
   Status wait_kind(codec::StreamKind* kind);
   // The file the decoder opens: the read end of the relay pipe ("/dev/fd/N").
   std::string pipe_path() const;
-  // A client is connected (kListen) / the input is open (others).
-  bool connected() const;
   // Bytes relayed so far.
   std::uint64_t bytes() const;
   // The input's own error (a read error), ok at a clean end.
@@ -74,7 +72,6 @@ class LiveInput {
 
  private:
   void relay();
-  void finish(const Status& s);  // mutex held
 
   LiveAddress address_;
   int source_fd_ = -1;   // stdin, the connected socket, or the accepted client
@@ -86,8 +83,6 @@ class LiveInput {
   mutable std::mutex mutex_;
   std::condition_variable kind_known_;
   bool have_kind_ = false;
-  bool ended_ = false;
-  bool connected_ = false;
   codec::StreamKind kind_ = codec::StreamKind::kFapText;
   Status kind_status_;
   Status status_;
