@@ -64,12 +64,11 @@ Status FrameFeed::start_file(const std::string& path, std::function<void()> noti
   return Status::success();
 }
 
-Status FrameFeed::start_live(LiveInput* input, std::function<void()> notify) {
+void FrameFeed::start_live(LiveInput* input, std::function<void()> notify) {
   reader_ = std::make_unique<Reader>();
   live_ = input;
   notify_ = std::move(notify);
   thread_ = std::thread([this] { run_live(); });
-  return Status::success();
 }
 
 void FrameFeed::stop() {

@@ -52,7 +52,7 @@ class FrameFeed {
   // after it) and starts decoding it.
   Status start_file(const std::string& path, std::function<void()> notify = {});
   // Starts decoding what `input` (started, outliving the feed) relays.
-  Status start_live(LiveInput* input, std::function<void()> notify = {});
+  void start_live(LiveInput* input, std::function<void()> notify = {});
   // Stops decoding (and the live input, which unblocks the decoder) and joins the thread.
   void stop();
 

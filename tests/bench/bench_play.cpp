@@ -22,8 +22,9 @@
 #include <mutex>
 #include <string>
 
-#include "fba/rig.h"
-#include "player/face_io.h"
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "player/io/face_io.h"
 #include "player/live/frame_feed.h"
 #include "player/live/live_input.h"
 #include "player/live/render_queue.h"
@@ -150,7 +151,10 @@ void BM_LiveLatency(benchmark::State& state) {
   FrameFeed feed;
   feed.start_live(&input, [&] { arrived.notify(); });
   RenderQueue q;
-  q.start(scene().face, scene().rig, ro, 1, [&] { rendered.notify(); });
+  if (Status s = q.start(scene().face, scene().rig, ro, 1, [&] { rendered.notify(); }); !s) {
+    state.SkipWithError(s.message.c_str());
+    return;
+  }
   const std::int64_t frames = 1000000;
   std::string text = "2.1 bench 25 " + std::to_string(frames) + "\n";
   std::string mask;
