@@ -246,7 +246,7 @@ int cli_play(const Args& args) {
     if (address.kind == LiveAddress::Kind::kStdin && !quiet) std::fprintf(stderr, "reading stdin\n");
     std::fflush(stderr);
     feed.start_live(&input, wake);
-  } else if (Status s = feed.start_file(in, wake); !s) {
+  } else if (Status s = feed.start_file(in); !s) {  // (no wake-up per frame: the clock paces the loop)
     close_log();
     return report_error(s);  // (threads stop in the destructors)
   }

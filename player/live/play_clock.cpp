@@ -1,3 +1,5 @@
+// Based on: a pausable stopwatch (steady_clock origin + accumulated base), and
+// for --audio the device position of player/live/audio_clock.h.
 #include "player/live/play_clock.h"
 
 #include "player/live/audio_clock.h"
