@@ -100,6 +100,11 @@ struct Child {
       const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(o, 1);
       ::dup2(e, 2);
+      // Under ASan: SDL's X11 and D-Bus libraries (loaded by SDL, unloaded by
+      // SDL_Quit) leave allocations LeakSanitizer reports at exit from modules it
+      // can no longer name, so leak checking is off for the player; memory errors
+      // are still reported.
+      ::setenv("LSAN_OPTIONS", "detect_leaks=0", 1);
       for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
       if (::chdir(dir.c_str()) != 0) ::_exit(126);  // `s` saves into the test's folder
       if (no_display) ::unsetenv("DISPLAY");

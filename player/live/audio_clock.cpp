@@ -49,6 +49,8 @@ void AudioClock::close() {
   if (wav_) SDL_FreeWAV(wav_);
   wav_ = nullptr;
   if (sdl_audio_) SDL_QuitSubSystem(SDL_INIT_AUDIO);
+  // The last subsystem gone: SDL_Quit also ends SDL's D-Bus connection (else it leaks).
+  if (sdl_audio_ && SDL_WasInit(SDL_INIT_EVERYTHING) == 0) SDL_Quit();
   sdl_audio_ = false;
 }
 

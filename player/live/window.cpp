@@ -38,6 +38,8 @@ void PlayWindow::close() {
   if (window_) SDL_DestroyWindow(static_cast<SDL_Window*>(window_));
   window_ = nullptr;
   if (sdl_video_) SDL_QuitSubSystem(SDL_INIT_VIDEO);
+  // The last subsystem gone: SDL_Quit also ends SDL's D-Bus connection (else it leaks).
+  if (sdl_video_ && SDL_WasInit(SDL_INIT_EVERYTHING) == 0) SDL_Quit();
   sdl_video_ = false;
 }
 
