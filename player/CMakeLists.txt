@@ -60,5 +60,6 @@ add_executable(fbaplayer
   cli/cli_encode.cpp
   cli/cli_export.cpp
   cli/cli_muscles.cpp
+  cli/cli_outputs.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_player fba_codec fba_core fba_warnings)

@@ -98,7 +98,7 @@ TEST(CliFba, ErrorsLeaveNoOutput) {
   // fap_quant 0 cannot carry |v| > 1860 in an intra plane: fear.fap has head roll 4732 later,
   // so force intra planes everywhere.
   CliRun r = run("encode " + (kSamples / "fear.fap").string() + " -o " + out.string() + " --quant 0 --intra-every 1");
-  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("error: frame "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("use a larger --quant"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
@@ -109,11 +109,11 @@ TEST(CliFba, ErrorsLeaveNoOutput) {
     t << good.substr(0, good.size() / 2);
   }
   r = run("decode " + (d / "cut.fba").string() + " -o " + (d / "cut.fap").string());
-  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("cut.fba: bit "), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "cut.fap"));
   EXPECT_EQ(run("encode " + (kSamples / "joy.fap").string() + " -o " + out.string() + " --quant 40").code, 2);
-  EXPECT_EQ(run("decode " + (kSamples / "joy.fap").string() + " -o " + (d / "x.fap").string()).code, 2);
+  EXPECT_EQ(run("decode " + (kSamples / "joy.fap").string() + " -o " + (d / "x.fap").string()).code, 1);
   EXPECT_EQ(run("encode --help").code, 0);
   EXPECT_EQ(run("decode --help").code, 0);
   for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();

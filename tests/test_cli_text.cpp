@@ -1,4 +1,4 @@
-// fbaplayer info / convert: exit codes (0 ok, 2 bad input, 1 other), messages,
+// fbaplayer info / convert: exit codes (0 done, 1 input rejected, 2 usage), messages,
 // and no partial output after a failure.
 #include <sys/wait.h>
 
@@ -48,11 +48,11 @@ TEST(CliText, HelpAndUsageErrors) {
   EXPECT_NE(r.out.find("error: unknown option --bogus"), std::string::npos) << r.out;
 }
 
-TEST(CliText, BadInputExitsTwoWithFileAndLine) {
+TEST(CliText, BadInputExitsOneWithFileAndLine) {
   const fs::path bad = temp_dir() / "bad.fap";
   { std::ofstream(bad) << "2.1 x 25 1\n0 0 1\n"; }
   CliRun r = run("info " + bad.string());
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("error: " + bad.string() + ":2: mask line has 3 flags"), std::string::npos) << r.out;
   CliRun missing = run("info /nonexistent/x.fap");
   EXPECT_EQ(missing.code, 1);
@@ -72,7 +72,7 @@ TEST(CliText, ConvertLeavesNoPartialOutput) {
   const fs::path out = dir / "out.fap";
   fs::remove(out);
   CliRun r = run("convert " + bad.string() + " " + out.string());
-  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("header declares 108 frames"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(dir))

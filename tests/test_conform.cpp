@@ -84,7 +84,7 @@ TEST(Conform, ABrokenReferenceFailsWithTheFirstDifference) {
 
 TEST(Conform, BadArguments) {
   EXPECT_EQ(run("conform").code, 2);
-  EXPECT_EQ(run("conform /nonexistent/folder --no-animate").code, 2);
+  EXPECT_EQ(run("conform /nonexistent/folder --no-animate").code, 1);
   EXPECT_EQ(run("conform --help").code, 0);
 }
 

@@ -774,11 +774,11 @@ TEST(GltfExportCli, BadInputFailsWithoutOutput) {
   }
   const fs::path out = dir / "out.glb";
   const std::string base = " --face " + quote(face_glb) + " -o " + quote(out);
-  EXPECT_EQ(run(exe + " export " + quote(broken) + base), 2);
+  EXPECT_EQ(run(exe + " export " + quote(broken) + base), 1);
   EXPECT_EQ(run(exe + " export " + quote(dir / "missing.fap") + base), 1);
   EXPECT_NE(run(exe + " export " + quote(stream) + " --face " + quote(dir / "missing.glb") + " -o " + quote(out)), 0);
   EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --frames 9:3"), 2);
-  EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --frames 5000:6000"), 2);
+  EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --frames 5000:6000"), 1);  // input-dependent: rejected
   EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --fps 0"), 2);
   EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --fps abc"), 2);
   EXPECT_EQ(run(exe + " export " + quote(stream) + base + " --baked --no-animation"), 2);

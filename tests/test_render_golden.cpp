@@ -357,7 +357,7 @@ TEST(RenderCli, BadInputsFailCleanly) {
   std::ofstream(bad) << "this is not a fap file\n";
   const std::string exe = FBAPLAYER_PATH;
   const auto run = [](const std::string& cmd) { return test::run_command(cmd).code; };
-  EXPECT_EQ(run(exe + " render '" + bad.string() + "' -o '" + (dir / "out").string() + "'"), 2);
+  EXPECT_EQ(run(exe + " render '" + bad.string() + "' -o '" + (dir / "out").string() + "'"), 1);
   EXPECT_FALSE(fs::exists(dir / "out")) << "no output for a bad stream";
   const std::string stream = (fba::test::source_dir() / "samples" / "streams" / "joy.fap").string();
   EXPECT_EQ(run(exe + " render '" + stream + "' -o '" + (dir / "o").string() + "' --size 0x5"), 2);

@@ -1,6 +1,11 @@
 // The fbaplayer sub-commands. Each lives in its own player/cli_<name>.cpp and
-// returns the process exit code: 0 success, 2 bad input (bad file, bad option),
-// 1 any other failure (e.g. cannot write output). Only these functions print.
+// returns the process exit code, which a batch can act on:
+//   0  done (or skipped by --skip-existing: the outputs exist),
+//   1  input rejected: a missing, unreadable or malformed input, an input the
+//      command cannot use, an output that cannot be written (the same command
+//      may work on the next input),
+//   2  usage: unknown option, bad option value, wrong arguments (no input works).
+// Only these functions print.
 #pragma once
 
 #include <string>
@@ -35,9 +40,10 @@ int cli_export(const Args& args);
 int cli_muscles(const Args& args);
 int cli_face(const Args& args);
 
-// Prints "error: <message>" to stderr and returns the exit code for `s`
-// (1 for kIoError, 2 for everything else).
+// Prints "error: <message>" to stderr and returns 1 (input rejected).
 int report_error(const Status& s);
+// Prints "error: <message>" to stderr and returns 2 (usage).
+int report_usage_error(const Status& s);
 
 // Warnings go to stderr as "warning: <message>".
 void report_warning(const std::string& message);

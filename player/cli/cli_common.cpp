@@ -13,7 +13,7 @@ bool parse_command(const std::vector<std::string>& args, const std::vector<Optio
                    std::size_t min_positional, std::size_t max_positional, const std::vector<std::string>& required,
                    ParsedArgs* out, int* exit_code) {
   if (Status s = parse_args(args, specs, out); !s) {
-    *exit_code = report_error(s);
+    *exit_code = report_usage_error(s);
     std::fputs(usage, stderr);
     return false;
   }

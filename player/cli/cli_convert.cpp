@@ -7,15 +7,17 @@
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
+#include "player/cli/cli_outputs.h"
 
 namespace fba::player {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: fbaplayer convert IN OUT\n"
+    "usage: fbaplayer convert IN OUT [--skip-existing]\n"
     "  Reads a .fap (2.0/2.1/2.2) or .bap (3.1/3.2) file, quirks included, and writes\n"
     "  it canonically: FAP 2.1 (68 flags, integers, one mask and one value line per\n"
-    "  frame) or BAP 3.2. OUT appears only when the whole input read without error.\n";
+    "  frame) or BAP 3.2. OUT appears only when the whole input read without error;\n"
+    "  --skip-existing does nothing when it exists.\n";
 
 template <typename Reader, typename Writer, typename Frame>
 int convert(const std::string& in, const std::string& out) {
@@ -38,7 +40,8 @@ int convert(const std::string& in, const std::string& out) {
 
 int cli_convert(const Args& args) {
   ParsedArgs a;
-  if (int code = 0; !parse_command(args, {}, kUsage, 2, 2, {}, &a, &code)) return code;
+  if (int code = 0; !parse_command(args, {skip_existing_option()}, kUsage, 2, 2, {}, &a, &code)) return code;
+  if (skip_existing(a, a.positional[0], {a.positional[1]})) return 0;
   codec::StreamKind kind;
   if (Status s = codec::sniff_stream_kind(a.positional[0], &kind); !s.ok()) return report_error(s);
   if (kind == codec::StreamKind::kFapText)

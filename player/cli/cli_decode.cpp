@@ -9,25 +9,29 @@
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
+#include "player/cli/cli_outputs.h"
 
 namespace fba::player {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: fbaplayer decode IN.fba -o OUT.fap [--bap OUT.bap]\n"
+    "usage: fbaplayer decode IN.fba -o OUT.fap [--bap OUT.bap] [--skip-existing]\n"
     "  Decodes a binary MPEG-4 FBA stream to canonical text: the face part (FAPs) to\n"
     "  OUT.fap (FAP file 2.1), the body part (BAPs) to OUT.bap (BAP file 3.2).\n"
     "  A body-only stream may name its .bap with -o. Values are exactly what the\n"
     "  bitstream reconstructs (no left/right interpolation); frame numbers count\n"
-    "  skipped frames. Outputs appear only when the whole stream decoded.\n";
+    "  skipped frames. Outputs appear only when the whole stream decoded, OUT (-o)\n"
+    "  last: --skip-existing does nothing when OUT exists.\n";
 
 }  // namespace
 
 int cli_decode(const Args& args) {
   ParsedArgs a;
-  if (int code = 0; !parse_command(args, {{"output", true, "o"}, {"bap", true}}, kUsage, 1, 1, {"output"}, &a, &code))
+  if (int code = 0; !parse_command(args, {{"output", true, "o"}, {"bap", true}, skip_existing_option()}, kUsage, 1, 1,
+                                   {"output"}, &a, &code))
     return code;
   const std::string in = a.positional[0];
+  if (skip_existing(a, in, {*a.get("output")})) return 0;
   codec::StreamKind kind;
   if (Status s = codec::sniff_stream_kind(in, &kind); !s.ok()) return report_error(s);
   if (kind != codec::StreamKind::kFba)
@@ -78,9 +82,12 @@ int cli_decode(const Args& args) {
     if (Status s = fw.open(fap_out, name, src.frame_rate(), comment); !s.ok()) return report_error(s);
     fw_open = true;
   }
+  // The -o output last: once it exists, the whole decode is there (--skip-existing).
+  if (bw_open && !fap_out.empty())
+    if (Status s = bw.finish(); !s.ok()) return report_error(s);
   if (fw_open)
     if (Status s = fw.finish(); !s.ok()) return report_error(s);
-  if (bw_open)
+  if (bw_open && fap_out.empty())
     if (Status s = bw.finish(); !s.ok()) return report_error(s);
   return 0;
 }

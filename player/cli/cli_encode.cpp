@@ -8,13 +8,14 @@
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
+#include "player/cli/cli_outputs.h"
 
 namespace fba::player {
 namespace {
 
 constexpr const char* kUsage =
     "usage: fbaplayer encode IN.fap [--bap IN.bap] -o OUT.fba [--quant Q] [--bap-quant Q]\n"
-    "                        [--intra-every N] [--like ORIGINAL.fba]\n"
+    "                        [--intra-every N] [--like ORIGINAL.fba] [--skip-existing]\n"
     "  Encodes FAP (and BAP) text frames as a binary MPEG-4 FBA stream (predictive,\n"
     "  arithmetic-coded). IN may also be a .bap alone (body-only stream).\n"
     "  --quant Q        fap_quant 0..31 (default 1; 0 = lossless)\n"
@@ -25,34 +26,37 @@ constexpr const char* kUsage =
     "                   ranges, flags, start codes) from ORIG: decode + encode --like\n"
     "                   gives ORIG back byte for byte\n"
     "  I/P ranges are computed from the data and sent as new min/max. Frame numbers\n"
-    "  that skip become skip_frames. OUT appears only when the whole input encoded.\n";
+    "  that skip become skip_frames. OUT appears only when the whole input encoded;\n"
+    "  --skip-existing does nothing when it exists.\n";
 
 }  // namespace
 
 int cli_encode(const Args& args) {
   ParsedArgs a;
   const std::vector<OptionSpec> specs = {{"output", true, "o"}, {"bap", true},         {"quant", true},
-                                         {"bap-quant", true},   {"intra-every", true}, {"like", true}};
+                                         {"bap-quant", true},   {"intra-every", true}, {"like", true},
+                                         skip_existing_option()};
   if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {"output"}, &a, &code)) return code;
   const std::string in = a.positional[0];
   const std::string bap_in = a.get_or("bap", "");
   codec::FbaEncoderOptions opt;
   long long v = 0;
   if (a.has("quant")) {
-    if (Status s = parse_int_option(a, "quant", 0, 31, &v); !s.ok()) return report_error(s);
+    if (Status s = parse_int_option(a, "quant", 0, 31, &v); !s.ok()) return report_usage_error(s);
     opt.fap_quant = static_cast<int>(v);
   }
   if (a.has("bap-quant")) {
-    if (Status s = parse_int_option(a, "bap-quant", 0, 31, &v); !s.ok()) return report_error(s);
+    if (Status s = parse_int_option(a, "bap-quant", 0, 31, &v); !s.ok()) return report_usage_error(s);
     opt.bap_quant = static_cast<int>(v);
   }
   if (a.has("intra-every")) {
-    if (Status s = parse_int_option(a, "intra-every", 0, 1LL << 40, &v); !s.ok()) return report_error(s);
+    if (Status s = parse_int_option(a, "intra-every", 0, 1LL << 40, &v); !s.ok()) return report_usage_error(s);
     opt.intra_every = v;
   }
   const std::string like = a.get_or("like", "");
+  if (skip_existing(a, in, {*a.get("output")})) return 0;
   if (!like.empty() && (a.has("quant") || a.has("bap-quant") || a.has("intra-every")))
-    return report_error(Status::error(Errc::kInvalidArgument,
+    return report_usage_error(Status::error(Errc::kInvalidArgument,
                                       "--like takes quantisers and the intra pattern from the original; "
                                       "do not combine it with --quant/--bap-quant/--intra-every"));
 

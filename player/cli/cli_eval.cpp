@@ -37,7 +37,7 @@ int cli_eval(const Args& args) {
   if (variant == "paper")
     options.variant = MuscleVariant::kPaper;
   else if (variant != "corrected")
-    return report_error(Status::error(Errc::kInvalidArgument, "--variant must be corrected or paper, not '" + variant + "'"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--variant must be corrected or paper, not '" + variant + "'"));
 
   Face face;
   std::vector<std::string> warnings;

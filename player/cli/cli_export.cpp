@@ -12,6 +12,7 @@
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
+#include "player/cli/cli_outputs.h"
 #include "player/io/face_io.h"
 #include "player/gltf/html_viewer.h"
 #include "player/gltf/gltf_export.h"
@@ -41,6 +42,7 @@ constexpr const char* kUsage =
     "  --audio FILE     with --html: the sound track the page plays in sync (linked, not copied)\n"
     "  --threejs DIR    with --html: the npm package three to embed (default: $FBA_THREEJS_DIR,\n"
     "                   else the source tree's tests/threejs/node_modules/three)\n"
+    "  --skip-existing  do nothing when OUT (and with --html its page) exists (each appears only complete)\n"
     "checked viewers (tests/test_gltf_*.cpp, every CI run): Blender 3.4 (Debian 12; import,\n"
     "  shape keys + armature evaluated: every vertex within 1e-4 of the head's size of the\n"
     "  player), three.js r170 in headless Chromium (silhouettes and normals inside the face\n"
@@ -54,7 +56,7 @@ int cli_export(const Args& args) {
   const std::vector<OptionSpec> specs = {
       {"face", true}, {"fdp", true}, {"output", true, "o"}, {"frames", true},
       {"fps", true},  {"baked", false}, {"no-animation", false}, {"html", false}, {"audio", true},
-      {"threejs", true},
+      {"threejs", true}, skip_existing_option(),
   };
   if (int code = 0; !parse_command(args, specs, kUsage, 0, 1, {"output"}, &a, &code)) return code;
   const bool animate = !a.has("no-animation");
@@ -65,10 +67,10 @@ int cli_export(const Args& args) {
   }
   const std::string out_path = *a.get("output");
   if (baked && !animate)
-    return report_error(Status::error(Errc::kInvalidArgument, "--baked needs the animation (drop --no-animation)"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--baked needs the animation (drop --no-animation)"));
   const bool html = a.has("html");
   if (!html && (a.has("audio") || a.has("threejs")))
-    return report_error(Status::error(Errc::kInvalidArgument, "--audio and --threejs go with --html"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--audio and --threejs go with --html"));
   if (auto audio = a.get("audio"); audio && !std::filesystem::is_regular_file(*audio))
     return report_error(Status::error(Errc::kIoError, *audio + ": cannot open (no such file)"));
   HtmlViewerOptions viewer;
@@ -82,16 +84,19 @@ int cli_export(const Args& args) {
   {
     const std::string ext = std::filesystem::path(out_path).extension().string();
     if (ext != ".glb" && ext != ".gltf" && ext != ".GLB" && ext != ".GLTF")
-      return report_error(Status::error(Errc::kInvalidArgument, out_path + ": the output must end in .glb or .gltf"));
+      return report_usage_error(Status::error(Errc::kInvalidArgument, out_path + ": the output must end in .glb or .gltf"));
   }
+  if (skip_existing(a, animate ? a.positional[0] : a.get_or("face", "the bundled face"),
+                    {out_path, html ? std::filesystem::path(out_path).replace_extension(".html").string() : ""}))
+    return 0;
   std::int64_t first = 0, last = std::numeric_limits<std::int64_t>::max();
   if (auto f = a.get("frames")) {
-    if (Status s = parse_frame_range(*f, &first, &last); !s) return report_error(s);
+    if (Status s = parse_frame_range(*f, &first, &last); !s) return report_usage_error(s);
   }
   double fps = 0.0;
-  if (Status s = parse_double_option(a, "fps", &fps); !s) return report_error(s);
+  if (Status s = parse_double_option(a, "fps", &fps); !s) return report_usage_error(s);
   if (a.has("fps") && !(fps > 0.0 && fps <= 1000.0))
-    return report_error(Status::error(Errc::kInvalidArgument, "option --fps must be in (0, 1000], got '" + *a.get("fps") + "'"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "option --fps must be in (0, 1000], got '" + *a.get("fps") + "'"));
 
   // The stream first: a bad stream fails before the (slower) rig build.
   Playback playback;

@@ -133,17 +133,17 @@ int cli_face(const Args& args) {
   lo.front = a.get_or("front", "");
   lo.flip_textures = a.has("flip-textures");
   if (a.has("scale"))
-    if (Status st = parse_double_option(a, "scale", &lo.scale); !st) return report_error(st);
+    if (Status st = parse_double_option(a, "scale", &lo.scale); !st) return report_usage_error(st);
   const bool place = a.has("place");
   const bool check = !a.has("no-check");
   lo.check = check && !place;  // with --place the check runs after placement
   lo.require_fapu = !place;
   long long size = 1024;
   if (a.has("size"))
-    if (Status st = parse_int_option(a, "size", 16, 8192, &size); !st) return report_error(st);
+    if (Status st = parse_int_option(a, "size", 16, 8192, &size); !st) return report_usage_error(st);
   double yaw = 0;
   if (a.has("yaw"))
-    if (Status st = parse_double_option(a, "yaw", &yaw); !st) return report_error(st);
+    if (Status st = parse_double_option(a, "yaw", &yaw); !st) return report_usage_error(st);
 
   Face face;
   std::vector<std::string> warnings;

@@ -1,9 +1,14 @@
 // fbaplayer info FILE: what a stream holds (frames, rate, duration, FAPs used and their ranges).
+// fbaplayer info --json FILE...: the same facts as one JSON object per file, for batch pre-checks.
 #include <algorithm>
 #include <array>
 #include <climits>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "codec/bap_text.h"
 #include "codec/fap_source.h"
@@ -17,8 +22,71 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: fbaplayer info FILE\n"
+    "       fbaplayer info --json FILE...\n"
     "  Prints version, name, frame rate, frame count, duration, the FAP groups and\n"
-    "  FAPs used (or BAPs) and each one's value range. FILE: .fap, .bap or .fba.\n";
+    "  FAPs used (or BAPs) and each one's value range. FILE: .fap, .bap or .fba.\n"
+    "  --json: one line per FILE, read through to its end:\n"
+    "    {\"file\":F,\"ok\":true,\"kind\":\"fap\"|\"bap\"|\"fba\",\"frames\":N,\"last_frame\":L,\n"
+    "     \"frame_rate\":R,\"duration\":S,\"fap\":B,\"bap\":B,\"fap_frames\":N,\"bap_frames\":N,\n"
+    "     \"faps_used\":[..],\"baps_used\":[..],\"warnings\":[..],\"error\":null}\n"
+    "    (\"ok\":false and \"error\":\"file:line: ...\" for a rejected file; exit 1 if any is).\n"
+    "    frames counts frames (planes); duration in seconds; fap/bap: some frame carries them.\n";
+
+// info --json for one file (any kind, through FapSource). Returns false when rejected.
+bool info_json(const std::string& path) {
+  nlohmann::json j;
+  j["file"] = path;
+  codec::FapSource src;
+  Status s = src.open(path);
+  long long frames = 0, last = -1, fap_frames = 0, bap_frames = 0;
+  double last_ms = 0.0;
+  std::array<bool, kNumFaps> fap_used{};
+  std::vector<bool> bap_used(kNumBaps, false);
+  if (s.ok()) {
+    codec::StreamFrame f;
+    while (src.next(&f)) {
+      ++frames;
+      last = f.frame_number;
+      last_ms = f.time_ms;
+      if (f.has_fap) {
+        ++fap_frames;
+        for (int i = 0; i < kNumFaps; ++i) fap_used[i] = fap_used[i] || f.fap.mask[i];
+      }
+      if (f.has_bap) {
+        ++bap_frames;
+        for (int i = 0; i < kNumBaps; ++i) bap_used[i] = bap_used[i] || f.bap.mask[i];
+      }
+    }
+    s = src.status();
+    const char* kinds[] = {"fap", "bap", "fba"};
+    j["kind"] = kinds[static_cast<int>(src.kind())];
+  }
+  j["ok"] = s.ok();
+  const double rate = src.frame_rate();
+  j["frames"] = frames;
+  j["last_frame"] = last;
+  j["frame_rate"] = std::isfinite(rate) ? rate : 0.0;
+  // As the text output: (last frame number + 1) / rate for text, the last plane's time + 1/rate for .fba.
+  double duration = 0.0;
+  if (frames > 0 && rate > 0.0)
+    duration = src.kind() == codec::StreamKind::kFba ? last_ms / 1000.0 + 1.0 / rate : (last + 1) / rate;
+  j["duration"] = duration;
+  j["fap"] = fap_frames > 0;
+  j["bap"] = bap_frames > 0;
+  j["fap_frames"] = fap_frames;
+  j["bap_frames"] = bap_frames;
+  nlohmann::json faps = nlohmann::json::array(), baps = nlohmann::json::array();
+  for (int i = 0; i < kNumFaps; ++i)
+    if (fap_used[i]) faps.push_back(i + 1);
+  for (int i = 0; i < kNumBaps; ++i)
+    if (bap_used[i]) baps.push_back(i + 1);
+  j["faps_used"] = faps;
+  j["baps_used"] = baps;
+  j["warnings"] = src.warnings();
+  j["error"] = s.ok() ? nlohmann::json(nullptr) : nlohmann::json(s.message);
+  std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  return s.ok();
+}
 
 struct Range {
   long long min = LLONG_MAX, max = LLONG_MIN;
@@ -121,7 +189,16 @@ int info_bap(const std::string& path) {
 
 int cli_info(const Args& args) {
   ParsedArgs a;
-  if (int code = 0; !parse_command(args, {}, kUsage, 1, 1, {}, &a, &code)) return code;
+  if (int code = 0; !parse_command(args, {{"json", false}}, kUsage, 1, SIZE_MAX, {}, &a, &code)) return code;
+  if (a.has("json")) {
+    bool all_ok = true;
+    for (const std::string& p : a.positional) all_ok = info_json(p) && all_ok;
+    return all_ok ? 0 : 1;
+  }
+  if (a.positional.size() != 1) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
   const std::string& path = a.positional[0];
   codec::StreamKind kind;
   if (Status s = codec::sniff_stream_kind(path, &kind); !s.ok()) return report_error(s);

@@ -81,16 +81,16 @@ int cli_muscles(const Args& args) {
   if (variant == "paper")
     options.variant = MuscleVariant::kPaper;
   else if (variant != "corrected")
-    return report_error(Status::error(Errc::kInvalidArgument, "--variant must be corrected or paper, not '" + variant + "'"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--variant must be corrected or paper, not '" + variant + "'"));
   long long size = 768;
   if (a.has("size"))
-    if (Status s = parse_int_option(a, "size", 64, 8192, &size); !s) return report_error(s);
+    if (Status s = parse_int_option(a, "size", 64, 8192, &size); !s) return report_usage_error(s);
   RenderOptions ro;
   ro.width = ro.height = static_cast<int>(size);
   if (a.has("yaw"))
-    if (Status s = parse_double_option(a, "yaw", &ro.camera.yaw_deg); !s) return report_error(s);
+    if (Status s = parse_double_option(a, "yaw", &ro.camera.yaw_deg); !s) return report_usage_error(s);
   if (a.has("pitch"))
-    if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_error(s);
+    if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_usage_error(s);
 
   const std::string face_path = a.positional.empty() ? default_face_path() : a.positional[0];
   Face face;

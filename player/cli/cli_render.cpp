@@ -35,6 +35,7 @@
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
+#include "player/cli/cli_outputs.h"
 #include "player/render/contact_sheet.h"
 #include "player/io/face_io.h"
 #include "player/playback/playback.h"
@@ -54,7 +55,10 @@ constexpr const char* kUsage =
     "options:\n"
     "  --face FACE          face (.glb/.gltf/.obj/.off/.wrl); default: the bundled Song face\n"
     "  --fdp FILE           sidecar feature points for FACE (.json or Xface .fdp)\n"
-    "  -o, --output DIR     frame directory (created if missing); may be omitted with --sheet/--video\n"
+    "  -o, --output DIR     frame folder; may be omitted with --sheet/--video. It appears complete or\n"
+    "                       not at all (filled as DIR.tmp-PID, renamed at the end; an existing DIR is\n"
+    "                       replaced, keeping its files that are not frames); outputs inside DIR\n"
+    "                       appear with it\n"
     "  --size WxH           image size in pixels (default 512x512; one number = square)\n"
     "  --frames A:B         output frames A..B only (inclusive; either end may be omitted)\n"
     "  --threads N          worker threads (default: all cores)\n"
@@ -63,7 +67,8 @@ constexpr const char* kUsage =
     "  --audio IN.wav       sound track muxed into --video\n"
     "  --yaw D, --pitch D   turn the camera (degrees; +yaw shows the face's left side, +pitch looks down)\n"
     "  --background RRGGBB  background colour (default 282c34)\n"
-    "  --quiet              no progress bar or summary\n";
+    "  --quiet              no progress bar or summary\n"
+    "  --skip-existing      do nothing when DIR, SHEET and OUT.mp4 (those given) all exist\n";
 
 constexpr std::int64_t kMaxFrames = 1000000;  // ~11 h at 25 fps: beyond, insist on --frames
 
@@ -165,7 +170,7 @@ int cli_render(const Args& args) {
       {"face", true},   {"fdp", true},     {"output", true, "o"}, {"size", true},
       {"frames", true}, {"threads", true}, {"sheet", true},       {"video", true},
       {"audio", true},  {"yaw", true},     {"pitch", true},       {"background", true},
-      {"quiet", false}};
+      {"quiet", false}, skip_existing_option()};
   if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
   const std::string in = a.positional[0];
   const std::string out_dir = a.get_or("output", "");
@@ -174,26 +179,27 @@ int cli_render(const Args& args) {
   const std::string audio_path = a.get_or("audio", "");
   const bool quiet = a.has("quiet");
   if (out_dir.empty() && sheet_path.empty() && video_path.empty())
-    return report_error(Status::error(Errc::kInvalidArgument, "render needs -o DIR (or --sheet / --video)"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "render needs -o DIR (or --sheet / --video)"));
   if (!audio_path.empty() && video_path.empty())
-    return report_error(Status::error(Errc::kInvalidArgument, "--audio needs --video"));
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--audio needs --video"));
+  if (skip_existing(a, in, {out_dir, sheet_path, video_path})) return 0;
 
   RenderOptions ro;
   if (auto v = a.get("size"))
-    if (Status s = parse_size(*v, &ro.width, &ro.height); !s) return report_error(s);
-  if (Status s = parse_double_option(a, "yaw", &ro.camera.yaw_deg); !s) return report_error(s);
-  if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_error(s);
+    if (Status s = parse_size(*v, &ro.width, &ro.height); !s) return report_usage_error(s);
+  if (Status s = parse_double_option(a, "yaw", &ro.camera.yaw_deg); !s) return report_usage_error(s);
+  if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_usage_error(s);
   if (auto v = a.get("background"))
-    if (Status s = parse_color(*v, ro.background); !s) return report_error(s);
+    if (Status s = parse_color(*v, ro.background); !s) return report_usage_error(s);
   std::int64_t first = 0, last = -1;  // output frames [first, last); -1: to the end
   if (auto v = a.get("frames")) {
     std::int64_t lo = 0, hi = 0;
-    if (Status s = parse_frame_range(*v, &lo, &hi); !s) return report_error(s);
+    if (Status s = parse_frame_range(*v, &lo, &hi); !s) return report_usage_error(s);
     first = lo;
     last = hi == std::numeric_limits<std::int64_t>::max() ? -1 : hi + 1;
   }
   long long threads = std::max(1u, std::thread::hardware_concurrency());
-  if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_error(s);
+  if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_usage_error(s);
 
   // Pass 1: validate the whole stream and find its length before writing anything.
   codec::FapSource probe;
@@ -250,13 +256,22 @@ int cli_render(const Args& args) {
   if (Status s = probe_renderer.init(face, ro); !s) return report_error(s);
 
   // Outputs (ffmpeg first: a missing ffmpeg must not leave an empty frame directory).
+  // The frame folder is staged (cli_outputs.h); a sheet or video inside it is staged with it.
+  StagedDir frames_dir;
+  std::string frames_path, sheet_file = sheet_path, video_file = video_path;
+  if (!out_dir.empty()) {
+    if (Status s = frames_dir.open(out_dir); !s) return report_error(s);
+    frames_path = frames_dir.path();
+    if (Status s = frames_dir.stage(sheet_path, &sheet_file); !s) return report_error(s);
+    if (Status s = frames_dir.stage(video_path, &video_file); !s) return report_error(s);
+  }
   ContactSheet sheet;
   if (!sheet_path.empty())
     if (Status s = sheet.init(last - first, ro.width, ro.height); !s) return report_error(s);
   VideoWriter video;
   if (!video_path.empty()) {
     VideoOptions vo;
-    vo.path = video_path;
+    vo.path = video_file;
     vo.width = ro.width;
     vo.height = ro.height;
     vo.frame_rate = rate;
@@ -264,12 +279,6 @@ int cli_render(const Args& args) {
     if (Status s = video.open(vo); !s) return report_error(s);
   }
 
-  if (!out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec || !fs::is_directory(out_dir))
-      return report_error(Status::error(Errc::kIoError, out_dir + ": cannot create directory: " + ec.message()));
-  }
   Playback playback;
   if (Status s = playback.open(in); !s) return report_error(s);
 
@@ -324,7 +333,7 @@ int cli_render(const Args& args) {
       Image& target = keep_images ? image : own;
       animate(rig, job.values, &frame);
       Status s = renderer.render(frame.positions, &target);
-      if (s && !out_dir.empty()) s = png.write(frame_file(out_dir, job.index), target);
+      if (s && !out_dir.empty()) s = png.write(frame_file(frames_path, job.index), target);
       std::lock_guard<std::mutex> lock(pipe.mutex);
       if (!s) {
         pipe.fail(job.index, s);
@@ -374,7 +383,9 @@ int cli_render(const Args& args) {
   if (!video_path.empty())
     if (Status s = video.close(); !s) return report_error(s);
   if (!sheet_path.empty())
-    if (Status s = write_png(sheet_path, sheet.image()); !s) return report_error(s);
+    if (Status s = write_png(sheet_file, sheet.image()); !s) return report_error(s);
+  if (!out_dir.empty())
+    if (Status s = frames_dir.commit(); !s) return report_error(s);
 
   if (!quiet) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -65,7 +65,7 @@ int cli_sheet(const Args& args) {
   if (int code = 0; !parse_command(args, specs, kUsage, 1, std::numeric_limits<std::size_t>::max(), {"output"}, &a, &code)) return code;
   long long size = 256;
   if (a.has("size"))
-    if (Status s = parse_int_option(a, "size", 32, 2048, &size); !s) return report_error(s);
+    if (Status s = parse_int_option(a, "size", 32, 2048, &size); !s) return report_usage_error(s);
   HighLevelTable table = default_high_level_table();
   if (auto p = a.get("expressions"))
     if (Status s = codec::load_fap_profiles(*p, codec::ProfileKind::kExpression, &table); !s) return report_error(s);

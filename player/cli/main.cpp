@@ -26,7 +26,12 @@ const std::vector<Command>& commands() {
 
 int report_error(const Status& s) {
   std::fprintf(stderr, "error: %s\n", s.message.c_str());
-  return s.code == Errc::kIoError ? 1 : 2;
+  return 1;
+}
+
+int report_usage_error(const Status& s) {
+  std::fprintf(stderr, "error: %s\n", s.message.c_str());
+  return 2;
 }
 
 void report_warning(const std::string& message) {
