@@ -14,8 +14,9 @@ import zlib
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
-def check_png(path):
-    """Returns (width, height, distinct_colours) of a valid 8-bit RGB/RGBA PNG; raises ValueError."""
+def check_png(path, decode=True):
+    """Returns (width, height, distinct_colours) of a valid 8-bit RGB/RGBA PNG; raises ValueError.
+    decode=False checks the chunks, their CRCs and the zlib stream's size only (colours = -1)."""
     data = open(path, "rb").read()
     if data[:8] != PNG_SIGNATURE:
         raise ValueError("%s: no PNG signature" % path)
@@ -48,6 +49,8 @@ def check_png(path):
     stride = width * channels
     if len(raw) != height * (stride + 1):
         raise ValueError("%s: %d bytes of image data, expected %d" % (path, len(raw), height * (stride + 1)))
+    if not decode:
+        return width, height, -1
     prev = bytearray(stride)
     colours = set()
     for y in range(height):
@@ -131,3 +134,139 @@ def output_size(path):
     if os.path.isdir(path):
         return sum(os.path.getsize(os.path.join(d, n)) for d, _, ns in os.walk(path) for n in ns)
     return os.path.getsize(path)
+
+
+# ------------------------------------------------------------ the batch under test
+
+# The per-clip commands of both batch tests: a 64x64 contact sheet and a glTF export.
+# Each with the suffixes of its outputs, in argument order.
+COMMANDS = [
+    ("render {in} --size 64x64 -o {out}.frames --sheet {out}.sheet.png --threads 1 --quiet --skip-existing",
+     [".frames", ".sheet.png"]),
+    ("export {in} -o {out}.glb --skip-existing", [".glb"]),
+]
+
+# Frames of the real .fba streams, as ../shared/conformance/fba/README.md states them (no skipped frames).
+FBA_FRAMES = {"audio_en.lproj_enter-location.FBA": 98, "audio_es.lproj_vote-unlock.FBA": 45, "angry_0.fba": 102,
+              "partial_0.fba": 123, "thinking_0.fba": 116, "yes_0.fba": 58, "headmotion_long.fba": 2253,
+              "perfumist_basicMotion.FBA": 321}
+
+
+def output_frames(path):
+    """Output frames of a stream: last frame number + 1 (a .fap read here: header, then mask and value lines)."""
+    name = os.path.basename(path)
+    if name in FBA_FRAMES:
+        return FBA_FRAMES[name]
+    lines = []
+    with open(path, encoding="latin-1") as f:
+        for line in f:
+            line = line.split("#", 1)[0].strip()
+            if line:
+                lines.append(line)
+    numbers = [int(float(lines[k].split()[0])) for k in range(2, len(lines), 2)]
+    return max(numbers) + 1
+
+
+def corpus(shared):
+    """Every real stream and .fap file of ../shared, sorted (as the front ends sort them)."""
+    found = []
+    for folder, pick in ((os.path.join(shared, "conformance/fba/streams"), lambda n: True),
+                         (os.path.join(shared, "data/fap"), lambda n: n.lower().endswith(".fap"))):
+        for d, _, names in os.walk(folder):
+            found += [os.path.join(d, n) for n in names if pick(n) and not n.startswith(".")]
+    return sorted(found)
+
+
+def body_only(path):
+    """The one stream ../shared/conformance/fba/README.md lists as body only (no FAPs)."""
+    return os.path.basename(path) == "perfumist_basicMotion.FBA"
+
+
+def leftovers(root):
+    """Temporaries (AtomicFile's .tmp-*, a frame folder's .tmp-/.old-) under an output root."""
+    out = []
+    for d, dirs, names in os.walk(root):
+        if os.path.basename(d) == ".batch" or "/.batch/" in d + "/":
+            continue
+        out += [os.path.join(d, n) for n in names + dirs if ".tmp-" in n or ".old-" in n]
+    return out
+
+
+def check_frames(path, count):
+    """Raises ValueError unless folder `path` holds exactly frame_00000.png .. frame_<count-1>.png, all whole."""
+    names = sorted(os.listdir(path))
+    want = ["frame_%05d.png" % i for i in range(count)]
+    if names != want:
+        extra, missing = sorted(set(names) - set(want)), sorted(set(want) - set(names))
+        raise ValueError("%s: %d entries, expected %d frames (missing %s, extra %s)" % (
+            path, len(names), count, missing[:3], extra[:3]))
+    for i, n in enumerate(names):
+        w, h, colours = check_png(os.path.join(path, n), decode=i in (0, count - 1))
+        if (w, h) != (64, 64) or 0 <= colours < 8:
+            raise ValueError("%s: %dx%d with %d colours" % (os.path.join(path, n), w, h, colours))
+
+
+def check_output(path):
+    """Raises ValueError unless `path` is a whole, plausible sheet or GLB."""
+    if path.endswith(".png"):
+        w, h, colours = check_png(path)
+        if w < 64 or h < 64 or colours < 8:
+            raise ValueError("%s: %dx%d with %d colours: not a rendered sheet" % (path, w, h, colours))
+    else:
+        gltf = check_glb(path)
+        if not gltf.get("animations"):
+            raise ValueError("%s: no animation" % path)
+
+
+def check_manifest(manifest_path, inputs, shared, out_root, problems):
+    """Appends to `problems` every way the manifest and the outputs differ from a complete batch.
+    Returns the rows."""
+    rows = read_manifest(manifest_path)
+    expected = [(i, c, exts) for i in inputs for c, exts in COMMANDS]
+    if len(rows) != len(expected):
+        problems.append("manifest has %d rows, expected %d (inputs x commands)" % (len(rows), len(expected)))
+    for k, (row, (inp, cmd, exts)) in enumerate(zip(rows, expected)):
+        what = "row %d (%s, %s)" % (k, os.path.basename(inp), cmd.split()[0])
+        rels = [os.path.splitext(os.path.relpath(inp, shared))[0] + ext for ext in exts]
+        outs = [os.path.join(out_root, rel) for rel in rels]
+        if row.get("index") != k or row.get("input") != inp:
+            problems.append("%s: index/input %s/%s" % (what, row.get("index"), row.get("input")))
+            continue
+        if inp not in row.get("command", "") or cmd.split()[0] not in row.get("command", ""):
+            problems.append("%s: command %r" % (what, row.get("command")))
+        rejected_ok = body_only(inp) and cmd.startswith("render")
+        if row.get("status") in ("done", "skipped") and row.get("exit") == 0:
+            listed = row.get("outputs", [])
+            if [o.get("path") for o in listed] != rels:
+                problems.append("%s: outputs %r, expected %r" % (what, listed, rels))
+            else:
+                for o, out in zip(listed, outs):
+                    size = output_size(out) if os.path.exists(out) else None
+                    if o.get("bytes") != size:
+                        problems.append("%s: %s: %s bytes in the manifest, %s on disk" % (what, o["path"], o.get("bytes"), size))
+                    if os.path.isdir(out) and o.get("files") != len(os.listdir(out)):
+                        problems.append("%s: %s: %s files in the manifest, %d on disk" % (
+                            what, o["path"], o.get("files"), len(os.listdir(out))))
+            if not isinstance(row.get("seconds"), (int, float)) or row["seconds"] <= 0:
+                problems.append("%s: seconds %r" % (what, row.get("seconds")))
+            if row.get("error") is not None:
+                problems.append("%s: done with an error %r" % (what, row.get("error")))
+            try:
+                for out in outs:
+                    if out.endswith(".frames"):
+                        check_frames(out, output_frames(inp))
+                    else:
+                        check_output(out)
+            except (ValueError, OSError, KeyError, IndexError, zlib.error) as e:
+                problems.append("%s: %s" % (what, e))
+        elif rejected_ok and row.get("status") == "rejected" and row.get("exit") == 1:
+            err = row.get("error") or ""
+            if not err.startswith("error: ") or inp not in err:
+                problems.append("%s: first error line %r should name the input" % (what, err))
+            if any(os.path.exists(out) for out in outs) or row.get("outputs"):
+                problems.append("%s: rejected, yet an output exists" % what)
+        else:
+            problems.append("%s: status %s exit %s error %r" % (what, row.get("status"), row.get("exit"), row.get("error")))
+    for p in leftovers(out_root):
+        problems.append("temporary left behind: %s" % p)
+    return rows
