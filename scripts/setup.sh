@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package fba needs (build, tests, video, glTF validation,
-# the viewers the export is checked in: Blender, and Chromium for three.js).
+# the viewers the export is checked in: Blender, and Chromium for three.js;
+# the batch front ends: GNU parallel, Slurm + munge for its single-node test).
 # Run as root on Debian 12 (uses sudo when not root). Installs only what is missing.
 set -euo pipefail
 
@@ -11,6 +12,7 @@ packages=(
   clang libclang-rt-14-dev
   ffmpeg pngcheck time
   blender chromium
+  python3 parallel slurm-wlm munge
 )
 # Node.js + npm run the Khronos glTF validator in the tests; keep a Node.js
 # that is already installed (e.g. from NodeSource, which bundles npm).

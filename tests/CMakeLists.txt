@@ -73,6 +73,15 @@ fba_add_test(test_symmetry test_symmetry.cpp)
 fba_add_test(test_fba_independent test_fba_independent.cpp independent_fba_decoder.cpp)
 fba_add_test(test_cli_batch test_cli_batch.cpp)
 add_dependencies(test_cli_batch fbaplayer)
+# The batch front ends (scripts/batch/) over the real corpus: GNU parallel killed and
+# resumed, and a Slurm array on a single-node cluster the test starts and stops.
+# Each keeps two cores busy for a minute or so; 77 = no ../shared (skip).
+foreach(engine parallel slurm)
+  add_test(NAME batch_${engine}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/batch/test_batch_${engine}.py $<TARGET_FILE:fbaplayer>
+                   ${FBA_SHARED_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_${engine})
+  set_tests_properties(batch_${engine} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 PROCESSORS 2)
+endforeach()
 add_executable(make_fba_coverage make_fba_coverage.cpp fba_coverage_streams.cpp)
 target_link_libraries(make_fba_coverage PRIVATE fba_codec fba_core fba_warnings)
 target_include_directories(make_fba_coverage PRIVATE ${PROJECT_SOURCE_DIR})

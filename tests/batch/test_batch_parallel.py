@@ -50,6 +50,7 @@ def main():
         print(__doc__)
         sys.exit(2)
     fbaplayer, shared, work = (os.path.abspath(a) for a in sys.argv[1:])
+    shared = os.environ.get("FBA_SHARED", shared)  # as tests/shared_data.h
     if not os.path.isdir(os.path.join(shared, "conformance/fba/streams")):
         print("SKIP: no shared data at %s" % shared)
         sys.exit(77)
