@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """GNU parallel front end over the real corpus of ../shared, killed midway and resumed.
 
-scripts/batch/fba-parallel runs `render --size 64x64 --sheet` and `export` on every
-real stream and .fap of ../shared with two jobs. The whole run (parallel, its job
-wrappers and the fbaplayer processes) is killed with SIGKILL once a quarter of the
-jobs have finished; then no output may be visible under its final name unless it
-is whole. The run is resumed with --resume-failed; then the manifest must list
+scripts/batch/fba-parallel runs `render --size 64x64 -o FRAMES --sheet` and `export`
+on every real stream and .fap of ../shared with two jobs. The whole run (parallel,
+its job wrappers and the fbaplayer processes: every process of its session, as a
+power cut would) is killed with SIGKILL once a quarter of the jobs have finished;
+then no output may be visible under its final name unless it is whole. The run is resumed with --resume-failed; then the manifest must list
 every job with its outputs and sizes, every output must be whole (PNG and GLB
 checked by tests/batch/batch_check.py, not by fbaplayer), no temporary may be
 left, and the outputs of the jobs that were killed must equal a run of the same
@@ -32,6 +32,37 @@ FRONT_END = os.path.join(HERE, "..", "..", "scripts", "batch", "fba-parallel")
 def fail(message):
     print("FAIL: " + message)
     sys.exit(1)
+
+
+def session_members(sid):
+    """Processes of session `sid` (GNU parallel gives each job its own process group, not its own session)."""
+    pids = []
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            with open("/proc/%s/stat" % name) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":
+            pids.append(int(name))
+    return pids
+
+
+def kill_session(sid):
+    """SIGKILL to every process of the session until none is left: front end, parallel, wrappers, fbaplayer."""
+    for _ in range(100):
+        members = session_members(sid)
+        if not members:
+            return
+        for pid in members:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        time.sleep(0.05)
+    fail("processes of the killed run survive: %s" % session_members(sid))
 
 
 def same_output(a, b):
@@ -84,12 +115,11 @@ def main():
             if len(done_before) >= jobs // 4:
                 break
         if time.monotonic() - t0 > 300:
-            os.killpg(first.pid, signal.SIGKILL)
+            kill_session(first.pid)
             fail("fewer than %d jobs finished in 300 s" % (jobs // 4))
         time.sleep(0.05)
-    os.killpg(first.pid, signal.SIGKILL)
+    kill_session(first.pid)
     first.wait()
-    time.sleep(0.2)  # let the killed processes go
     done_before = {int(n.split(".")[0]) for n in os.listdir(rows_dir) if n.endswith(".json")}
     print("killed after %.1f s with %d of %d jobs done" % (time.monotonic() - t0, len(done_before), jobs))
     if len(done_before) >= jobs:
