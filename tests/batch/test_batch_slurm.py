@@ -96,7 +96,10 @@ class Cluster:
     def run(self, argv, what, timeout=30):
         r = subprocess.run(argv, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=timeout)
         if r.returncode != 0:
-            raise Failure("%s failed (exit %d): %s\n%s" % (what, r.returncode, " ".join(argv), r.stdout.decode(errors="replace")))
+            log = os.path.join(self.dirs["log"], what + ".log")
+            raise Failure("%s failed (exit %d): %s\n%s%s" % (
+                what, r.returncode, " ".join(argv), r.stdout.decode(errors="replace"),
+                ("%s:\n%s" % (log, tail(log))) if os.path.exists(log) else ""))
         return r.stdout.decode(errors="replace")
 
     def write_conf(self):
@@ -254,6 +257,30 @@ def main():
         tasks = sorted(int(n.rsplit("_", 1)[1].split(".")[0]) for n in logs if "_" in n)
         if tasks != [0, 1, 2, 3]:
             problems.append("array task logs %s, expected tasks 0..3" % logs)
+        # Without --wait: fba-slurm returns at once and a dependent job writes the manifest.
+        small = [p for p in inputs if p.endswith(".fap")][:3]
+        with open(os.path.join(work, "small.txt"), "w") as f:
+            f.write("".join(p + "\n" for p in small))
+        out2 = os.path.join(work, "out-nowait")
+        r = subprocess.run([FRONT_END, "--tasks", "2", "--fbaplayer", fbaplayer, os.path.join(work, "small.txt"), out2,
+                            "-c", "convert {in} {out}.fap --skip-existing"], env=cluster.env, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, timeout=60)
+        print(r.stdout.decode(errors="replace").strip())
+        manifest2 = os.path.join(out2, "manifest.jsonl")
+        deadline = time.monotonic() + 90
+        while not os.path.exists(manifest2) and time.monotonic() < deadline:
+            time.sleep(0.5)
+        if r.returncode != 0 or not os.path.exists(manifest2):
+            problems.append("fba-slurm without --wait: exit %d, no manifest after 90 s" % r.returncode)
+        else:
+            rows2 = batch_check.read_manifest(manifest2)
+            if [row["input"] for row in rows2] != small or any(row["status"] != "done" for row in rows2):
+                problems.append("fba-slurm without --wait: manifest %s" % rows2)
+            for row in rows2:
+                for o in row["outputs"]:
+                    with open(os.path.join(out2, o["path"])) as f:
+                        if "2.1" not in f.read(200):
+                            problems.append("%s: not a canonical .fap" % o["path"])
     except (Failure, subprocess.TimeoutExpired, OSError) as e:
         problems.append(str(e))
     finally:
