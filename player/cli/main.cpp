@@ -10,7 +10,7 @@ namespace fba::player {
 const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"render", "play a FAP stream on a face: PNG frames, contact sheet, MP4 video", cli_render},
-      {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges)", cli_info},
+      {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges); --json for batch pre-checks", cli_info},
       {"convert", "rewrite a .fap/.bap file canonically (version 2.1 / 3.2)", cli_convert},
       {"conform", "decode every stream of a folder, compare with reference decodes, animate on a face", cli_conform},
       {"eval", "FAP fidelity table of a face: does every FAP move its FP as the standard says", cli_eval},
