@@ -20,8 +20,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "tests/cli_run.h"
-#include "tests/shared_data.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/shared_data.h"
 
 namespace fs = std::filesystem;
 
