@@ -23,7 +23,7 @@ export_='export {in} -o {out}.glb --skip-existing'
 # Wall, user+sys seconds of a command (children included).
 measure() {
   /usr/bin/time -f "%e %U %S" -o "$work/time" "$@" > "$work/log" 2>&1 || true
-  read -r wall user sys < "$work/time"
+  read -r wall user sys <<< "$(tail -1 "$work/time")"  # after "Command exited with non-zero status"
   echo "$wall $(echo "$user + $sys" | bc)"
 }
 
