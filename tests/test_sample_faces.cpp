@@ -109,9 +109,9 @@ TEST(SampleFaces, FbaplayerFaceCommand) {
   std::fclose(listing);
   EXPECT_NE(text.find("skin"), std::string::npos);
   EXPECT_NE(text.find("feature points: 62 of 84"), std::string::npos);
-  // Bad input: exit code 2 with an error; missing file: 1.
+  // Bad input: exit code 1 (input rejected) with an error; missing file: 1.
   const test::CliRun bad = test::run_fbaplayer("face " + test::quote(test::source_dir() / "samples/faces/NOTICE"));
-  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_EQ(bad.code, 1) << bad.out;
   EXPECT_NE(bad.out.find("error"), std::string::npos) << bad.out;
   const test::CliRun missing = test::run_fbaplayer("face /nonexistent/x.glb");
   EXPECT_EQ(missing.code, 1) << missing.out;
