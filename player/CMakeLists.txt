@@ -84,5 +84,6 @@ add_executable(fbaplayer
   cli/cli_export_body.cpp
   cli/cli_bap_info.cpp
   cli/cli_eval_body.cpp
+  cli/cli_outputs.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_live fba_player fba_codec fba_core fba_warnings)

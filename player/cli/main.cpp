@@ -11,7 +11,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"render", "play a FAP stream on a face: PNG frames, contact sheet, MP4 video", cli_render},
       {"play", "watch a stream in a window, in sync with its sound; also live from stdin or TCP", cli_play},
-      {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges)", cli_info},
+      {"info", "describe a .fap/.bap/.fba stream (frames, rate, FAPs used, ranges); --json for batch pre-checks", cli_info},
       {"convert", "rewrite a .fap/.bap file canonically (version 2.1 / 3.2)", cli_convert},
       {"conform", "decode every stream of a folder, compare with reference decodes, animate on a face", cli_conform},
       {"eval", "FAP fidelity table of a face: does every FAP move its FP as the standard says", cli_eval},
@@ -28,7 +28,12 @@ const std::vector<Command>& commands() {
 
 int report_error(const Status& s) {
   std::fprintf(stderr, "error: %s\n", s.message.c_str());
-  return s.code == Errc::kIoError ? 1 : 2;
+  return 1;
+}
+
+int report_usage_error(const Status& s) {
+  std::fprintf(stderr, "error: %s\n", s.message.c_str());
+  return 2;
 }
 
 void report_warning(const std::string& message) {
