@@ -36,11 +36,12 @@ TEST(BodyCli, RenderInfoExport) {
                           (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --frames 0:0 -o '" +
                           (dir / "fb").string() + "' --size 64x64 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  // --body on a face-only stream, unknown view or convention: usage errors.
+  // --body on a face-only stream: the input is rejected (exit 1); unknown view
+  // or convention: usage errors (exit 2).
   EXPECT_EQ(test::run_fbaplayer("render '" + conf + "/expected/headmotion_long.fap' --body '" +
                                 (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' -o '" + (dir / "x").string() + "'")
                 .code,
-            2);
+            1);
   EXPECT_EQ(test::run_fbaplayer("render '" + perf + "' --view feet -o '" + (dir / "x").string() + "'").code, 2);
   EXPECT_EQ(test::run_fbaplayer("render '" + perf + "' --bap-convention maya -o '" + (dir / "x").string() + "'").code, 2);
   // info: names, joints and degrees.

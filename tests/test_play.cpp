@@ -382,7 +382,7 @@ TEST(Play, NoDisplayIsAClearErrorSuggestingRender) {
   write_text(dir / "s.fap", f.all());
   Child c;
   ASSERT_TRUE(c.start({"play", (dir / "s.fap").string()}, dir, false, kDummyAudio, true));
-  EXPECT_EQ(c.wait(30), 2);
+  EXPECT_EQ(c.wait(30), 1);  // not a usage error: the command cannot run here
   const std::string err = c.stderr_text();
   EXPECT_NE(err.find("error: no window available: $DISPLAY is not set"), std::string::npos) << err;
   EXPECT_NE(err.find("fbaplayer render"), std::string::npos) << err;
@@ -821,7 +821,7 @@ TEST(Play, SenderThatStopsMidFrameOverTcpIsACleanError) {
   send_paced(fd, {cut}, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ::close(fd);
-  EXPECT_EQ(c.wait(60), 2);
+  EXPECT_EQ(c.wait(60), 1);  // the input is rejected
   const std::string err = c.stderr_text();
   EXPECT_NE(err.find("error: tcp://127.0.0.1:" + std::to_string(l.port) + ":"), std::string::npos) << err;
   // The complete frames were on screen before the error.

@@ -39,7 +39,7 @@ int cli_body(const Args& args) {
     return 2;
   }
   const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
-  if (!convention) return report_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  if (!convention) return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
   Body body;
   std::vector<std::string> notes;
   if (Status s = load_body(a.positional[0], &body, &notes); !s.ok()) return report_error(s);

@@ -25,7 +25,7 @@ int cli_eval_body(const Args& args) {
   if (int code = 0; !parse_command(args, {{"body", true}, {"bap-convention", true}, {"json", false}}, kUsage, 0, 0, {"body"}, &a, &code))
     return code;
   const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
-  if (!convention) return report_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  if (!convention) return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
   Body body;
   std::vector<std::string> notes;
   if (Status s = load_body(*a.get("body"), &body, &notes); !s.ok()) return report_error(s);

@@ -26,7 +26,7 @@ int cli_export_body(const Args& args) {
                                    kUsage, 1, 1, {"output"}, &a, &code))
     return code;
   const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
-  if (!convention) return report_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  if (!convention) return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
   Body body;
   std::vector<std::string> notes;
   if (Status s = load_body(a.get_or("body", default_body_path()), &body, &notes); !s.ok()) return report_error(s);

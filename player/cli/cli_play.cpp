@@ -117,9 +117,9 @@ int cli_play(const Args& args) {
   std::string in;
   if (a.has("listen")) {
     if (!a.positional.empty())
-      return report_error(Status::error(Errc::kInvalidArgument, "give either IN or --listen PORT, not both"));
+      return report_usage_error(Status::error(Errc::kInvalidArgument, "give either IN or --listen PORT, not both"));
     long long port = 0;
-    if (Status s = parse_int_option(a, "listen", 0, 65535, &port); !s) return report_error(s);
+    if (Status s = parse_int_option(a, "listen", 0, 65535, &port); !s) return report_usage_error(s);
     address.kind = LiveAddress::Kind::kListen;
     address.port = static_cast<int>(port);
     live = true;
@@ -131,16 +131,16 @@ int cli_play(const Args& args) {
     in = a.positional[0];
     live = is_live_input(in);
     if (live)
-      if (Status s = parse_live_address(in, &address); !s) return report_error(s);
+      if (Status s = parse_live_address(in, &address); !s) return report_usage_error(s);
   }
 
   RenderOptions ro;
   if (auto v = a.get("size"))
-    if (Status s = parse_size(*v, &ro.width, &ro.height); !s) return report_error(s);
-  if (Status s = parse_double_option(a, "yaw", &ro.camera.yaw_deg); !s) return report_error(s);
-  if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_error(s);
+    if (Status s = parse_size(*v, &ro.width, &ro.height); !s) return report_usage_error(s);
+  if (Status s = parse_double_option(a, "yaw", &ro.camera.yaw_deg); !s) return report_usage_error(s);
+  if (Status s = parse_double_option(a, "pitch", &ro.camera.pitch_deg); !s) return report_usage_error(s);
   long long threads = std::max(1u, std::thread::hardware_concurrency());
-  if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_error(s);
+  if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_usage_error(s);
 
   // A file is checked before anything opens (its header, the first .fba plane).
   if (!live) {
