@@ -34,6 +34,7 @@
 #include "fba/rig/rig.h"
 #include "player/io/face_io.h"
 #include "player/playback/playback.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -41,12 +42,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+using test::quote;
 
-int run(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+// The tests' one command runner (tests/support/cli_run.h); only the exit code is
+// used here, the commands write their logs to files.
+int run(const std::string& cmd) { return test::run_command(cmd).code; }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
