@@ -22,6 +22,7 @@
 #include <mutex>
 #include <string>
 
+#include "tests/bench/bench_scene.h"
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
 #include "player/io/face_io.h"
@@ -34,25 +35,8 @@ namespace {
 using namespace fba;
 using namespace fba::player;
 
-struct Scene {
-  Face face;
-  Rig rig;
-  bool ok = false;
-  std::string error;
-};
-
-const Scene& scene() {
-  static const std::unique_ptr<Scene> s = [] {
-    auto sc = std::make_unique<Scene>();
-    const std::string path = std::string(FBA_SOURCE_DIR) + "/samples/faces/song.glb";
-    Status st = load_face(path, FaceLoadOptions{}, &sc->face);
-    if (st) st = build_rig(sc->face, RigOptions{}, &sc->rig);
-    sc->ok = st.ok();
-    sc->error = st.message;
-    return sc;
-  }();
-  return *s;
-}
+using bench::Scene;
+using bench::scene;
 
 void pose(int i, FapValues* v) {
   v->clear();

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "tests/bench/bench_scene.h"
 #include "fba/mapping/animate.h"
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
@@ -25,25 +26,8 @@ namespace {
 
 using namespace fba;
 
-struct Scene {
-  Face face;
-  Rig rig;
-  bool ok = false;
-  std::string error;
-};
-
-const Scene& scene() {
-  static const std::unique_ptr<Scene> s = [] {
-    auto sc = std::make_unique<Scene>();
-    const std::string path = std::string(FBA_SOURCE_DIR) + "/samples/faces/song.glb";
-    Status st = player::load_face(path, player::FaceLoadOptions{}, &sc->face);
-    if (st) st = build_rig(sc->face, RigOptions{}, &sc->rig);
-    sc->ok = st.ok();
-    sc->error = st.message;
-    return sc;
-  }();
-  return *s;
-}
+using bench::Scene;
+using bench::scene;
 
 // A frame of a smooth animation: jaw, smile, eyes, head turn.
 void pose(int i, FapValues* v) {
