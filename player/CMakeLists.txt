@@ -3,6 +3,7 @@
 #   gltf/ the glTF writer core and exporter   playback/ streams -> frames, conformance runs
 #   cli/ the fbaplayer command line (the executable only, not the installed library)
 add_library(fba_player
+  io/text_file.cpp
   io/image_file.cpp
   io/mesh_builder.cpp
   io/fdp_json.cpp

@@ -12,16 +12,6 @@
 namespace fba {
 namespace {
 
-glm::dvec3 axis_vector(Axis a) {
-  switch (a) {
-    case Axis::kX: return {1, 0, 0};
-    case Axis::kY: return {0, 1, 0};
-    case Axis::kZ: return {0, 0, 1};
-    case Axis::kNone: break;
-  }
-  return {0, 0, 0};
-}
-
 bool vertex_fp(const Face& face, FpId id, int* mesh, int* vertex) {
   if (!face.has_fp(id)) return false;
   const FeaturePoint& fp = *face.fps[fp_dense_index(id)];

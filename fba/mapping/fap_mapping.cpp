@@ -117,15 +117,6 @@ const std::array<FapRule, kNumFaps> kFapRules = {{
 constexpr double kCornerForward = 0.2;
 double corner_forward(int n) { return n == 6 || n == 7 || n == 53 || n == 54 ? kCornerForward : 0.0; }
 
-glm::dvec3 axis_vector(Axis a) {
-  switch (a) {
-    case Axis::kX: return {1, 0, 0};
-    case Axis::kY: return {0, 1, 0};
-    case Axis::kZ: return {0, 0, 1};
-    case Axis::kNone: break;
-  }
-  return {0, 0, 0};
-}
 const char* axis_name(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
 
 std::vector<std::string> split_plus(const std::string& s) {

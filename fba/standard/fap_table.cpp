@@ -117,4 +117,14 @@ const char* to_string(FapuKind unit) {
   return "?";
 }
 
+glm::dvec3 axis_vector(Axis a) {
+  switch (a) {
+    case Axis::kX: return {1, 0, 0};
+    case Axis::kY: return {0, 1, 0};
+    case Axis::kZ: return {0, 0, 1};
+    case Axis::kNone: break;
+  }
+  return {0, 0, 0};
+}
+
 }  // namespace fba

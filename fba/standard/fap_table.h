@@ -16,6 +16,8 @@
 #include <optional>
 #include <string_view>
 
+#include <glm/vec3.hpp>
+
 #include "fba/standard/feature_points.h"
 
 namespace fba {
@@ -26,6 +28,9 @@ constexpr int kNumFapGroups = 10;
 enum class FapuKind : std::uint8_t { kNone, kES, kIRISD, kENS, kMNS, kMW, kAU };
 
 enum class Axis : std::uint8_t { kNone, kX, kY, kZ };
+
+// The unit vector along `a` in the MPEG-4 frame ((1, 0, 0) for kX); (0, 0, 0) for kNone.
+glm::dvec3 axis_vector(Axis a);
 
 enum class Motion : std::uint8_t {
   kHighLevel,    // FAP 1 (viseme), FAP 2 (expression)

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "player/io/text_file.h"
 
 namespace fba::player {
 namespace {
@@ -192,12 +192,8 @@ Status parse_fdp_json(std::string_view text, const std::string& src, FdpSidecar*
 }
 
 Status read_fdp_json(const std::string& path, FdpSidecar* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error(Errc::kIoError, path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Status::error(Errc::kIoError, path + ": read error");
-  const std::string text = ss.str();
+  std::string text;
+  if (Status st = read_text_file(path, &text); !st) return st;
   return parse_fdp_json(text, path, out);
 }
 

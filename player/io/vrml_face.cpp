@@ -6,16 +6,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat4x4.hpp>
 
 #include "player/io/image_file.h"
 #include "player/io/mesh_builder.h"
+#include "player/io/text_file.h"
 
 namespace fba::player {
 namespace {
@@ -511,12 +510,8 @@ class Parser {
 }  // namespace
 
 Status read_vrml_face(const std::string& path, Face* face, std::vector<std::string>* warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error(Errc::kIoError, path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Status::error(Errc::kIoError, path + ": read error");
-  const std::string text = ss.str();
+  std::string text;
+  if (Status st = read_text_file(path, &text); !st) return st;
   if (text.size() > kMaxBytes) return Status::error(Errc::kOutOfRange, path + ": file larger than 256 MiB");
   if (text.rfind("#VRML V2.0", 0) != 0)
     return Status::error(Errc::kSyntax, path + ":1: not a VRML 2.0 file (expected '#VRML V2.0 utf8')");

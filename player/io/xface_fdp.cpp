@@ -4,10 +4,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <vector>
+
+#include "player/io/text_file.h"
 
 namespace fba::player {
 namespace {
@@ -262,12 +262,9 @@ Status parse_xface_fdp(std::string_view text, const std::string& src, FdpSidecar
 }
 
 Status read_xface_fdp(const std::string& path, FdpSidecar* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error(Errc::kIoError, path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return Status::error(Errc::kIoError, path + ": read error");
-  return parse_xface_fdp(ss.str(), path, out);
+  std::string text;
+  if (Status st = read_text_file(path, &text); !st) return st;
+  return parse_xface_fdp(text, path, out);
 }
 
 }  // namespace fba::player
