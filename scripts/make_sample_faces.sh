@@ -3,6 +3,8 @@
 # with their licence files and a NOTICE of how each was made.
 #   usage: scripts/make_sample_faces.sh [BUILD_DIR] [SHARED_DIR]
 # Needs a built fbaplayer (cmake --build BUILD_DIR --target fbaplayer).
+# SHARED_DIR (default ../shared) may be anywhere: the listings name it ../shared,
+# so the outputs are the same byte for byte wherever the shared data lives.
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$here/build}" && pwd)
@@ -15,20 +17,29 @@ out=samples/faces
 [ -d "$src" ] || { echo "error: $src not found" >&2; exit 1; }
 mkdir -p "$out"
 
+# The listing on stdin, with SHARED_DIR written as ../shared, to $1.
+listing() {
+  sed "s#$shared/#../shared/#g" > "$1"
+}
+
 # song: VRML head + Xface FDP (about 45 points); its TGAs are stored top-down.
 "$player" face "$src/song/song.WRL" --fdp "$src/song/song.fdp" --flip-textures --place \
-  --write "$out/song.glb" --fp-image "$out/song-fp.png" > "$out/song.txt"
+  --write "$out/song.glb" --fp-image "$out/song-fp.png" > "$out/song.txt.tmp"
+listing "$out/song.txt" < "$out/song.txt.tmp"
 install -m 644 "$src/song/LICENSE" "$out/song.LICENSE"
 
 # mediapipe: canonical face (cm, MPEG-4 frame); eyes and mouth opened with cut_openings.
 "$player" face "$src/mediapipe-canonical/canonical_face_model.obj" --fdp "scripts/faces/mediapipe.fdp.json" \
   --place --write "$out/mediapipe.glb" --fp-image "$out/mediapipe-fp.png" \
-  --reference "$src/mediapipe-canonical/fp_reference.json" > "$out/mediapipe.txt"
+  --reference "$src/mediapipe-canonical/fp_reference.json" > "$out/mediapipe.txt.tmp"
+listing "$out/mediapipe.txt" < "$out/mediapipe.txt.tmp"
 install -m 644 "$src/mediapipe-canonical/LICENSE" "$out/mediapipe.LICENSE"
 
 # cgal-head: OFF head looking along -X, closed mouth, eye holes.
 "$player" face "$src/cgal-head/head.off" --fdp "scripts/faces/cgal-head.fdp.json" --place \
-  --write "$out/cgal-head.glb" --fp-image "$out/cgal-head-fp.png" > "$out/cgal-head.txt"
+  --write "$out/cgal-head.glb" --fp-image "$out/cgal-head-fp.png" > "$out/cgal-head.txt.tmp"
+listing "$out/cgal-head.txt" < "$out/cgal-head.txt.tmp"
+rm -f "$out"/*.txt.tmp
 install -m 644 "$src/cgal-head/COPYRIGHT-excerpt.txt" "$out/cgal-head.COPYRIGHT-excerpt.txt"
 
 cat > "$out/NOTICE" <<'NOTE'
