@@ -83,6 +83,8 @@ add_test(NAME test_play COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET
 set_tests_properties(test_play PROPERTIES TIMEOUT 600)
 fba_add_test(test_cli_batch test_cli_batch.cpp)
 add_dependencies(test_cli_batch fbaplayer)
+# The folders depend on each other one way (README "Layout"), no include cycles.
+add_test(NAME check_layers COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
 # The batch front ends (scripts/batch/) over the real corpus: GNU parallel killed and
 # resumed, and a Slurm array on a single-node cluster the test starts and stops.
 # Each keeps two cores busy for a minute or so; 77 = no ../shared (skip).

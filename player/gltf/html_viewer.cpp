@@ -10,17 +10,27 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "codec/atomic_file.h"
-#include "player/io/text_file.h"
 
 namespace fba::player {
 namespace {
 
 namespace fs = std::filesystem;
+
+bool read_file(const fs::path& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  *out = s.str();
+  return static_cast<bool>(in) || in.eof();
+}
 
 std::string base64(const std::string& data) {
   static const char kTable[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -247,7 +257,7 @@ Status write_html_viewer(const HtmlViewerOptions& options, const std::string& ht
       {root / "examples/jsm/controls/OrbitControls.js", &orbit},
       {root / "LICENSE", &licence}};
   for (const auto& [path, out] : files)
-    if (Status st = read_text_file(path.string(), out); !st) return st;
+    if (!read_file(path, out)) return Status::error(Errc::kIoError, path.string() + ": cannot read");
   // GLTFLoader imports its helper by a relative path, which means nothing
   // inside a data: URL: name it by the import map's key instead.
   const std::string relative = "'../utils/BufferGeometryUtils.js'";

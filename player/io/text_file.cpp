@@ -1,4 +1,4 @@
-// Whole-file reads for the text readers (VRML, FDP sidecars, three.js sources).
+// Whole-file reads for the text readers of player/io (VRML, FDP sidecars).
 #include "player/io/text_file.h"
 
 #include <fstream>
