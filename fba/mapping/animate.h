@@ -1,5 +1,6 @@
 // animate(): FAP values -> deformed positions of every mesh of the face, end to end
 // (fap_to_pose then evaluate).
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include "fba/mapping/fap_mapping.h"

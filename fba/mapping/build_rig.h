@@ -4,6 +4,7 @@
 // then the calibrated FAP drives (fba/mapping/fap_mapping.h). It lives in the
 // mapping layer because the calibration is its last step: fba/rig/ holds the
 // representation and its evaluation and never includes this layer.
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include "fba/face/face.h"

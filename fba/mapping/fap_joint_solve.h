@@ -13,6 +13,7 @@
 // targets, each moving its row by at most 20% of the row's target
 // (fit_remainder_with_correctors). A group with fewer than two non-zero FAPs is
 // left as given.
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include <array>

@@ -33,6 +33,7 @@
 // FPs' skinned frame (jaw) for effective FAP values (signs kept, else the other
 // side or 0) and corrector weights, so each FP moves by its own FAPs' v·FAPU
 // and not along the other axes. A FAP alone is driven exactly as before.
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include <string>

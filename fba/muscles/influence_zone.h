@@ -15,6 +15,7 @@
 //     cut removed (fade_field_at_cuts: raised cosine over a geodesic band as wide
 //     as twice what those vertices would move), and triangles that would
 //     still fold at full contraction are relaxed (relax_field_folds).
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include <cstdint>

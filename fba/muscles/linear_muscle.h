@@ -19,6 +19,7 @@
 //   α  = clamp(∠(IP − AP, RP − AP), 60°, 75°)   (the cone contains RP; at least
 //                                60° so the skin does not fold, see linear_muscle.cpp)
 // Units: model units; angles in radians.
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include <glm/vec3.hpp>

@@ -15,6 +15,7 @@
 // Every muscle has the same index and name in both variants, so results can be
 // compared row by row. Names are snake_case with a side suffix ("_l" = face's
 // left = +X, "_r" = right); the orbicularis oris has no suffix.
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include <array>

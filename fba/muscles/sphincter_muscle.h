@@ -14,6 +14,7 @@
 // Split: the orbicularis oculi is split at the epicentre into an upper and a
 // lower half (v < 0 / v ≥ 0 with v towards SN, i.e. towards the lower lid) so
 // that FAPs 19-22 move each lid alone.
+// How the muscles, zones, jaw, calibration and joint solve fit together: docs/muscles.md.
 #pragma once
 
 #include <glm/vec3.hpp>
