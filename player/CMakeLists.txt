@@ -11,6 +11,7 @@ add_library(fba_player
   io/obj_face.cpp
   io/off_face.cpp
   io/vrml_face.cpp
+  io/gltf_model.cpp
   io/gltf_face.cpp
   io/face_io.cpp
   render/png.cpp

@@ -16,7 +16,9 @@
 //   - feature points on a vertex in their mesh's extras, the others (mesh -1)
 //     in the scene's extras with their position; a feature point naming a mesh
 //     or vertex that does not exist is an error (kInvalidArgument).
-// Internal to the player's glTF writers (the header exposes tinygltf types).
+// The body writer (write_gltf_body, player/io/body_gltf.h) uses its buffer and
+// accessors (GltfBuilder) too. Internal to the player's glTF writers (the
+// header exposes tinygltf types).
 //
 // Based on: the glTF 2.0 specification §3.6 (buffers, 4-byte aligned views,
 // accessors; sparse accessors without a bufferView read as zeros), §3.7.2.1

@@ -12,38 +12,13 @@
 #include <tiny_gltf.h>
 
 #include "codec/atomic_file.h"
+#include "player/gltf/gltf_writer.h"
+#include "player/io/gltf_model.h"
 
 namespace fba::player {
 namespace {
 
 namespace tg = tinygltf;
-
-struct Writer {
-  tg::Model model;
-  std::vector<unsigned char> data;
-
-  int view(const void* bytes, std::size_t size, int target) {
-    while (data.size() % 4) data.push_back(0);
-    tg::BufferView v;
-    v.buffer = 0;
-    v.byteOffset = data.size();
-    v.byteLength = size;
-    if (target) v.target = target;
-    const auto* b = static_cast<const unsigned char*>(bytes);
-    data.insert(data.end(), b, b + size);
-    model.bufferViews.push_back(v);
-    return static_cast<int>(model.bufferViews.size() - 1);
-  }
-  int accessor(int view_index, int component, int type, std::size_t count) {
-    tg::Accessor a;
-    a.bufferView = view_index;
-    a.componentType = component;
-    a.type = type;
-    a.count = count;
-    model.accessors.push_back(a);
-    return static_cast<int>(model.accessors.size() - 1);
-  }
-};
 
 // Reads accessor `index` as floats, `comps` per element (float or normalised/plain integers).
 Status read_accessor(const tg::Model& model, int index, int comps, std::vector<float>* out, const std::string& ctx) {
@@ -91,9 +66,7 @@ Status read_accessor(const tg::Model& model, int index, int comps, std::vector<f
 Status write_gltf_body(const Body& body_in, const std::string& path, const BodyAnimation* anim) {
   Body body = body_in;
   if (Status s = check_body(&body); !s.ok()) return Status::error(Errc::kInvalidArgument, s.message);
-  Writer w;
-  w.model.asset.version = "2.0";
-  w.model.asset.generator = "fba";
+  GltfBuilder w("fba");
   tg::Scene scene;
   // Joint nodes.
   const std::size_t nj = body.joints.size();
@@ -124,7 +97,7 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   skin.name = "hanim";
   skin.skeleton = root;
   for (std::size_t j = 0; j < nj; ++j) skin.joints.push_back(static_cast<int>(j));
-  skin.inverseBindMatrices = w.accessor(w.view(ibm.data(), ibm.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, nj);
+  skin.inverseBindMatrices = w.add_accessor(w.add_view(ibm.data(), ibm.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, nj);
   w.model.skins.push_back(skin);
   // Meshes.
   for (std::size_t m = 0; m < body.meshes.meshes.size(); ++m) {
@@ -134,16 +107,16 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
     const std::size_t n = mesh.positions.size();
     tg::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    const int pa = w.accessor(w.view(mesh.positions.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+    const int pa = w.add_accessor(w.add_view(mesh.positions.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     w.model.accessors[static_cast<std::size_t>(pa)].minValues = {lo.x, lo.y, lo.z};
     w.model.accessors[static_cast<std::size_t>(pa)].maxValues = {hi.x, hi.y, hi.z};
     prim.attributes["POSITION"] = pa;
-    prim.attributes["NORMAL"] = w.accessor(w.view(mesh.normals.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-    prim.attributes["JOINTS_0"] = w.accessor(w.view(sw.joints.data(), n * 8, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n);
-    prim.attributes["WEIGHTS_0"] = w.accessor(w.view(sw.weights.data(), n * 16, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
-    prim.indices = w.accessor(w.view(mesh.triangles.data(), mesh.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.triangles.size() * 3);
+    prim.attributes["NORMAL"] = w.add_accessor(w.add_view(mesh.normals.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+    prim.attributes["JOINTS_0"] = w.add_accessor(w.add_view(sw.joints.data(), n * 8, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n);
+    prim.attributes["WEIGHTS_0"] = w.add_accessor(w.add_view(sw.weights.data(), n * 16, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
+    prim.indices = w.add_accessor(w.add_view(mesh.triangles.data(), mesh.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.triangles.size() * 3);
     tg::Material mat;
     mat.name = mesh.name;
     const glm::vec4 c = mesh.role == MeshRole::kSkin ? glm::vec4(0.80f, 0.55f, 0.45f, 1.0f)
@@ -180,7 +153,7 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
       if (anim->local[f].size() != nj) return Status::error(Errc::kInvalidArgument, "body animation: one rotation per joint needed");
       times[f] = static_cast<float>(static_cast<double>(f) / anim->frame_rate);
     }
-    const int ta = w.accessor(w.view(times.data(), nf * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, nf);
+    const int ta = w.add_accessor(w.add_view(times.data(), nf * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, nf);
     w.model.accessors[static_cast<std::size_t>(ta)].minValues = {times.front()};
     w.model.accessors[static_cast<std::size_t>(ta)].maxValues = {times.back()};
     tg::Animation a;
@@ -209,12 +182,12 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
       }
       if (!moves) continue;
       add_channel(static_cast<int>(j), "rotation",
-                  w.accessor(w.view(q.data(), q.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nf));
+                  w.add_accessor(w.add_view(q.data(), q.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nf));
     }
     std::vector<float> t(nf * 3);
     for (std::size_t f = 0; f < nf; ++f)  // the root has no parent: its translation is its position
       for (int k = 0; k < 3; ++k) t[f * 3 + static_cast<std::size_t>(k)] = anim->root[f][k];
-    add_channel(root, "translation", w.accessor(w.view(t.data(), t.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nf));
+    add_channel(root, "translation", w.add_accessor(w.add_view(t.data(), t.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nf));
     w.model.animations.push_back(a);
   }
   tg::Value::Object map;
@@ -229,9 +202,7 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   scene.extras = tg::Value(sextras);
   w.model.scenes.push_back(scene);
   w.model.defaultScene = 0;
-  tg::Buffer buffer;
-  buffer.data = std::move(w.data);
-  w.model.buffers.push_back(std::move(buffer));
+  if (w.over_budget()) return Status::error(Errc::kOutOfRange, path + ": the body needs more than 2 GiB of glTF buffer");
 
   std::ostringstream out;
   tg::TinyGLTF writer;
@@ -245,19 +216,9 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
 }
 
 Status read_gltf_body(const std::string& path, Body* body, std::vector<std::string>* warnings) {
-  if (!std::filesystem::exists(path)) return Status::error(Errc::kIoError, path + ": cannot open (no such file)");
   tg::TinyGLTF loader;
   tg::Model model;
-  std::string err, warn;
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const bool ok = ext == ".gltf" ? loader.LoadASCIIFromFile(&model, &err, &warn, path)
-                                 : loader.LoadBinaryFromFile(&model, &err, &warn, path);
-  if (!warn.empty() && warnings) warnings->push_back(path + ": " + warn);
-  if (!ok) {
-    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-    return Status::error(Errc::kSyntax, path + ": " + (err.empty() ? std::string("cannot parse glTF") : err));
-  }
+  if (Status st = load_gltf_model(&loader, path, lower_extension(path) != ".gltf", &model, warnings); !st) return st;
   if (model.skins.empty()) return Status::error(Errc::kUnsupported, path + ": no skin (not a skinned body)");
   const tg::Skin& skin = model.skins[0];
   Body out;

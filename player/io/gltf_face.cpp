@@ -18,6 +18,7 @@
 #include <tiny_gltf.h>
 
 #include "codec/atomic_file.h"
+#include "player/io/gltf_model.h"
 #include "player/io/image_file.h"
 #include "player/gltf/gltf_writer.h"
 
@@ -159,20 +160,10 @@ struct PendingFp {
 }  // namespace
 
 Status read_gltf_face(const std::string& path, Face* face, std::vector<std::string>* warnings) {
-  if (!std::filesystem::exists(path)) return Status::error(Errc::kIoError, path + ": cannot open (no such file)");
   tg::TinyGLTF loader;
   loader.SetImageLoader(load_image_cb, nullptr);
   tg::Model model;
-  std::string err, warn;
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                                : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-  if (!warn.empty() && warnings) warnings->push_back(path + ": " + warn);
-  if (!ok) {
-    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-    return Status::error(Errc::kSyntax, path + ": " + (err.empty() ? std::string("cannot parse glTF") : err));
-  }
+  if (Status st = load_gltf_model(&loader, path, lower_extension(path) == ".glb", &model, warnings); !st) return st;
 
   Face result;
   result.name = std::filesystem::path(path).stem().string();
