@@ -13,6 +13,19 @@
 namespace fba {
 namespace {
 
+// Smallest and largest x of the mesh's vertices (+inf and -inf when it has none).
+struct XRange {
+  float lo, hi;
+};
+XRange x_range(const Mesh& mesh) {
+  XRange r{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+  for (const glm::vec3& p : mesh.positions) {
+    r.lo = std::min(r.lo, p.x);
+    r.hi = std::max(r.hi, p.x);
+  }
+  return r;
+}
+
 // Lowest z a front-projection candidate at (x, y) may have: the front-most
 // surface hit by the ray along -Z through (x, y) (largest z among the
 // triangles covering it) less 20% of the mesh width; -inf when no triangle
@@ -31,12 +44,8 @@ float front_min_z(const Mesh& mesh, glm::vec2 xy) {
     hit = std::max(hit, a.z + u * (b.z - a.z) + w * (c.z - a.z));
   }
   if (!std::isfinite(hit)) return hit;
-  float lo = mesh.positions[0].x, hi = lo;
-  for (const glm::vec3& p : mesh.positions) {
-    lo = std::min(lo, p.x);
-    hi = std::max(hi, p.x);
-  }
-  return hit - 0.2f * (hi - lo);
+  const XRange x = x_range(mesh);
+  return hit - 0.2f * (x.hi - x.lo);
 }
 
 // The vertex of largest z among those `accept` admits, not behind `min_z`,
@@ -179,23 +188,15 @@ double midline_x(const Face& face) {
   if (n > 0) return sum / n;
   const int skin = face.find_mesh(MeshRole::kSkin);
   if (skin < 0 || face.meshes[static_cast<size_t>(skin)].positions.empty()) return 0.0;
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  for (const glm::vec3& p : face.meshes[static_cast<size_t>(skin)].positions) {
-    lo = std::min(lo, p.x);
-    hi = std::max(hi, p.x);
-  }
-  return 0.5 * (double(lo) + hi);
+  const XRange x = x_range(face.meshes[static_cast<size_t>(skin)]);
+  return 0.5 * (double(x.lo) + x.hi);
 }
 
 FaceOpenings find_openings(const Mesh& skin, const MeshTopology& topo, double x0) {
   FaceOpenings o;
   if (topo.boundary_loops.empty()) return o;
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  for (const glm::vec3& p : skin.positions) {
-    lo = std::min(lo, p.x);
-    hi = std::max(hi, p.x);
-  }
-  const double width = std::max(1e-6, double(hi) - lo);
+  const XRange x = x_range(skin);
+  const double width = std::max(1e-6, double(x.hi) - x.lo);
   size_t longest = 0;
   double longest_len = -1;
   for (size_t i = 0; i < topo.boundary_loops.size(); ++i) {
