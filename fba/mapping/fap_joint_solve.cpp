@@ -125,35 +125,57 @@ void fit_remainder_with_correctors(int nf, int nr, int nc, const std::array<int,
   }
 }
 
-void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
-                 std::array<double, kNumFaps>* eff, float* w, size_t nw, JointSolveScratch* s) {
-  int nf = 0;
-  std::array<int, kMaxFapGroup> fj{};  // group slots of the non-zero FAPs
-  std::array<double, kMaxFapGroup> v{};
-  std::array<char, kMaxGroupFps> fp_on{};
-  std::array<char, kMaxGroupRows> row_targeted{};
-  for (int k = 0; k < g.size; ++k) {
-    const double x = (*eff)[g.fap[k] - 1];
-    if (x == 0.0) continue;
-    fj[nf] = k;
-    v[nf] = x;
-    ++nf;
-    fp_on[g.row[k] / 3] = 1;
-    row_targeted[g.row[k]] = 1;
-  }
-  if (nf < 2) return;
-  // Rows and targets.
-  std::array<int, kMaxGroupRows> rows{};
-  std::array<double, kMaxGroupRows> t{};
+// One group's system for the current frame (solve_group's steps below fill it
+// in order): the non-zero FAPs, the rows of their FPs with targets, the FPs'
+// world frames, the corrector unknowns, and the active-set state.
+struct GroupSolve {
+  int nf = 0;                                      // non-zero FAPs
+  std::array<int, kMaxFapGroup> fj{};              // their group slots
+  std::array<double, kMaxFapGroup> v{};            // their values (FAPU counts)
+  std::array<char, kMaxGroupFps> fp_on{};          // FP slots of the non-zero FAPs
+  std::array<char, kMaxGroupRows> row_targeted{};  // rows a non-zero FAP targets
   int nr = 0;
+  std::array<int, kMaxGroupRows> rows{};           // group rows of the system, ascending
+  std::array<double, kMaxGroupRows> t{};           // their targets
+  std::array<glm::dmat3, kMaxGroupFps> frame{};    // per FP slot: field displacement -> world
+  int nc = 0;
+  std::array<int, kMaxGroupRows> corr{};           // the rows with a corrector, ascending
+  // Unknowns: nf FAPs, then nc correctors (n = nf + nc).
+  std::array<int, kMaxFapGroup> side{}, switched{};  // response column side of each FAP; switched once
+  std::array<char, kMaxJointUnknowns> on{};         // active unknowns
+  std::array<char, kMaxJointUnknowns> dirty{};      // column changed or came on since the last pass
+  std::array<double, kMaxJointUnknowns> x{};        // solution by unknown
+  std::array<double, kMaxJointUnknowns> bt;         // Aᵀt by unknown
+  int unknowns() const { return nf + nc; }
+};
+
+// The group's non-zero FAPs; false when fewer than two (the group is left as given).
+bool collect_nonzero_faps(const FapGroup& g, const std::array<double, kNumFaps>& eff, GroupSolve* gs) {
+  for (int k = 0; k < g.size; ++k) {
+    const double x = eff[g.fap[k] - 1];
+    if (x == 0.0) continue;
+    gs->fj[gs->nf] = k;
+    gs->v[gs->nf] = x;
+    ++gs->nf;
+    gs->fp_on[g.row[k] / 3] = 1;
+    gs->row_targeted[g.row[k]] = 1;
+  }
+  return gs->nf >= 2;
+}
+
+// The x, y, z rows of the non-zero FAPs' FPs.
+void collect_rows(const FapGroup& g, GroupSolve* gs) {
   for (int f = 0; f < g.num_fps; ++f)
-    if (fp_on[f])
-      for (int a = 0; a < 3; ++a) rows[nr++] = 3 * f + a;
-  // Each FP's field displacement reaches the world through its skinning's
-  // linear part (the lips ride on the jaw): L_f = Σ_j weight_j · M_j.
-  std::array<glm::dmat3, kMaxGroupFps> frame{};
-  for (int r = 0; r < nr; r += 3) {
-    const int f = rows[r] / 3;
+    if (gs->fp_on[f])
+      for (int a = 0; a < 3; ++a) gs->rows[gs->nr++] = 3 * f + a;
+}
+
+// Each FP's field displacement reaches the world through its skinning's
+// linear part (the lips ride on the jaw): L_f = Σ_j weight_j · M_j.
+void fp_world_frames(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
+                     GroupSolve* gs) {
+  for (int r = 0; r < gs->nr; r += 3) {
+    const int f = gs->rows[r] / 3;
     const MeshSkin& skin = rig.skins[g.fp_mesh[f]];
     glm::dmat3 l(0.0);
     if (skin.single_joint >= 0) {
@@ -163,203 +185,260 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
       for (int k = 0; k < 4; ++k)
         if (inf.weight[k] != 0.0f) l += static_cast<double>(inf.weight[k]) * glm::dmat3(glm::mat3(mats[inf.joint[k]]));
     }
-    frame[f] = l;
+    gs->frame[f] = l;
   }
-  std::array<int, kMaxGroupRows> trow{};  // the rows with a non-zero target, ascending
-  int nt = 0;
-  for (int r = 0; r < nr; ++r) {
-    t[r] = 0.0;
-    for (int a = 0; a < nf; ++a) {
-      if (g.row[fj[a]] == rows[r]) t[r] += g.target[fj[a]] * v[a];
+}
+
+// Targets: v_i·FAPU along FAP i's axis on its row, 0 elsewhere.
+void row_targets(const FapGroup& g, GroupSolve* gs) {
+  for (int r = 0; r < gs->nr; ++r) {
+    double& t = gs->t[r];
+    t = 0.0;
+    for (int a = 0; a < gs->nf; ++a) {
+      const int slot = gs->fj[a];
+      if (g.row[slot] == gs->rows[r]) t += g.target[slot] * gs->v[a];
       // A corner drawn in also moves forward (its Z row keeps its corrector free).
-      if (v[a] < 0.0 && g.forward[fj[a]] != 0.0f && 3 * (g.row[fj[a]] / 3) + 2 == rows[r]) t[r] -= g.forward[fj[a]] * v[a];
+      if (gs->v[a] < 0.0 && g.forward[slot] != 0.0f && 3 * (g.row[slot] / 3) + 2 == gs->rows[r])
+        t -= g.forward[slot] * gs->v[a];
     }
-    if (t[r] != 0.0) trow[nt++] = r;
   }
-  // Unknowns: nf FAPs, then the correctors of the rows (on for the rows no
-  // FAP targets; a targeted row's corrector stands in when its FAP drops out).
-  std::array<int, kMaxGroupRows> corr{};
-  int nc = 0;
-  for (int r = 0; r < nr; ++r)
-    if (g.corrector[rows[r]] >= 0) corr[nc++] = rows[r];
-  const int n = nf + nc;
-  std::array<int, kMaxFapGroup> side{}, switched{};
-  std::array<char, kMaxJointUnknowns> on{};
-  for (int a = 0; a < nf; ++a) side[a] = v[a] > 0 ? 0 : 1;
-  for (int a = 0; a < n; ++a) on[a] = a < nf || !row_targeted[corr[a - nf]];
-  std::array<double, kMaxJointUnknowns> rhs{}, x{}, vals, bt;  // bt: Aᵀt by unknown
-  std::array<char, kMaxJointUnknowns> dirty{};  // column changed or came on since the last pass
-  auto& gram = s->gram;
-  std::array<int, kMaxJointUnknowns + 1> col_start;
+}
+
+// Unknowns: the FAPs, then the correctors of the rows, on for the rows no FAP
+// targets (a targeted row's corrector stands in when its FAP drops out); each
+// FAP's column starts on the side of its value.
+void init_unknowns(const FapGroup& g, GroupSolve* gs) {
+  for (int r = 0; r < gs->nr; ++r)
+    if (g.corrector[gs->rows[r]] >= 0) gs->corr[gs->nc++] = gs->rows[r];
+  for (int a = 0; a < gs->nf; ++a) gs->side[a] = gs->v[a] > 0 ? 0 : 1;
+  for (int a = 0; a < gs->unknowns(); ++a) gs->on[a] = a < gs->nf || !gs->row_targeted[gs->corr[a - gs->nf]];
+}
+
+// Unknown a's column of A (world-frame response at each row; 0 for an FP it does not move).
+void fill_column(const FapGroup& g, const GroupSolve& gs, int a, JointSolveScratch* s) {
   auto& at = s->at;
-  double* m = s->m.data();
-  auto column = [&](int a) {
-    const float* resp = a < nf ? g.fap_response[side[a]][fj[a]].data() : g.corrector_response[corr[a - nf]].data();
-    for (int r = 0; r < nr; r += 3) {
-      const int q = rows[r];
-      if (resp[q] == 0.0f && resp[q + 1] == 0.0f && resp[q + 2] == 0.0f) {
-        for (int k = 0; k < 3; ++k) at[r + k][a] = 0.0;
-        continue;
-      }
-      const glm::dvec3 d = frame[q / 3] * glm::dvec3(resp[q], resp[q + 1], resp[q + 2]);
-      for (int k = 0; k < 3; ++k) at[r + k][a] = d[k];
+  const float* resp =
+      a < gs.nf ? g.fap_response[gs.side[a]][gs.fj[a]].data() : g.corrector_response[gs.corr[a - gs.nf]].data();
+  for (int r = 0; r < gs.nr; r += 3) {
+    const int q = gs.rows[r];
+    if (resp[q] == 0.0f && resp[q + 1] == 0.0f && resp[q + 2] == 0.0f) {
+      for (int k = 0; k < 3; ++k) at[r + k][a] = 0.0;
+      continue;
     }
-  };
-  for (int a = 0; a < n; ++a) column(a);
-  for (int pass = 0; pass < 2 * nf + 1; ++pass) {
-    // Normal equations over the active unknowns, compacted to k x k (lower
-    // triangle, stride k); correctors first, FAPs last (a FAP's column spans
-    // several FPs: eliminated first it would fill in the correctors' block;
-    // last, the fill-in stays in the FAP block). AᵀA and Aᵀt live by unknown
-    // across passes: the first pass builds them from the non-zeros of each
-    // row, later passes redo only the unknowns whose column changed side or
-    // that came on.
-    std::array<int, kMaxJointUnknowns> act;
-    int k = 0;
-    for (int a = nf; a < n; ++a)
-      if (on[a]) act[k++] = a;
-    const int kc = k;  // correctors
-    for (int a = 0; a < nf; ++a)
-      if (on[a]) act[k++] = a;
-    std::uint8_t* nz = s->nz.data();
-    if (pass == 0) {
-      for (int p = 0; p < k; ++p) {
-        for (int q = 0; q <= p; ++q) gram[act[p]][act[q]] = 0.0;
-        bt[act[p]] = 0.0;
-      }
-      for (int r = 0; r < nr; ++r) {
-        const std::array<double, kMaxJointUnknowns>& ar = at[r];
-        int c = 0;
-        for (int p = 0; p < k; ++p) {
-          const double value = ar[act[p]];
-          if (value == 0.0) continue;
-          nz[c] = static_cast<std::uint8_t>(act[p]);
-          vals[c++] = value;
-        }
-        for (int i = 0; i < c; ++i) {
-          const double vp = vals[i];
-          std::array<double, kMaxJointUnknowns>& gp = gram[nz[i]];
-          for (int j = 0; j <= i; ++j) gp[nz[j]] += vp * vals[j];
-        }
-        if (t[r] != 0.0)
-          for (int i = 0; i < c; ++i) bt[nz[i]] += vals[i] * t[r];
-      }
-      for (int p = 0; p < k; ++p)
-        for (int q = 0; q < p; ++q) gram[act[q]][act[p]] = gram[act[p]][act[q]];
-    } else {
-      for (int a = 0; a < n; ++a) {
-        if (!dirty[a] || !on[a]) continue;
-        dirty[a] = 0;
-        // Row a against every active unknown, rows ascending (as the first pass sums them).
-        std::array<double, kMaxJointUnknowns>& ga = gram[a];
-        for (int q = 0; q < k; ++q) ga[act[q]] = 0.0;
-        double b = 0.0;
-        for (int r = 0; r < nr; ++r) {
-          const std::array<double, kMaxJointUnknowns>& ar = at[r];
-          const double va = ar[a];
-          if (va == 0.0) continue;
-          for (int q = 0; q < k; ++q) {
-            const double vq = ar[act[q]];
-            if (vq != 0.0) ga[act[q]] += va * vq;
-          }
-          if (t[r] != 0.0) b += va * t[r];
-        }
-        bt[a] = b;
-        for (int q = 0; q < k; ++q) gram[act[q]][a] = ga[act[q]];
-      }
-    }
+    const glm::dvec3 d = gs.frame[q / 3] * glm::dvec3(resp[q], resp[q + 1], resp[q + 2]);
+    for (int k = 0; k < 3; ++k) at[r + k][a] = d[k];
+  }
+}
+
+// The active unknowns, correctors first, FAPs last (a FAP's column spans
+// several FPs: eliminated first it would fill in the correctors' block; last,
+// the fill-in stays in the FAP block). Returns their count; *kc = correctors.
+int active_unknowns(const GroupSolve& gs, std::array<int, kMaxJointUnknowns>* act, int* kc) {
+  int k = 0;
+  for (int a = gs.nf; a < gs.unknowns(); ++a)
+    if (gs.on[a]) (*act)[k++] = a;
+  *kc = k;
+  for (int a = 0; a < gs.nf; ++a)
+    if (gs.on[a]) (*act)[k++] = a;
+  return k;
+}
+
+// First pass: AᵀA and Aᵀt over the active unknowns, from the non-zeros of each row.
+void build_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnknowns>& act, int k,
+                            JointSolveScratch* s) {
+  auto& gram = s->gram;
+  const auto& at = s->at;
+  std::uint8_t* nz = s->nz.data();
+  std::array<double, kMaxJointUnknowns> vals;
+  for (int p = 0; p < k; ++p) {
+    for (int q = 0; q <= p; ++q) gram[act[p]][act[q]] = 0.0;
+    gs->bt[act[p]] = 0.0;
+  }
+  for (int r = 0; r < gs->nr; ++r) {
+    const std::array<double, kMaxJointUnknowns>& ar = at[r];
+    int c = 0;
     for (int p = 0; p < k; ++p) {
-      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
-      double* mp = m + p * k;
-      for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
-      rhs[p] = bt[act[p]];
+      const double value = ar[act[p]];
+      if (value == 0.0) continue;
+      nz[c] = static_cast<std::uint8_t>(act[p]);
+      vals[c++] = value;
     }
-    for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
-    // Cholesky (lower triangle in place), right-looking, with the forward
-    // solve L·y = rhs folded in; each column's non-zeros are kept for the
-    // backward solve Lᵀ·x = y.
-    std::array<double, kMaxJointUnknowns>& y = rhs;
-    int nnz = 0;
-    for (int i = 0; i < k; ++i) {
-      const double d = m[i * k + i];
-      if (!(d > 0.0)) return;  // cannot happen with λ > 0; keep the values as given
-      const double lii = std::sqrt(d);
-      m[i * k + i] = lii;
-      y[i] /= lii;
-      col_start[i] = nnz;
-      int c = 0;
+    for (int i = 0; i < c; ++i) {
+      const double vp = vals[i];
+      std::array<double, kMaxJointUnknowns>& gp = gram[nz[i]];
+      for (int j = 0; j <= i; ++j) gp[nz[j]] += vp * vals[j];
+    }
+    if (gs->t[r] != 0.0)
+      for (int i = 0; i < c; ++i) gs->bt[nz[i]] += vals[i] * gs->t[r];
+  }
+  for (int p = 0; p < k; ++p)
+    for (int q = 0; q < p; ++q) gram[act[q]][act[p]] = gram[act[p]][act[q]];
+}
+
+// Later passes: redo AᵀA's row and column and Aᵀt only for the unknowns whose
+// column changed side or that came on.
+void update_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnknowns>& act, int k,
+                             JointSolveScratch* s) {
+  auto& gram = s->gram;
+  const auto& at = s->at;
+  for (int a = 0; a < gs->unknowns(); ++a) {
+    if (!gs->dirty[a] || !gs->on[a]) continue;
+    gs->dirty[a] = 0;
+    // Row a against every active unknown, rows ascending (as the first pass sums them).
+    std::array<double, kMaxJointUnknowns>& ga = gram[a];
+    for (int q = 0; q < k; ++q) ga[act[q]] = 0.0;
+    double b = 0.0;
+    for (int r = 0; r < gs->nr; ++r) {
+      const std::array<double, kMaxJointUnknowns>& ar = at[r];
+      const double va = ar[a];
+      if (va == 0.0) continue;
+      for (int q = 0; q < k; ++q) {
+        const double vq = ar[act[q]];
+        if (vq != 0.0) ga[act[q]] += va * vq;
+      }
+      if (gs->t[r] != 0.0) b += va * gs->t[r];
+    }
+    gs->bt[a] = b;
+    for (int q = 0; q < k; ++q) gram[act[q]][a] = ga[act[q]];
+  }
+}
+
+// (AᵀA + λI) y = Aᵀt over the active unknowns: compacted to k x k (lower
+// triangle, stride k), Cholesky (right-looking, skipping zero multipliers)
+// with the forward solve L·y = rhs folded in, each column's non-zeros kept for
+// the backward solve Lᵀ·y = z. Writes gs->x (0 for inactive unknowns); false
+// when the matrix is not positive definite (cannot happen with λ > 0).
+bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnknowns>& act, int k, int kc,
+                            JointSolveScratch* s) {
+  const auto& gram = s->gram;
+  double* m = s->m.data();
+  std::uint8_t* nz = s->nz.data();
+  std::array<double, kMaxJointUnknowns> y, vals;
+  std::array<int, kMaxJointUnknowns + 1> col_start;
+  for (int p = 0; p < k; ++p) {
+    const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+    double* mp = m + p * k;
+    for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
+    y[p] = gs->bt[act[p]];
+  }
+  for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
+  int nnz = 0;
+  for (int i = 0; i < k; ++i) {
+    const double d = m[i * k + i];
+    if (!(d > 0.0)) return false;
+    const double lii = std::sqrt(d);
+    m[i * k + i] = lii;
+    y[i] /= lii;
+    col_start[i] = nnz;
+    int c = 0;
+    for (int p = i + 1; p < k; ++p) {
+      double& l = m[p * k + i];
+      if (l == 0.0) continue;
+      l /= lii;
+      nz[c] = static_cast<std::uint8_t>(p);
+      vals[c++] = l;
+      s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
+      y[p] -= l * y[i];
+    }
+    if (i < kc) {
+      for (int a = 0; a < c; ++a) {
+        const double lpi = vals[a];
+        double* mp = m + nz[a] * k;
+        for (int b = 0; b <= a; ++b) mp[nz[b]] -= lpi * vals[b];
+      }
+    } else {
+      // The FAP block is dense after fill-in: column i into vals by row
+      // (zeros included; subtracting 0 changes no entry), contiguous updates.
+      for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
       for (int p = i + 1; p < k; ++p) {
-        double& l = m[p * k + i];
-        if (l == 0.0) continue;
-        l /= lii;
-        nz[c] = static_cast<std::uint8_t>(p);
-        vals[c++] = l;
-        s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
-        y[p] -= l * y[i];
-      }
-      if (i < kc) {
-        for (int a = 0; a < c; ++a) {
-          const double lpi = vals[a];
-          double* mp = m + nz[a] * k;
-          for (int b = 0; b <= a; ++b) mp[nz[b]] -= lpi * vals[b];
-        }
-      } else {
-        // The FAP block is dense after fill-in: column i into vals by row
-        // (zeros included; subtracting 0 changes no entry), contiguous updates.
-        for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
-        for (int p = i + 1; p < k; ++p) {
-          const double lpi = vals[p];
-          if (lpi == 0.0) continue;
-          double* mp = m + p * k;
-          for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
-        }
+        const double lpi = vals[p];
+        if (lpi == 0.0) continue;
+        double* mp = m + p * k;
+        for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
       }
     }
-    col_start[k] = nnz;
-    for (int p = k - 1; p >= 0; --p) {
-      double sum = y[p];
-      for (int e = col_start[p]; e < col_start[p + 1]; ++e) {
-        const int i = s->col_nz[e];
-        sum -= m[i * k + p] * y[i];
-      }
-      y[p] = sum / m[p * k + p];
-    }
-    for (int a = 0; a < n; ++a) x[a] = 0.0;
-    for (int p = 0; p < k; ++p) x[act[p]] = y[p];
-    bool changed = false;
-    for (int a = 0; a < nf; ++a) {
-      if (!on[a]) continue;
-      const bool against = side[a] == 0 ? x[a] < 0.0 : x[a] > 0.0;
-      if (!against) continue;
-      changed = true;
-      if (!switched[a]) {
-        switched[a] = 1;
-        side[a] = 1 - side[a];
-        column(a);
-        dirty[a] = 1;
-      } else {
-        on[a] = 0;
-        x[a] = 0.0;
-        for (int c = 0; c < nc; ++c)
-          if (corr[c] == g.row[fj[a]] && !on[nf + c]) on[nf + c] = dirty[nf + c] = 1;
-      }
-    }
-    if (!changed) break;
   }
-  fit_remainder_with_correctors(nf, nr, nc, rows, t, corr, on, x, s);
+  col_start[k] = nnz;
+  for (int p = k - 1; p >= 0; --p) {
+    double sum = y[p];
+    for (int e = col_start[p]; e < col_start[p + 1]; ++e) {
+      const int i = s->col_nz[e];
+      sum -= m[i * k + p] * y[i];
+    }
+    y[p] = sum / m[p * k + p];
+  }
+  for (int a = 0; a < gs->unknowns(); ++a) gs->x[a] = 0.0;
+  for (int p = 0; p < k; ++p) gs->x[act[p]] = y[p];
+  return true;
+}
+
+// Sign constraints: a FAP that came out against its column's side switches to
+// the other side once (its column refilled); a second disagreement fixes it at
+// 0 and turns on its row's corrector. Returns whether anything changed.
+bool enforce_sign_constraints(const FapGroup& g, GroupSolve* gs, JointSolveScratch* s) {
+  bool changed = false;
+  for (int a = 0; a < gs->nf; ++a) {
+    if (!gs->on[a]) continue;
+    const bool against = gs->side[a] == 0 ? gs->x[a] < 0.0 : gs->x[a] > 0.0;
+    if (!against) continue;
+    changed = true;
+    if (!gs->switched[a]) {
+      gs->switched[a] = 1;
+      gs->side[a] = 1 - gs->side[a];
+      fill_column(g, *gs, a, s);
+      gs->dirty[a] = 1;
+    } else {
+      gs->on[a] = 0;
+      gs->x[a] = 0.0;
+      for (int c = 0; c < gs->nc; ++c)
+        if (gs->corr[c] == g.row[gs->fj[a]] && !gs->on[gs->nf + c]) gs->on[gs->nf + c] = gs->dirty[gs->nf + c] = 1;
+    }
+  }
+  return changed;
+}
+
+// The solution out: each FAP's effective value (capped at kMaxEffectiveGain of
+// its value), the correctors' weights added to w (capped at the largest FAP cap).
+void write_solution(const FapGroup& g, const GroupSolve& gs, std::array<double, kNumFaps>* eff, float* w, size_t nw) {
   double vmax = 0.0;
-  for (int a = 0; a < nf; ++a) {
-    const double cap = kMaxEffectiveGain * std::abs(v[a]);
+  for (int a = 0; a < gs.nf; ++a) {
+    const double cap = kMaxEffectiveGain * std::abs(gs.v[a]);
     vmax = std::max(vmax, cap);
-    (*eff)[g.fap[fj[a]] - 1] = on[a] ? std::clamp(x[a], -cap, cap) : 0.0;
+    (*eff)[g.fap[gs.fj[a]] - 1] = gs.on[a] ? std::clamp(gs.x[a], -cap, cap) : 0.0;
   }
-  for (int c = 0; c < nc; ++c) {
-    if (!on[nf + c]) continue;
-    const int field = g.corrector[corr[c]];
+  for (int c = 0; c < gs.nc; ++c) {
+    if (!gs.on[gs.nf + c]) continue;
+    const int field = g.corrector[gs.corr[c]];
     // Row units are g.scale model units; the corrector responds per unit weight in model units.
-    const double weight = std::clamp(x[nf + c], -vmax, vmax) * g.scale;
+    const double weight = std::clamp(gs.x[gs.nf + c], -vmax, vmax) * g.scale;
     if (field >= 0 && static_cast<size_t>(field) < nw) w[field] += static_cast<float>(weight);
   }
+}
+
+void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, kNumJoints>& mats,
+                 std::array<double, kNumFaps>* eff, float* w, size_t nw, JointSolveScratch* s) {
+  GroupSolve gs;
+  if (!collect_nonzero_faps(g, *eff, &gs)) return;
+  collect_rows(g, &gs);
+  fp_world_frames(rig, g, mats, &gs);
+  row_targets(g, &gs);
+  init_unknowns(g, &gs);
+  for (int a = 0; a < gs.unknowns(); ++a) fill_column(g, gs, a, s);
+  for (int pass = 0; pass < 2 * gs.nf + 1; ++pass) {
+    // AᵀA and Aᵀt live by unknown across passes.
+    std::array<int, kMaxJointUnknowns> act;
+    int kc = 0;
+    const int k = active_unknowns(gs, &act, &kc);
+    if (pass == 0) {
+      build_normal_equations(&gs, act, k, s);
+    } else {
+      update_normal_equations(&gs, act, k, s);
+    }
+    if (!solve_normal_equations(&gs, act, k, kc, s)) return;  // keep the values as given
+    if (!enforce_sign_constraints(g, &gs, s)) break;
+  }
+  fit_remainder_with_correctors(gs.nf, gs.nr, gs.nc, gs.rows, gs.t, gs.corr, gs.on, gs.x, s);
+  write_solution(g, gs, eff, w, nw);
 }
 
 }  // namespace
