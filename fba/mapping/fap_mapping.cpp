@@ -313,21 +313,7 @@ struct Builder {
       }
       cand[vertex] = 1;
       const MeshTopology& topo = rig.skin_topology;
-      std::vector<char> reached(m.positions.size(), 0);
-      std::vector<std::uint32_t> stack = {topo.canon(static_cast<std::uint32_t>(vertex))};
-      std::vector<char> cand_c(m.positions.size(), 0);
-      for (size_t v = 0; v < m.positions.size(); ++v)
-        if (cand[v]) cand_c[topo.canon(static_cast<std::uint32_t>(v))] = 1;
-      reached[stack[0]] = 1;
-      while (!stack.empty()) {
-        const std::uint32_t c = stack.back();
-        stack.pop_back();
-        for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
-          if (cand_c[*it] && !reached[*it]) {
-            reached[*it] = 1;
-            stack.push_back(*it);
-          }
-      }
+      const std::vector<char> reached = connected_canonical(topo, cand, {static_cast<std::uint32_t>(vertex)});
       const std::vector<double> fade = cut_fade(m, topo, cand, reached, vertex, radius);
       for (size_t v = 0; v < m.positions.size(); ++v) {
         if (!cand[v] || !reached[topo.canon(static_cast<std::uint32_t>(v))]) continue;

@@ -19,29 +19,9 @@ namespace {
 // Seeded flood fill over canonical vertices: keeps the candidates connected to a seed.
 std::vector<std::uint32_t> connected_zone(const MeshTopology& topo, const std::vector<char>& candidate,
                                           const std::vector<std::uint32_t>& seeds) {
-  const std::uint32_t n = topo.num_vertices;
-  std::vector<char> cand_c(n, 0), reached(n, 0);
-  for (std::uint32_t v = 0; v < n; ++v)
-    if (candidate[v]) cand_c[topo.canon(v)] = 1;
-  std::vector<std::uint32_t> stack;
-  for (std::uint32_t s : seeds) {
-    const std::uint32_t c = topo.canon(s);
-    if (cand_c[c] && !reached[c]) {
-      reached[c] = 1;
-      stack.push_back(c);
-    }
-  }
-  while (!stack.empty()) {
-    const std::uint32_t c = stack.back();
-    stack.pop_back();
-    for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
-      if (cand_c[*it] && !reached[*it]) {
-        reached[*it] = 1;
-        stack.push_back(*it);
-      }
-  }
+  const std::vector<char> reached = connected_canonical(topo, candidate, seeds);
   std::vector<std::uint32_t> zone;
-  for (std::uint32_t v = 0; v < n; ++v)
+  for (std::uint32_t v = 0; v < topo.num_vertices; ++v)
     if (candidate[v] && reached[topo.canon(v)]) zone.push_back(v);
   return zone;
 }
@@ -67,6 +47,33 @@ bool region_allowed(ZoneCut cut, Side side, Region r) {
       return is_lid(r);
   }
   return true;
+}
+
+// Based on: depth-first flood fill over the canonical vertices' edges.
+std::vector<char> connected_canonical(const MeshTopology& topo, const std::vector<char>& candidate,
+                                      const std::vector<std::uint32_t>& seeds) {
+  const std::uint32_t n = topo.num_vertices;
+  std::vector<char> cand_c(n, 0), reached(n, 0);
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (candidate[v]) cand_c[topo.canon(v)] = 1;
+  std::vector<std::uint32_t> stack;
+  for (std::uint32_t s : seeds) {
+    const std::uint32_t c = topo.canon(s);
+    if (cand_c[c] && !reached[c]) {
+      reached[c] = 1;
+      stack.push_back(c);
+    }
+  }
+  while (!stack.empty()) {
+    const std::uint32_t c = stack.back();
+    stack.pop_back();
+    for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it)
+      if (cand_c[*it] && !reached[*it]) {
+        reached[*it] = 1;
+        stack.push_back(*it);
+      }
+  }
+  return reached;
 }
 
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
@@ -153,10 +160,12 @@ void canonical_slots(const MeshTopology& topo, const std::vector<std::uint32_t>&
   }
 }
 
-// Multi-source Dijkstra over the canonical vertices (see geodesic_distances).
+// Multi-source Dijkstra over the canonical vertices (see geodesic_distances),
+// walking only the edges (c, nb) with allowed[nb] and edge_ok(c, nb).
+template <class EdgeOk>
 std::vector<double> geodesic_from(const std::vector<glm::vec3>& positions, const MeshTopology& topo,
                                   const std::vector<char>& allowed, const std::vector<std::uint32_t>& seeds,
-                                  double max_distance) {
+                                  double max_distance, EdgeOk edge_ok) {
   std::vector<double> g(topo.num_vertices, std::numeric_limits<double>::infinity());
   using Item = std::pair<double, std::uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
@@ -170,7 +179,7 @@ std::vector<double> geodesic_from(const std::vector<glm::vec3>& positions, const
     queue.pop();
     if (d > g[c] || d >= max_distance) continue;
     for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
-      if (!allowed[*nb]) continue;
+      if (!allowed[*nb] || !edge_ok(c, *nb)) continue;
       const double nd = d + glm::length(glm::dvec3(positions[*nb]) - glm::dvec3(positions[c]));
       if (nd < g[*nb]) {
         g[*nb] = nd;
@@ -180,12 +189,14 @@ std::vector<double> geodesic_from(const std::vector<glm::vec3>& positions, const
   }
   return g;
 }
+
+bool any_edge(std::uint32_t, std::uint32_t) { return true; }
 }  // namespace
 
 // Based on: Dijkstra's shortest paths over the mesh edges (multi-source).
 std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& topo, const std::vector<char>& allowed,
                                        const std::vector<std::uint32_t>& seeds, double max_distance) {
-  return geodesic_from(skin.positions, topo, allowed, seeds, max_distance);
+  return geodesic_from(skin.positions, topo, allowed, seeds, max_distance, any_edge);
 }
 
 // Based on: geodesic_distances from the cut vertices and a raised-cosine ramp
@@ -205,7 +216,7 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
   }
 }
 
-// Based on: Dijkstra's shortest paths over the mesh edges (as geodesic_from,
+// Based on: Dijkstra's shortest paths over the mesh edges (geodesic_from,
 // with the lip seam's edges left out) and the raised-cosine ramp bound of
 // fade_field_at_cuts.
 void carry_field_across_commissure(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
@@ -222,30 +233,17 @@ void carry_field_across_commissure(const Mesh& skin, const MeshTopology& topo, c
     const Region ra = regions.label[a], rb = regions.label[b];
     return (ra == Region::kUpperLip && rb == Region::kLowerLip) || (ra == Region::kLowerLip && rb == Region::kUpperLip);
   };
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  // Seeds: the field's vertices next to an allowed vertex of the other lip by a non-seam edge.
+  std::vector<std::uint32_t> seeds;
   for (std::uint32_t c = 0; c < n; ++c)
     if (in_field[c] && topo.canon(c) == c)
       for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb)
         if (allowed[*nb] && !seam(c, *nb)) {
-          g[c] = 0.0;
-          queue.push({0.0, c});
+          seeds.push_back(c);
           break;
         }
-  while (!queue.empty()) {
-    const auto [d, c] = queue.top();
-    queue.pop();
-    if (d > g[c] || d >= width) continue;
-    for (const std::uint32_t* nb = topo.neighbours_begin(c); nb != topo.neighbours_end(c); ++nb) {
-      if (!allowed[*nb] || seam(c, *nb)) continue;
-      const double nd = d + glm::length(glm::dvec3(skin.positions[*nb]) - glm::dvec3(skin.positions[c]));
-      if (nd < g[*nb]) {
-        g[*nb] = nd;
-        queue.push({nd, *nb});
-      }
-    }
-  }
+  const std::vector<double> g =
+      geodesic_from(skin.positions, topo, allowed, seeds, width, [&](std::uint32_t a, std::uint32_t b) { return !seam(a, b); });
   constexpr double kPi = 3.14159265358979323846;
   std::vector<std::pair<std::uint32_t, glm::vec3>> merged;
   merged.reserve(vertices->size() + other_vertices.size());
@@ -346,7 +344,7 @@ int relax_field_folds(const MeshTopology& topo, const std::vector<glm::uvec3>& t
       }
     const double radius = kDipWidth * moved;
     if (seeds.empty() || !(radius > 0.0)) break;
-    const std::vector<double> g = geodesic_from(neutral, topo, in_zone_c, seeds, radius);
+    const std::vector<double> g = geodesic_from(neutral, topo, in_zone_c, seeds, radius, any_edge);
     saved = mask;
     for (size_t k = 0; k < ns; ++k) {
       const double d = g[canon_ids[k]];

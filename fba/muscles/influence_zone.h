@@ -46,6 +46,12 @@ std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& to
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
                                         const SphincterMuscle& m, SphincterHalf half, ZoneCut cut, Side side);
 
+// Flood fill: per canonical vertex id, 1 when it is reachable from a seed's
+// canonical vertex through canonical vertices some `candidate` vertex (indexed
+// by vertex) maps to; seeds that are no candidate reach nothing.
+std::vector<char> connected_canonical(const MeshTopology& topo, const std::vector<char>& candidate,
+                                      const std::vector<std::uint32_t>& seeds);
+
 // Shortest paths along mesh edges (model units), per canonical vertex id, from
 // `seeds` (distance 0) through the canonical vertices c with allowed[c] != 0
 // (seeds need not be allowed); edges are walked only from vertices nearer than
