@@ -105,6 +105,13 @@ const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 19}, {"mediapipe
 // fold check; Song 39/40+, cgal-head 55/56-).
 const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapipe", 0}, {"cgal-head", 1}};
 
+// Muscle-driven rows whose correctors (the deformers of the drive) move the FP
+// by more than 20% of the on-axis target (issue 15: a corrector contributes at
+// most 20%). A ratchet: today's counts (of Song 19, MediaPipe 33, cgal-head 20
+// muscle-driven rows) as the bounds; lower them as drives need less correction.
+constexpr double kCorrectorLimit = 0.2;
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 16}, {"mediapipe", 23}, {"cgal-head", 11}};
+
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
@@ -114,8 +121,8 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
   ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
   std::vector<FapFidelityRow> rows;
   ASSERT_TRUE(evaluate_fap_fidelity(face, rig, &rows));
-  int driven = 0, total = 0;
-  std::string low;
+  int driven = 0, total = 0, over = 0;
+  std::string low, corrected;
   for (const auto& [n, sign] : anatomical_drives()) {
     ++total;
     ASSERT_TRUE(face.has_fp(fap_info(n).fp)) << n;
@@ -132,6 +139,12 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
       // on-axis motion, measured; the worst is printed).
       std::printf("%s FAP %d%c muscle %.2f corrector %.2f\n", GetParam().c_str(), n, sign > 0 ? '+' : '-', s.muscle,
                   s.corrector);
+      if (s.corrector > kCorrectorLimit) {
+        ++over;
+        char buf[48];
+        std::snprintf(buf, sizeof buf, " %d%c(%.2f)", n, sign > 0 ? '+' : '-', s.corrector);
+        corrected += buf;
+      }
     } else {
       char buf[48];
       std::snprintf(buf, sizeof buf, " %d%c(%.2f)", n, sign > 0 ? '+' : '-', s.muscle);
@@ -141,6 +154,9 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
   std::printf("%s: %d/%d (FAP, sign) muscle-driven; not yet:%s\n", GetParam().c_str(), driven, total, low.c_str());
   EXPECT_EQ(total, 49);
   EXPECT_GE(driven, kMuscleDrivenFloor.at(GetParam())) << "not muscle-driven:" << low;
+  std::printf("%s: %d muscle-driven rows with correctors > %.0f%%:%s\n", GetParam().c_str(), over,
+              100 * kCorrectorLimit, corrected.c_str());
+  EXPECT_LE(over, kCorrectorOverLimitBound.at(GetParam())) << "correctors > 20%:" << corrected;
 }
 
 // The goal of issue 15 (not met yet: see the ratchet above and README "Known gaps").
