@@ -178,7 +178,7 @@ struct CombinedRatchet {
   int max_bad;  // rows off by > 10%, all expressions and visemes together
   int min_rows; // rows measured (so the ratchet cannot pass by measuring nothing)
 };
-constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 20, 340}, {"cgal-head", 28, 340}};
+constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 17, 340}, {"cgal-head", 28, 340}};
 
 TEST_P(FapFidelity, CombinedFapsRatchet) {
   Face face;

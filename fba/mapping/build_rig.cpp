@@ -226,7 +226,7 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
       rig.muscles.push_back(std::move(inst));
     } else {
       const bool split = def.cut == ZoneCut::kEyelids;
-      const SphincterMuscle sm = make_sphincter_muscle(k[0], k[1], k[2]);
+      const SphincterMuscle sm = make_sphincter_muscle(k[0], k[1], k[2], def.reach, def.corner_power);
       for (SphincterHalf half : split ? std::vector<SphincterHalf>{SphincterHalf::kUpper, SphincterHalf::kLower}
                                       : std::vector<SphincterHalf>{SphincterHalf::kWhole}) {
         MuscleInstance inst;

@@ -35,7 +35,8 @@ constexpr double kMaxStretch = 0.6;
 constexpr double kWidenFactor = 1.4;
 constexpr double kFoldFreeMargin = 1.05;  // exact fold test up to 1.05 x the fold-free share (float noise, small mesh edits)
 constexpr int kMaxWiden = 1;  // wider deformers overlap their neighbours (lead note: lips over-move)
-constexpr int kMaxLastResortWiden = 1;  // when widening once still folds: once more (last resorts)
+constexpr int kMaxLastResortWiden = 1;
+constexpr double kSmallCorrection = 0.2;  // issue 15: a corrector moves the FP by at most 20% of the on-axis target  // when widening once still folds: once more (last resorts)
 
 // clang-format off
 // The table of choices: which rig element each FAP drives, for v > 0 and v < 0.
@@ -461,29 +462,43 @@ struct Builder {
         // calibrated muscle moves no vertex much more than the FP).
         if (along > 0.0 && cosine >= 0.4 && along >= 0.55 * peak) {
           const double gain = t_axis / along;
-          for (int f : fields) terms->push_back({static_cast<std::uint16_t>(f), static_cast<float>(gain)});
-          char buf[96];
-          std::snprintf(buf, sizeof buf, " (cos %.2f)", cosine);
-          *why = rule + buf;
+          // The off-axis residual from the FP's own axis deformers (correctors),
+          // widened once when the narrow ones fold the skin the muscle alone
+          // does not (Song's lip corners drawn in: the corner moves forward
+          // under a corrector as narrow as the lip's corner), but only for a
+          // small correction (kSmallCorrection of the on-axis target): a
+          // muscle that pulls far off the axis is not made usable by wider
+          // deformers (MediaPipe's risorius, 80%).
           const glm::dvec3 residual = target - gain * d;
-          for (int a = 0; a < 3; ++a) {
-            if (a == axis || std::abs(residual[a]) <= 1e-6 * t_len) continue;
-            if (!options.deformers) continue;
-            const int df = deformer(fp, a);
-            if (df < 0) continue;
-            terms->push_back({static_cast<std::uint16_t>(df), static_cast<float>(residual[a])});
-            *why += std::string(" + ") + rig.fields[df].name;
+          glm::dvec3 off_axis = residual;
+          off_axis[axis] = 0.0;
+          const int max_corrector_widen = glm::length(off_axis) <= kSmallCorrection * t_axis ? kMaxWiden : 0;
+          for (int cw = 0; cw <= max_corrector_widen; ++cw) {
+            terms->clear();
+            for (int f : fields) terms->push_back({static_cast<std::uint16_t>(f), static_cast<float>(gain)});
+            char buf[96];
+            std::snprintf(buf, sizeof buf, " (cos %.2f)", cosine);
+            *why = rule + buf;
+            for (int a = 0; a < 3; ++a) {
+              if (a == axis || std::abs(residual[a]) <= 1e-6 * t_len) continue;
+              if (!options.deformers) continue;
+              const int df = deformer(fp, a, cw);
+              if (df < 0) continue;
+              terms->push_back({static_cast<std::uint16_t>(df), static_cast<float>(residual[a])});
+              *why += std::string(" + ") + rig.fields[df].name;
+            }
+            const double st = mesh == rig.skin_mesh ? strain(*terms) * amplitude * kMuscleFoldFreeShare : 0.0;
+            const double fold_at = first_fold(*terms, kFoldFreeMargin * fold_free_counts);
+            if ((st <= kMaxStretch && std::isinf(fold_at)) || !options.deformers) return true;
+            if (cw > 0) continue;
+            char sbuf[128];
+            if (st > kMaxStretch)
+              std::snprintf(sbuf, sizeof sbuf, "%s folds the skin (stretch %.2f)", rule.c_str(), st);
+            else
+              std::snprintf(sbuf, sizeof sbuf, "%s folds a triangle at %.0f%% of the range", rule.c_str(),
+                            100.0 * fold_at / amplitude);
+            reason = sbuf;
           }
-          const double st = mesh == rig.skin_mesh ? strain(*terms) * amplitude * kMuscleFoldFreeShare : 0.0;
-          const double fold_at = first_fold(*terms, kFoldFreeMargin * fold_free_counts);
-          if ((st <= kMaxStretch && std::isinf(fold_at)) || !options.deformers) return true;
-          char sbuf[128];
-          if (st > kMaxStretch)
-            std::snprintf(sbuf, sizeof sbuf, "%s folds the skin (stretch %.2f)", rule.c_str(), st);
-          else
-            std::snprintf(sbuf, sizeof sbuf, "%s folds a triangle at %.0f%% of the range", rule.c_str(),
-                          100.0 * fold_at / amplitude);
-          reason = sbuf;
           terms->clear();
         } else {
           char buf[160];

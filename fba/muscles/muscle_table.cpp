@@ -69,6 +69,9 @@ const std::array<MuscleDef, kNumMuscles> kPaper = {{
 }};
 // clang-format on
 
+constexpr double kOrisReach = 1.8;
+constexpr double kOrisCornerPower = 1.5;
+
 std::array<MuscleDef, kNumMuscles> make_corrected() {
   std::array<MuscleDef, kNumMuscles> t = kPaper;
   auto row = [&t](const char* name) -> MuscleDef& {
@@ -109,6 +112,23 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // there when the lids close.
   row("orbicularis_oculi_r").key[2] = (P(3, 2) + P(3, 4)) / 2;
   row("orbicularis_oculi_l").key[2] = (P(3, 1) + P(3, 3)) / 2;
+  // Orbicularis oris: the printed semi-major point is the lip corner 8.3, on
+  // the ellipsoid's rim, where the falloff cos(ρ·π/2) is 0: the sphincter could
+  // not draw the corners in (FAPs 6/7/53/54 < 0, visemes oh/ou). The ellipse
+  // reaches beyond the corners into the cheeks, its semi-major axis 1.8 half
+  // mouth widths (kOrisReach): the corners sit at ρ ≈ 0.56, near
+  // the field's largest inward pull ρ·cos(ρ·π/2), and the skin beyond them
+  // follows with a falloff down to 0 at the rim. The depth semi-axis keeps the
+  // lips' (from |8.3 − EP|): grown with the reach, its axis (tilted with
+  // EP -> 8.2) reached up to the nose and folded the skin below it. The pull
+  // is weighted towards the corners, (|u|/|8.3 − EP|)^1.5: unweighted, the
+  // mid-lip FPs (8.5/8.6, 2.6/2.7) moved inwards with the corners although no
+  // FAP asks it, and the joint solve's correctors fought it (cgal-head's
+  // viseme ou: 15 FP rows off by > 10% instead of 11). Measured (combined
+  // rows off > 10%, Song / MediaPipe / cgal-head): power 1: 11 / 17 / 31;
+  // 1.5: 13 / 17 / 28; 2 folds the lips at 38-39% of the range everywhere.
+  row("orbicularis_oris").reach = kOrisReach;
+  row("orbicularis_oris").corner_power = kOrisCornerPower;
   return t;
 }
 

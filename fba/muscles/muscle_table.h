@@ -111,6 +111,11 @@ struct MuscleDef {
   // Linear: key[0] = attachment AP, key[1] = insertion IP, key[2] = reference RP.
   // Sphincter: key[0] = semi-major point SJ, key[1] = semi-minor point SN, key[2] = epicentre EP.
   std::array<FpCombination, 3> key;
+  // Sphincter: the in-plane semi-major axis is reach x |SJ − EP| (the depth
+  // semi-axis keeps |SJ − EP|), the field weighted towards SJ by corner_power
+  // (make_sphincter_muscle). 1 and 0 for the others.
+  double reach = 1.0;
+  double corner_power = 0.0;
 };
 
 constexpr int kNumMuscles = 31;

@@ -13,8 +13,13 @@ constexpr double kHalfPi = 1.57079632679489661923;
 // Based on: Bouzid et al. Table 2 / eq. 2 with the corrections in the header:
 // the ellipse's own frame (Gram-Schmidt of EP->SJ, EP->SN) so the formula holds
 // for any orientation of the face, and a depth semi-axis that never vanishes.
+// The reach and the corner weight (the mouth's sphincter, whose printed SJ is
+// the lip corner, on the rim, where the falloff is 0): Waters' field with the
+// ellipse widened along u, times (|u-coordinate| / |SJ − EP|)^corner_power, so
+// that the pull concentrates at the modiolus, where the fibres of orbicularis
+// oris converge (the modiolus of the anatomy texts).
 SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const glm::dvec3& semi_minor_point,
-                                      const glm::dvec3& epicenter) {
+                                      const glm::dvec3& epicenter, double reach, double corner_power) {
   SphincterMuscle m;
   m.epicenter = epicenter;
   const glm::dvec3 du = semi_major_point - epicenter;
@@ -27,7 +32,9 @@ SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const 
   if (!(b > 0.0) || !std::isfinite(b)) return m;
   m.v = dv / b;
   m.w = glm::cross(m.u, m.v);
-  m.a = a;
+  m.a = reach * a;
+  m.core = a;
+  m.corner_power = corner_power;
   m.b = b;
   m.c = std::max(std::sqrt(std::max(a * a - b * b, 0.0)), b);
   return m;
@@ -52,7 +59,12 @@ bool in_zone(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half) 
 glm::dvec3 displacement(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half) {
   if (!in_zone(m, p, half)) return glm::dvec3(0.0);
   const double rho = elliptic_radius(m, p);
-  return std::cos(rho * kHalfPi) * (m.epicenter - p);
+  double along = 1.0;
+  if (m.corner_power > 0.0) {
+    const double t = std::min(1.0, std::abs(glm::dot(p - m.epicenter, m.u)) / m.core);
+    along = std::pow(t, m.corner_power);
+  }
+  return along * std::cos(rho * kHalfPi) * (m.epicenter - p);
 }
 
 double full_contraction(const SphincterMuscle& m) { return kFullContraction * m.b; }

@@ -29,6 +29,8 @@ struct SphincterMuscle {
   glm::dvec3 v{0, -1, 0};     // unit, towards SN, orthogonal to u
   glm::dvec3 w{0, 0, 1};      // u × v
   double a = 0.0, b = 0.0, c = 0.0;  // semi-axes along u, v, w (model units), > 0 when valid
+  double core = 0.0;          // |SJ − EP| (a = reach·core)
+  double corner_power = 0.0;  // exponent of the corner weight (0: none)
 };
 
 // The largest displacement at full contraction: kFullContraction x b.
@@ -41,8 +43,13 @@ enum class SphincterHalf : unsigned char {
 };
 
 // Degenerate input (SJ == EP, SN on the u line) gives a = 0 or b = 0: influences nothing.
+// `reach` (>= 1) widens the ellipse along u: a = reach·|SJ − EP| (the mouth's
+// sphincter reaches past the lip corners SJ so that they move); the depth c is
+// computed from |SJ − EP| as above. `corner_power` > 0 weights the field by
+// min(1, |(p − EP)·u| / |SJ − EP|)^corner_power: the pull concentrates at SJ's
+// end of the axis (the lip corners) and vanishes on the midline.
 SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const glm::dvec3& semi_minor_point,
-                                      const glm::dvec3& epicenter);
+                                      const glm::dvec3& epicenter, double reach = 1.0, double corner_power = 0.0);
 
 // Normalised elliptic radius ρ of p (0 at EP, 1 on the ellipsoid).
 double elliptic_radius(const SphincterMuscle& m, const glm::dvec3& p);
@@ -50,8 +57,8 @@ double elliptic_radius(const SphincterMuscle& m, const glm::dvec3& p);
 // ρ < 1 and p in the requested half.
 bool in_zone(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half = SphincterHalf::kWhole);
 
-// Displacement of neutral p per unit contraction: cos(ρ·π/2)·(EP − p), zero
-// outside the zone or the half.
+// Displacement of neutral p per unit contraction: cos(ρ·π/2)·(EP − p) (times
+// the corner weight, make_sphincter_muscle), zero outside the zone or the half.
 glm::dvec3 displacement(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half = SphincterHalf::kWhole);
 
 }  // namespace fba
