@@ -250,6 +250,27 @@ TEST(SphincterMuscle, SqueezesTowardsTheEpicentre) {
   EXPECT_TRUE(in_zone(m, {0.5, 0.5, 0}, SphincterHalf::kUpper));
 }
 
+TEST(SphincterMuscle, ReachAndCornerWeightMoveTheCorners) {
+  // SJ at (2, 0, 0) is on the plain sphincter's rim: it does not move there.
+  const SphincterMuscle plain = make_sphincter_muscle({2, 0, 0}, {0, -1, 0}, {0, 0, 0});
+  EXPECT_NEAR(glm::length(displacement(plain, {2 - 1e-9, 0, 0})), 0.0, 1e-6);
+  // Reach 1.8: a = 3.6, depth c as without reach; SJ at ρ = 1/1.8 moves inwards by
+  // cos(π/(2·1.8))·2 (weight 1 at SJ).
+  const SphincterMuscle m = make_sphincter_muscle({2, 0, 0}, {0, -1, 0}, {0, 0, 0}, 1.8, 1.5);
+  EXPECT_DOUBLE_EQ(m.a, 3.6);
+  EXPECT_NEAR(m.c, std::sqrt(3.0), 1e-12);
+  const glm::dvec3 at_sj = displacement(m, {2, 0, 0});
+  EXPECT_NEAR(at_sj.x, -2.0 * std::cos(3.14159265358979 / 3.6), 1e-12);
+  EXPECT_NEAR(at_sj.y, 0.0, 1e-12);
+  // The corner weight: (|u|/2)^1.5, 0 on the midline (a mid-lip point does not move),
+  // 1 beyond SJ (the cheek follows the corner).
+  EXPECT_EQ(glm::length(displacement(m, {0, -0.5, 0})), 0.0);
+  const glm::dvec3 half = displacement(m, {1, 0, 0}), unweighted = displacement(make_sphincter_muscle({2, 0, 0}, {0, -1, 0}, {0, 0, 0}, 1.8), {1, 0, 0});
+  EXPECT_NEAR(half.x, std::pow(0.5, 1.5) * unweighted.x, 1e-12);
+  EXPECT_LT(displacement(m, {3, 0, 0}).x, 0.0);
+  EXPECT_GT(displacement(m, {-2, 0, 0}).x, 0.0);  // both corners, towards the epicentre
+}
+
 bool region_is_lid(Region r) {
   return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
 }
