@@ -97,9 +97,10 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) {
 // corners: smile 12/13/59/60 +, frown 12/13/59/60 -, by zygomaticus major and
 // depressor anguli oris on every face; the lids on MediaPipe and cgal-head);
 // before: Song 11, MediaPipe 25, cgal-head 12 of 49 (muscle_share.py); the
-// orbicularis oris reaching the corners: MediaPipe 53/54 - (33 -> 35). A
+// orbicularis oris reaching the corners: MediaPipe 53/54 -; risorius at the
+// corner's height: MediaPipe 6/7 +, cgal-head 6/7/53/54 + (33 -> 37, 20 -> 24). A
 // ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 19}, {"mediapipe", 35}, {"cgal-head", 20}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 19}, {"mediapipe", 37}, {"cgal-head", 24}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the

@@ -88,7 +88,7 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
   const std::set<std::string> changed = {"zygomaticus_major_r", "zygomaticus_major_l", "depressor_anguli_oris_r",
                                          "depressor_anguli_oris_l", "mentalis_r", "mentalis_l", "cheek_inf_r",
                                          "cheek_inf_l", "cheek_center_r", "cheek_center_l", "cheek_sup_r", "cheek_sup_l",
-                                         "orbicularis_oculi_r", "orbicularis_oculi_l"};
+                                         "orbicularis_oculi_r", "orbicularis_oculi_l", "risorius_r", "risorius_l"};
   for (int i = 0; i < kNumMuscles; ++i) {
     const MuscleDef& p = muscle_table(MuscleVariant::kPaper)[i];
     const MuscleDef& c = muscle_table(MuscleVariant::kCorrected)[i];

@@ -127,6 +127,18 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // viseme ou: 15 FP rows off by > 10% instead of 11). Measured (combined
   // rows off > 10%, Song / MediaPipe / cgal-head): power 1: 11 / 17 / 31;
   // 1.5: 13 / 17 / 28; 2 folds the lips at 38-39% of the range everywhere.
+  // Risorius: the printed attachment is the cheek FP 5.1/5.2, above and
+  // lateral of the corner, so the muscle pulled the corner up as much as out
+  // (cgal-head: cos 0.38 to the stretch axis; Song: the corner skin stretched
+  // 0.63 at 10% of the range; MediaPipe folded at 24%). Anatomically it runs
+  // nearly horizontally from the fascia over the masseter to the modiolus:
+  // attachment at the corner's height, 0.4 mouth widths lateral of it (2.4 +
+  // 0.4·(2.4 − 2.5)). Measured (AP offset in mouth widths): 0.3 still folds
+  // (Song, MediaPipe); 0.45 and more engage the fold limiter on more frames
+  // of the emotion streams (risorius with zygomaticus major and the cheek:
+  // tests/data/limiter_attenuation.inc).
+  row("risorius_r").key[0] = P(2, 5) + 2 * (P(2, 5) - P(2, 4)) / 5;
+  row("risorius_l").key[0] = P(2, 4) + 2 * (P(2, 4) - P(2, 5)) / 5;
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
   return t;
