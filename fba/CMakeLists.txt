@@ -43,6 +43,7 @@ add_library(fba_core
   body/bap_semantics.cpp
   body/body.cpp
   body/body_rig.cpp
+  body/body_head.cpp
   body/body_eval.cpp
 )
 add_library(fba::core ALIAS fba_core)

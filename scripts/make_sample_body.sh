@@ -15,9 +15,14 @@ out=samples/bodies
 [ -d "$src" ] || { echo "error: $src not found" >&2; exit 1; }
 mkdir -p "$out"
 
-# Import (re-posed from MakeHuman's A-pose to the H-Anim neutral posture), write the .glb,
+# Import (re-posed from MakeHuman's A-pose to the H-Anim neutral posture), place the head's
+# feature points by geometry (fba/body/body_head.h: eyes opened, mouth cut), write the .glb,
 # keep the listing (skeleton, joints the body lacks, re-pose notes).
-"$player" body "$src" --write "$out/makehuman.glb" > "$out/makehuman.txt"
+"$player" body "$src" --place --write "$out/makehuman.glb" > "$out/makehuman.txt"
+# The head as a face with its feature points drawn (placement check).
+"$player" body "$out/makehuman.glb" --head "$out/makehuman-head.glb" > /dev/null
+"$player" face "$out/makehuman-head.glb" --fp-image "$out/makehuman-fp.png" --size 900 > /dev/null
+rm -f "$out/makehuman-head.glb"
 install -m 644 "$src/LICENSE.ASSETS.md" "$out/makehuman.LICENSE.md"
 
 cat > "$out/NOTICE" <<'NOTE'

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "fba/body/body_head.h"
 #include "fba/body/body_rig.h"
 #include "fba/body/hanim.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/io/body_gltf.h"
 #include "player/io/body_makehuman.h"
+#include "player/io/gltf_face.h"
 
 namespace fba::player {
 
@@ -21,12 +23,14 @@ Status load_body(const std::string& path, Body* body, std::vector<std::string>* 
 
 int cli_body(const Args& args) {
   constexpr const char* kUsage =
-      "usage: fbaplayer body IN [--write OUT.glb] [--bap-convention visage|greta|vreng]\n"
+      "usage: fbaplayer body IN [--place] [--write OUT.glb] [--head HEAD.glb] [--bap-convention visage|greta|vreng]\n"
       "  IN: a body .glb, or a MakeHuman folder (base.obj, default.mhskel, default_weights.mhw)\n"
       "  Lists the skeleton (H-Anim joints), meshes and the H-Anim joints the body lacks\n"
-      "  (their BAPs act on the nearest ancestor it has).\n";
+      "  (their BAPs act on the nearest ancestor it has).\n"
+      "  --place: place the head's missing feature points by geometry (stored by --write);\n"
+      "  --head HEAD.glb: write the head (skin part, eyes, teeth, tongue, FPs) as a face .glb.\n";
   ParsedArgs a;
-  if (Status s = parse_args(args, {{"write", true}, {"bap-convention", true}}, &a); !s.ok()) {
+  if (Status s = parse_args(args, {{"write", true}, {"bap-convention", true}, {"place", false}, {"head", true}}, &a); !s.ok()) {
     std::fputs(kUsage, stderr);
     return report_error(s);
   }
@@ -57,6 +61,22 @@ int cli_body(const Args& args) {
   for (int h : rig.missing_joints()) {
     const int t = rig.target_joint(h);
     std::printf("  %-22s -> %s\n", hanim_joint(h).name, t >= 0 ? body.joints[static_cast<std::size_t>(t)].name.c_str() : "(ignored)");
+  }
+  if (a.has("place")) {
+    PlacementReport report;
+    if (Status s = place_body_fps(&body, &report); !s.ok()) return report_error(s);
+    for (const auto& n : report.notes) std::printf("note: head: %s\n", n.c_str());
+    std::printf("head feature points placed by geometry: %zu\n", report.placed.size());
+    for (const auto& p : report.placed) {
+      const glm::vec3 q = body.meshes.fp_position(p.id);
+      std::printf("  %-5s %8.4f %8.4f %8.4f  %s\n", to_string(p.id).c_str(), q.x, q.y, q.z, p.rule.c_str());
+    }
+  }
+  if (a.has("head")) {
+    BodyHead head;
+    if (Status s = extract_body_head(body, &head); !s.ok()) return report_error(s);
+    if (Status s = write_gltf_face(head.face, *a.get("head")); !s.ok()) return report_error(s);
+    std::printf("wrote %s (head: %zu skin vertices)\n", a.get("head")->c_str(), head.face.meshes[0].positions.size());
   }
   if (a.has("write")) {
     if (Status s = write_gltf_body(body, *a.get("write")); !s.ok()) return report_error(s);

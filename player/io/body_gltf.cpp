@@ -13,7 +13,6 @@
 
 #include "codec/atomic_file.h"
 #include "player/gltf/gltf_writer.h"
-#include "player/io/gltf_model.h"
 
 namespace fba::player {
 namespace {
@@ -99,6 +98,8 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   for (std::size_t j = 0; j < nj; ++j) skin.joints.push_back(static_cast<int>(j));
   skin.inverseBindMatrices = w.add_accessor(w.add_view(ibm.data(), ibm.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, nj);
   w.model.skins.push_back(skin);
+  FeaturePointExtras fpx;  // the head's feature points, stored as a face .glb stores them
+  if (Status s = feature_point_extras(body.meshes, &fpx); !s.ok()) return s;
   // Meshes.
   for (std::size_t m = 0; m < body.meshes.meshes.size(); ++m) {
     Mesh mesh = body.meshes.meshes[m];
@@ -133,6 +134,7 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
     gm.primitives.push_back(prim);
     tg::Value::Object mx;
     mx["role"] = tg::Value(std::string(to_string(mesh.role)));
+    if (!fpx.mesh[m].empty()) mx["feature_points"] = tg::Value(fpx.mesh[m]);
     tg::Value::Object extras;
     extras["mpeg4"] = tg::Value(mx);
     gm.extras = tg::Value(extras);
@@ -197,6 +199,7 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   tg::Value::Object sx;
   sx["version"] = tg::Value(1);
   sx["body"] = tg::Value(bx);
+  if (!fpx.scene.empty()) sx["feature_points"] = tg::Value(fpx.scene);
   tg::Value::Object sextras;
   sextras["mpeg4"] = tg::Value(sx);
   scene.extras = tg::Value(sextras);
@@ -318,6 +321,21 @@ Status read_gltf_body(const std::string& path, Body* body, std::vector<std::stri
         }
       }
       if (mesh.normals.empty()) compute_normals(mesh);
+      if (gm.extras.IsObject() && gm.extras.Has("mpeg4") && gm.extras.Get("mpeg4").Has("feature_points") && pi == 0) {
+        const tg::Value& fps = gm.extras.Get("mpeg4").Get("feature_points");
+        for (const auto& key : fps.Keys()) {
+          const auto id = parse_fp_id(key);
+          const tg::Value& v = fps.Get(key);
+          if (!id || !v.IsNumber()) return Status::error(Errc::kSyntax, ctx + ": feature point '" + key + "': expected an FP id and a vertex index");
+          const double vi = v.GetNumberAsDouble();
+          if (!(vi >= 0 && vi < static_cast<double>(nv))) return Status::error(Errc::kOutOfRange, ctx + ": feature point " + key + ": vertex out of range");
+          FeaturePoint fp;
+          fp.mesh = static_cast<int>(out.meshes.meshes.size());
+          fp.vertex = static_cast<int>(vi);
+          fp.position = mesh.positions[static_cast<std::size_t>(fp.vertex)];
+          out.meshes.set_fp(*id, fp);
+        }
+      }
       out.meshes.meshes.push_back(std::move(mesh));
       out.skin.push_back(std::move(sw));
     }
@@ -330,6 +348,21 @@ Status read_gltf_body(const std::string& path, Body* body, std::vector<std::stri
       const tg::Value& map = ex.Get("mpeg4").Get("body").Get("bone_map");
       for (const auto& key : map.Keys())
         if (map.Get(key).IsString()) out.bone_map.emplace_back(key, map.Get(key).Get<std::string>());
+    }
+    if (ex.IsObject() && ex.Has("mpeg4") && ex.Get("mpeg4").Has("feature_points")) {  // points on no vertex
+      const tg::Value& fps = ex.Get("mpeg4").Get("feature_points");
+      for (const auto& key : fps.Keys()) {
+        const auto id = parse_fp_id(key);
+        const tg::Value& v = fps.Get(key);
+        const tg::Value* p = v.IsObject() && v.Has("position") ? &v.Get("position") : nullptr;
+        if (!id || !p || !p->IsArray() || p->ArrayLen() != 3)
+          return Status::error(Errc::kSyntax, path + ": scene feature point '" + key + "': expected {\"position\": [x, y, z]}");
+        FeaturePoint fp;
+        fp.position = glm::vec3(p->Get(0).GetNumberAsDouble(), p->Get(1).GetNumberAsDouble(), p->Get(2).GetNumberAsDouble());
+        if (!std::isfinite(fp.position.x) || !std::isfinite(fp.position.y) || !std::isfinite(fp.position.z))
+          return Status::error(Errc::kOutOfRange, path + ": scene feature point " + key + ": position is not finite");
+        if (!out.meshes.has_fp(*id)) out.meshes.set_fp(*id, fp);
+      }
     }
   }
   if (Status s = check_body(&out); !s.ok()) return Status::error(s.code, path + ": " + s.message);

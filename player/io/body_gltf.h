@@ -9,8 +9,10 @@
 //     = translate(-centre), skeleton = the root joint;
 //   - one node + mesh + primitive per Body mesh, with the skin: POSITION,
 //     NORMAL, JOINTS_0 (unsigned short), WEIGHTS_0 (float), uint32 indices,
-//     meshes[m].extras.mpeg4.role as in player/gltf_face.h;
-//   - scenes[0].extras.mpeg4 = {"version": 1, "body": {"bone_map": {bone: joint}}}.
+//     meshes[m].extras.mpeg4.role and .feature_points (FP -> vertex) as in
+//     player/io/gltf_face.h (the head's FPs, fba/body/body_head.h);
+//   - scenes[0].extras.mpeg4 = {"version": 1, "body": {"bone_map": {bone: joint}},
+//     "feature_points": {"7.1": {"position": [x, y, z]}}} (FPs on no vertex).
 // The reader takes the first skin: its joint nodes must carry H-Anim names and
 // no rotation/scale (else kUnsupported: bodies with bind rotations are not
 // handled); every primitive of a node using that skin becomes a mesh; a missing
