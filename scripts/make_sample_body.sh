@@ -39,6 +39,13 @@ makehuman.glb  from shared/data/bodies/makehuman (MakeHuman 1.x base mesh hm08, 
                Re-posed from MakeHuman's A-pose to the H-Anim neutral posture (arms
                down, palms facing the thighs; arms 8 degrees out so the hands clear
                the thighs), which is the bind pose: all-zero BAPs show it.
-makehuman.txt  the command's listing (joints, centres, joints the body lacks).
+               The head's MPEG-4 feature points are placed by geometry
+               (fba/body/body_head.h: the eye sockets hidden behind the eyeballs
+               opened, the stomion on the outer lip profile, the rest by
+               fba/face/fp_placement, the lips cut apart along the mouth line) and
+               stored in the meshes' and scene's extras.mpeg4.feature_points.
+makehuman.txt  the command's listing (joints, centres, joints the body lacks, the
+               FPs with the rule that placed each).
+makehuman-fp.png  the head (fbaplayer body --head) with its feature points drawn.
 NOTE
 echo "wrote $out"
