@@ -44,6 +44,7 @@ add_library(fba_core
   body/body.cpp
   body/body_rig.cpp
   body/body_head.cpp
+  body/body_face_rig.cpp
   body/body_eval.cpp
 )
 add_library(fba::core ALIAS fba_core)

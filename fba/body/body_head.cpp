@@ -205,7 +205,6 @@ Status place_body_fps(Body* body, PlacementReport* report) {
         // The face rule's proportions around the stomion (fba/face/fp_placement.h, closed mouth).
         const double x0 = midline_x(first), y = skin.positions[static_cast<std::size_t>(v)].y;
         const double es0 = first.fp_position(k35).x - first.fp_position(k36).x;
-        const double w = std::fabs(first.fp_position({3, 7}).x - first.fp_position({3, 11}).x);
         auto put = [&](FpId id, int vertex, const std::string& rule) {
           FeaturePoint fp;
           fp.mesh = 0;
@@ -219,22 +218,18 @@ Status place_body_fps(Body* body, PlacementReport* report) {
         put(k23, v, "stomion (closed mouth: 2.3 = 2.2)");
         put({2, 4}, front(x0 + 0.4 * es0, y), "x0 + 0.4 ES0 at the stomion's height (mouth width ~0.8 ES0)");
         put({2, 5}, front(x0 - 0.4 * es0, y), "x0 - 0.4 ES0 at the stomion's height");
-        put({2, 6}, front(x0 + 0.2 * es0, y + 0.02 * w), "mid x of 2.2-2.4");
-        put({2, 7}, front(x0 - 0.2 * es0, y + 0.02 * w), "mid x of 2.2-2.5");
-        put({2, 8}, front(x0 + 0.2 * es0, y - 0.02 * w), "mid x of 2.3-2.4");
-        put({2, 9}, front(x0 - 0.2 * es0, y - 0.02 * w), "mid x of 2.3-2.5");
       }
     }
   }
-  if (Status s = place_missing_fps(&head.face, report); !s.ok()) return s;
-  report->placed.insert(report->placed.begin(), stomion_rules.begin(), stomion_rules.end());
-  report->notes.insert(report->notes.begin(), notes.begin(), notes.end());
-  // Step 4: open the mouth on the head, then on the body skin.
+  // Step 4: open the mouth on the head (then step 3 places the inner lip on
+  // the mouth loop), then on the body skin.
   {
     const std::size_t before = head.face.meshes[0].positions.size();
     std::string note;
     if (Status s = open_closed_mouth(&head.face, &note); !s.ok()) return s;
-    if (!note.empty()) report->notes.push_back(note);
+    if (!note.empty()) notes.push_back(note);
+    if (Status s = place_missing_fps(&head.face, report); !s.ok()) return s;
+    report->placed.insert(report->placed.begin(), stomion_rules.begin(), stomion_rules.end());
     Mesh& hs = head.face.meshes[0];
     const int skin = head.body_mesh[0];
     Mesh& bs = body->meshes.meshes[static_cast<std::size_t>(skin)];
@@ -256,11 +251,17 @@ Status place_body_fps(Body* body, PlacementReport* report) {
       sw.weights.push_back(sw.weights[bsrc]);
     }
     for (std::size_t v = 0; v < before; ++v) bs.positions[back[v]] = hs.positions[v];  // moved in place
-    for (std::size_t t = 0; t < hs.triangles.size(); ++t) {
-      const glm::uvec3& ht = hs.triangles[t];
-      bs.triangles[head.skin_triangle[t]] = glm::uvec3(back[ht.x], back[ht.y], back[ht.z]);
-    }
+    // The body skin's triangles: those outside the head, then the head's as they are now.
+    std::vector<bool> in_head(bs.triangles.size(), false);
+    for (std::uint32_t t : head.skin_triangle) in_head[t] = true;
+    std::vector<glm::uvec3> tris;
+    tris.reserve(bs.triangles.size());
+    for (std::size_t t = 0; t < bs.triangles.size(); ++t)
+      if (!in_head[t]) tris.push_back(bs.triangles[t]);
+    for (const glm::uvec3& ht : hs.triangles) tris.emplace_back(back[ht.x], back[ht.y], back[ht.z]);
+    bs.triangles = std::move(tris);
   }
+  report->notes.insert(report->notes.begin(), notes.begin(), notes.end());
   for (int d = 0; d < kNumFeaturePoints; ++d) {
     const auto& fp = head.face.fps[static_cast<std::size_t>(d)];
     if (!fp || body->meshes.fps[static_cast<std::size_t>(d)]) continue;

@@ -61,13 +61,16 @@ std::size_t open_eye_sockets(Body* body);
 //     (MakeHuman's inner lips and mouth bag lie on the midline too) and a
 //     philtrum dip, so it is the lowest z minimum of the *outer* midline
 //     profile that has a z maximum (the lower lip's bulge) below it, in the window from 9.15 down one ENS0 (9.15 and ENS0 from a
-//     first placement on a copy);
-//  3. place_missing_fps for the rest;
-//  4. open_closed_mouth (fba/face/mouth_cut.h) on the head, carried over to
+//     first placement on a copy); the corners 2.4/2.5 at x0 +- 0.4 ES0 at its
+//     height (the face rule's proportion);
+//  3. open_closed_mouth (fba/face/mouth_cut.h) on the head, carried over to
 //     the body skin: the lips welded along the mouth line are split (new
 //     vertices appended to the body skin with the skin weights of the vertex
 //     they were split from; the lower lip's triangles use them), so the jaw
-//     and the lip FAPs move the lips apart.
+//     and the lip FAPs move the lips apart;
+//  4. place_missing_fps for the rest, the inner lip 2.6..2.9 now on the
+//     mouth loop (placed on a closed mouth by proportion, they fell on the
+//     wrong lip where the lip line curves and pulled lip "fangs" open).
 // Errors: those of extract_body_head and place_missing_fps.
 Status place_body_fps(Body* body, PlacementReport* report);
 

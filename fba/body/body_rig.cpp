@@ -50,6 +50,10 @@ Status BodyRig::init(const Body& body, BapConvention convention, const BapUnits&
 }
 
 void BodyRig::pose(const BapValues& values, BodyPose* pose) const {
+  this->pose(values, pose, -1, glm::quat(1.0f, 0.0f, 0.0f, 0.0f));
+}
+
+void BodyRig::pose(const BapValues& values, BodyPose* pose, int extra_joint, const glm::quat& extra) const {
   const std::size_t n = body_->joints.size();
   pose->local.resize(n);
   pose->world.resize(n);
@@ -66,6 +70,7 @@ void BodyRig::pose(const BapValues& values, BodyPose* pose) const {
       const std::int32_t v = values[static_cast<std::size_t>(term.bap - 1)];
       if (v != 0) q = q * glm::angleAxis(static_cast<float>(v) * term.radians, term.axis);
     }
+    if (static_cast<int>(j) == extra_joint) q = q * extra;
     pose->local[j] = q;
     const BodyJoint& joint = body_->joints[j];
     const glm::mat4 r = glm::mat4_cast(q);
@@ -80,25 +85,27 @@ void BodyRig::pose(const BapValues& values, BodyPose* pose) const {
   }
 }
 
+void linear_blend_skin(const std::vector<glm::vec3>& src, const SkinWeights& sw, const std::vector<glm::mat4>& skinning,
+                       std::vector<glm::vec3>* out) {
+  auto& dst = *out;
+  dst.resize(src.size());
+  for (std::size_t v = 0; v < src.size(); ++v) {
+    const glm::vec4 p(src[v], 1.0f);
+    glm::vec3 acc(0.0f);
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      const float w = sw.weights[v][k];
+      if (w == 0.0f) continue;
+      acc += w * glm::vec3(skinning[sw.joints[v][static_cast<std::size_t>(k)]] * p);
+    }
+    dst[v] = acc;
+  }
+}
+
 void BodyRig::skin(const BodyPose& pose, BodyPositions* out) const {
   const auto& meshes = body_->meshes.meshes;
   out->resize(meshes.size());
-  for (std::size_t m = 0; m < meshes.size(); ++m) {
-    const auto& src = meshes[m].positions;
-    const SkinWeights& sw = body_->skin[m];
-    auto& dst = (*out)[m];
-    dst.resize(src.size());
-    for (std::size_t v = 0; v < src.size(); ++v) {
-      const glm::vec4 p(src[v], 1.0f);
-      glm::vec3 acc(0.0f);
-      for (int k = 0; k < kMaxInfluences; ++k) {
-        const float w = sw.weights[v][k];
-        if (w == 0.0f) continue;
-        acc += w * glm::vec3(pose.skinning[sw.joints[v][static_cast<std::size_t>(k)]] * p);
-      }
-      dst[v] = acc;
-    }
-  }
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+    linear_blend_skin(meshes[m].positions, body_->skin[m], pose.skinning, &(*out)[m]);
 }
 
 std::vector<int> BodyRig::missing_joints() const {

@@ -46,6 +46,11 @@ struct BodyPose {
 // Per-mesh positions, the shape of fba::MeshPositions / player PositionsPerMesh.
 using BodyPositions = std::vector<std::vector<glm::vec3>>;
 
+// Linear blend skinning of one mesh: dst[v] = sum_k w_k skinning[j_k] src[v]
+// (dst resized to src; weights 0 skipped). No allocation once dst is sized.
+void linear_blend_skin(const std::vector<glm::vec3>& src, const SkinWeights& weights,
+                       const std::vector<glm::mat4>& skinning, std::vector<glm::vec3>* dst);
+
 class BodyRig {
  public:
   // The body must outlive the rig and pass check_body. Errors: kInvalidArgument
@@ -54,6 +59,10 @@ class BodyRig {
 
   // Poses the skeleton for one frame of complete BAP values.
   void pose(const BapValues& values, BodyPose* pose) const;
+  // The same, with `extra` post-multiplied onto body joint `joint`'s local
+  // rotation (R(J) = R(BAPs) * extra; -1: none), e.g. the face's head rotation
+  // on skullbase (fba/body/body_face_rig.h).
+  void pose(const BapValues& values, BodyPose* pose, int joint, const glm::quat& extra) const;
   // Skins every mesh with a pose; out is resized to the body's meshes.
   void skin(const BodyPose& pose, BodyPositions* out) const;
 

@@ -32,6 +32,7 @@
 #include "fba/mapping/animate.h"
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
+#include "fba/body/body_face_rig.h"
 #include "fba/body/body_rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
@@ -54,8 +55,9 @@ constexpr const char* kUsage =
     "usage: fbaplayer render IN [--face FACE | --body BODY] -o DIR [options]\n"
     "  Plays the stream IN (.fap, .bap or .fba) on FACE or BODY and writes DIR/frame_00000.png ...,\n"
     "  one PNG per output frame at the stream's frame rate (frames the stream skips are held).\n"
-    "  A stream with a body part and no face part (a .bap, a body-only .fba) plays on the bundled\n"
-    "  body; a stream with a face part plays on the face unless --body is given.\n"
+    "  A stream with a body part (a .bap, an .fba with BAPs, IN.fap --bap X.bap) plays on the bundled\n"
+    "  body unless --face is given: its FAPs move the body's face (muscle rig on the head's feature\n"
+    "  points), its BAPs the skeleton; a face-only stream plays on the face unless --body is given.\n"
     "options:\n"
     "  --face FACE          face (.glb/.gltf/.obj/.off/.wrl); default: the bundled Song face\n"
     "  --body BODY          play the BAPs on a skinned body (.glb, or a MakeHuman folder);\n"
@@ -207,18 +209,22 @@ int cli_render(const Args& args) {
     return report_usage_error(Status::error(Errc::kInvalidArgument, "give --face or --body, not both"));
   codec::FapSource probe;
   if (Status s = probe.open(in, bap_path); !s) return report_error(s);
-  // Body mode: --body, or a stream that can carry BAPs but no FAPs.
-  const bool body_mode = a.has("body") || (probe.has_bap() && !probe.has_fap());
-  if (!body_mode && !probe.has_fap())
-    return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no FAPs"));
-  if (body_mode && !probe.has_bap())
-    return report_error(Status::error(Errc::kInvalidArgument, in + ": --body given but the stream carries no BAPs"));
   std::int64_t max_frame = -1;
+  bool bap_frames = false;  // the stream carries a body part (not only a header that allows one)
   {
     codec::StreamFrame f;
-    while (probe.next(&f)) max_frame = std::max(max_frame, f.frame_number);
+    while (probe.next(&f)) {
+      max_frame = std::max(max_frame, f.frame_number);
+      bap_frames |= f.has_bap;
+    }
     if (!probe.status().ok()) return report_error(probe.status());
   }
+  // Body mode: --body, or a stream with a body part (unless --face): face and body play on the body.
+  const bool body_mode = a.has("body") || (!a.has("face") && (bap_frames || (probe.has_bap() && !probe.has_fap())));
+  if (!body_mode && !probe.has_fap())
+    return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no FAPs"));
+  if (body_mode && !probe.has_bap() && !probe.has_fap())
+    return report_error(Status::error(Errc::kInvalidArgument, in + ": --body given but the stream carries neither FAPs nor BAPs"));
   if (!quiet)
     for (const std::string& w : probe.warnings()) report_warning(w);
   if (max_frame < 0) return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream has no frames"));
@@ -242,6 +248,8 @@ int cli_render(const Args& args) {
   // The body and its rig (body mode), else the face and its rig.
   Body body;
   BodyRig body_rig;
+  BodyFaceRig body_face;  // the face on the body (streams with FAPs, bodies with feature points)
+  bool face_on_body = false;
   std::string body_path = a.get_or("body", "");
   if (body_mode) {
     if (body_path.empty()) body_path = default_body_path();
@@ -249,8 +257,15 @@ int cli_render(const Args& args) {
     if (Status s = load_body(body_path, &body, &notes); !s) return report_error(s);
     if (Status s = body_rig.init(body, *convention, default_bap_units(*convention)); !s) return report_error(s);
     if (Status s = frame_body_view(body, *view, &ro.camera); !s) return report_error(s);
-    if (probe.has_fap() && !quiet)
-      report_warning(in + ": the face part (FAPs) is not played on a body yet; only the BAPs move it");
+    if (probe.has_fap()) {
+      if (Status s = body_face.init(body, *convention, default_bap_units(*convention)); s.ok())
+        face_on_body = true;
+      else if (s.code == Errc::kMissingFeaturePoint) {
+        if (!quiet) report_warning(body_path + ": " + s.message + "; the face part (FAPs) is not played, only the BAPs");
+      } else {
+        return report_error(s);
+      }
+    }
   }
   std::string face_path = body_mode ? body_path : a.get_or("face", "");
   if (face_path.empty()) {
@@ -333,6 +348,7 @@ int cli_render(const Args& args) {
     RigFrame frame = body_mode ? RigFrame{} : make_frame(rig);
     BodyPose body_pose;
     BodyPositions body_positions;
+    BodyFaceFrame body_face_frame = face_on_body ? body_face.make_frame() : BodyFaceFrame{};
     Image own;  // this worker's frame buffer when nothing downstream keeps the pixels
     PngEncoder png;
     Status init = renderer.init(face, ro);
@@ -357,7 +373,10 @@ int cli_render(const Args& args) {
       }
       Image& target = keep_images ? image : own;
       Status s;
-      if (body_mode) {
+      if (face_on_body) {
+        body_face.animate(job.values, job.bap, &body_face_frame);
+        s = renderer.render(body_face_frame.positions, &target);
+      } else if (body_mode) {
         body_rig.pose(job.bap, &body_pose);
         body_rig.skin(body_pose, &body_positions);
         s = renderer.render(body_positions, &target);
