@@ -1,5 +1,5 @@
-// The command line with bodies: render plays .bap and body-only .fba streams on
-// the bundled body, .fap + --bap with --body; info describes BAPs by joint and
+// The command line with bodies: render plays .bap, .fba with a body part and
+// .fap + --bap on the bundled body (face and body); info describes BAPs by joint and
 // degrees; export -o X.bvh; bad combinations are usage errors.
 #include <unistd.h>
 
@@ -36,12 +36,20 @@ TEST(BodyCli, RenderInfoExport) {
                           (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --frames 0:0 -o '" +
                           (dir / "fb").string() + "' --size 64x64 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  // --body on a face-only stream: the input is rejected (exit 1); unknown view
-  // or convention: usage errors (exit 2).
+  // A stream with face and body parts plays both on the bundled body by default;
+  // --body on a face-only stream plays its face on the body. Unknown view or
+  // convention: usage errors (exit 2).
+  r = test::run_fbaplayer("render '" + conf + "/streams/angry_0.fba' --view face --frames 30:30 -o '" + (dir / "angry").string() +
+                          "' --size 64x64");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("makehuman.glb"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("not played"), std::string::npos) << r.out;
   EXPECT_EQ(test::run_fbaplayer("render '" + conf + "/expected/headmotion_long.fap' --body '" +
-                                (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' -o '" + (dir / "x").string() + "'")
+                                (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --frames 0:0 -o '" +
+                                (dir / "hm").string() + "' --size 64x64 --quiet")
                 .code,
-            1);
+            0);
+  EXPECT_TRUE(fs::is_regular_file(dir / "hm/frame_00000.png"));
   EXPECT_EQ(test::run_fbaplayer("render '" + perf + "' --view feet -o '" + (dir / "x").string() + "'").code, 2);
   EXPECT_EQ(test::run_fbaplayer("render '" + perf + "' --bap-convention maya -o '" + (dir / "x").string() + "'").code, 2);
   // info: names, joints and degrees.

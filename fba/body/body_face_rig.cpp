@@ -52,6 +52,7 @@ Status BodyFaceRig::init(const Body& body, BapConvention convention, const BapUn
   }
   skin_ = body.skin;
   truncated_ = 0;
+  max_dropped_ = 0.0f;
   for (std::size_t fm = 0; fm < head_.body_mesh.size(); ++fm) {
     const std::size_t bm = static_cast<std::size_t>(head_.body_mesh[fm]);
     const MeshSkin& ms = rig_.skins[fm];
@@ -90,6 +91,9 @@ Status BodyFaceRig::init(const Body& body, BapConvention convention, const BapUn
       std::sort(inf.begin(), inf.end(), [](const auto& l, const auto& r) { return l.first > r.first; });
       if (inf.size() > kMaxInfluences) {
         ++truncated_;
+        float dropped = 0.0f, all = 0.0f;
+        for (std::size_t k = 0; k < inf.size(); ++k) (k >= kMaxInfluences ? dropped : all) += inf[k].first;
+        max_dropped_ = std::max(max_dropped_, dropped / (all + dropped));
         inf.resize(kMaxInfluences);
       }
       float sum = 0.0f;

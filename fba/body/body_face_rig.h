@@ -103,6 +103,7 @@ class BodyFaceRig {
   const std::vector<SkinWeights>& skin() const { return skin_; }
   // Vertices whose merged influences were more than 4 (the smallest dropped).
   std::size_t truncated_vertices() const { return truncated_; }
+  float max_dropped_weight() const { return max_dropped_; }  // the largest weight share dropped so
   int skullbase() const { return skullbase_; }
 
  private:
@@ -114,6 +115,7 @@ class BodyFaceRig {
   std::array<int, kNumJoints> merged_of_rig_joint_{};  // face rig joint -> merged joint (-1: head)
   std::vector<SkinWeights> skin_;
   std::size_t truncated_ = 0;
+  float max_dropped_ = 0.0f;
   int skullbase_ = -1;
 };
 
