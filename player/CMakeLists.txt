@@ -22,6 +22,7 @@ add_library(fba_player
   render/contact_sheet.cpp
   render/video.cpp
   gltf/gltf_writer.cpp
+  gltf/body_face_export.cpp
   gltf/gltf_export.cpp
   gltf/html_viewer.cpp
   playback/playback.cpp

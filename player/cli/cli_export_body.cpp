@@ -1,14 +1,17 @@
 // fbaplayer export IN [--body BODY] [--bap X.bap] [--bap-convention C] -o X.bvh|X.glb:
 // the body part of a stream as BVH motion (player/io/bvh.h) or as the skinned
 // body with its skeleton animation (player/io/body_gltf.h), one frame/key per
-// output frame, on BODY (default: the bundled MakeHuman body). The face does
-// not ride on the body yet: a stream's FAPs are not exported here.
+// output frame, on BODY (default: the bundled MakeHuman body). A .glb also
+// carries the face when the stream has FAPs and the body feature points: the
+// head's morph targets, jaw and eyes (player/gltf/body_face_export.h).
 #include <cstdio>
 
+#include "fba/body/body_face_rig.h"
 #include "fba/body/body_rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_common.h"
+#include "player/gltf/body_face_export.h"
 #include "player/io/body_gltf.h"
 #include "player/io/bvh.h"
 #include "player/playback/playback.h"
@@ -20,7 +23,8 @@ int cli_export_body(const Args& args) {
       "usage: fbaplayer export IN [--body BODY] [--bap X.bap] [--bap-convention C] -o X.bvh|X.glb|X.gltf\n"
       "  Writes the body motion of IN (.bap, .fba with a body part, or .fap + --bap) on BODY\n"
       "  (default: the bundled body) as BVH (H-Anim joint names and offsets in cm, ZXY Euler\n"
-      "  degrees per frame) or as glTF (the skinned body, one rotation key per joint and frame).\n";
+      "  degrees per frame) or as glTF (the skinned body, one rotation key per joint and frame; with\n"
+      "  the stream's FAPs, the face's morph targets, jaw and eyes too).\n";
   ParsedArgs a;
   if (int code = 0; !parse_command(args, {{"body", true}, {"bap", true}, {"bap-convention", true}, {"output", true, "o"}},
                                    kUsage, 1, 1, {"output"}, &a, &code))
@@ -35,9 +39,23 @@ int cli_export_body(const Args& args) {
   Playback pb;
   const std::string in = a.positional[0];
   if (Status s = pb.open(in, PlaybackOptions{}, a.get_or("bap", "")); !s.ok()) return report_error(s);
-  if (!pb.has_bap()) return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no BAPs"));
   const std::string out = *a.get("output");
   const bool bvh = out.size() > 4 && out.compare(out.size() - 4, 4, ".bvh") == 0;
+  if (!pb.has_bap() && (bvh || !pb.has_fap()))
+    return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no BAPs"));
+  // The face on the body (glTF only): the stream has FAPs and the body feature points.
+  BodyFaceRig face_rig;
+  bool with_face = false;
+  if (!bvh && pb.has_fap()) {
+    if (Status s = face_rig.init(body, *convention, default_bap_units(*convention)); s.ok())
+      with_face = true;
+    else if (s.code == Errc::kMissingFeaturePoint)
+      report_warning(a.get_or("body", default_body_path()) + ": " + s.message + "; the face part (FAPs) is not exported");
+    else
+      return report_error(s);
+  }
+  BodyFaceFrame face_frame = with_face ? face_rig.make_frame() : BodyFaceFrame{};
+  ExportAnimation face_keys;
   BvhMotion motion = bvh_skeleton(body, pb.frame_rate());
   BodyAnimation anim;
   anim.frame_rate = pb.frame_rate();
@@ -45,7 +63,13 @@ int cli_export_body(const Args& args) {
   FapValues fv;
   std::int64_t n = 0;
   while (pb.next(&fv, &n)) {
-    rig.pose(pb.bap_values(), &pose);
+    if (with_face) {
+      face_rig.animate(fv, pb.bap_values(), &face_frame);
+      pose = face_frame.body;  // skullbase carries the FAP head rotation when the BAPs leave the head alone
+      face_keys.poses.push_back(face_frame.face.pose);
+    } else {
+      rig.pose(pb.bap_values(), &pose);
+    }
     if (bvh) {
       std::vector<double> frame;
       bvh_frame(pose.local, glm::vec3(pose.world[0][3]), &frame);
@@ -56,10 +80,20 @@ int cli_export_body(const Args& args) {
     }
   }
   if (!pb.status().ok()) return report_error(pb.status());
-  if (Status s = bvh ? write_bvh(motion, out) : write_gltf_body(body, out, &anim); !s.ok()) return report_error(s);
-  std::printf("wrote %s: %zu frames, %zu joints, %.6g frames/s (%s)\n", out.c_str(),
+  BodyFaceGltf face;
+  if (with_face) {
+    face_keys.frame_rate = pb.frame_rate();
+    if (Status s = body_face_gltf(face_rig, face_keys, &face); !s.ok()) return report_error(s);
+  }
+  if (Status s = bvh ? write_bvh(motion, out) : write_gltf_body(body, out, &anim, with_face ? &face : nullptr); !s.ok())
+    return report_error(s);
+  std::size_t targets = 0;
+  for (const auto& t : face.targets) targets += t.size();
+  std::printf("wrote %s: %zu frames, %zu joints, %.6g frames/s (%s)", out.c_str(),
               bvh ? motion.frames.size() : anim.local.size(), body.joints.size(),
               pb.frame_rate(), to_string(*convention));
+  if (with_face) std::printf("; face: %zu morph targets, %zu face joints", targets, face.joints.size());
+  std::printf("\n");
   return 0;
 }
 

@@ -196,13 +196,7 @@ void default_range_weights(const Rig& rig, std::vector<float>* pos, std::vector<
     }
 }
 
-// One morph target: rig field `field` times `scale` (negative for the field's
-// negative direction), so the field's weight is scale × the target's weight.
-struct MorphTarget {
-  int field = 0;
-  double scale = 1.0;
-  std::string name;
-};
+}  // namespace
 
 // The targets of every mesh (skinned export). Each field with a part on the
 // mesh gives a positive target when it takes positive weights and a negative
@@ -260,6 +254,8 @@ float target_weight(const MorphTarget& t, const Pose& pose) {
   if (!std::isfinite(w)) return 0.0f;
   return static_cast<float>(std::clamp(double(w) / t.scale, 0.0, 1.0));
 }
+
+namespace {
 
 // --- Step: baked frames -------------------------------------------------------
 

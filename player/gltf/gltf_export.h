@@ -98,6 +98,23 @@ Status export_gltf(const fba::Face& face, const fba::Rig& rig, const ExportAnima
 Status write_gltf_export(const fba::Face& face, const fba::Rig& rig, const ExportAnimation* animation,
                          ExportOptions options, const std::string& path, std::size_t* morph_targets = nullptr);
 
+// --- Morph targets (the skinned export's plan, also used for the face on a body) ---
+
+// One morph target: rig field `field` times `scale` (negative for the field's
+// negative direction), so the field's weight is scale x the target's weight.
+struct MorphTarget {
+  int field = 0;
+  double scale = 1.0;
+  std::string name;
+};
+
+// The targets of every mesh of the rig as the skinned export writes them
+// (see the header comment: "<field>" / "<field>_neg", scaled by the largest
+// weight of their sign in the animation and over the default FAP ranges).
+std::vector<std::vector<MorphTarget>> plan_morph_targets(const fba::Rig& rig, const ExportAnimation* animation);
+// The exported weight of target t at a pose, in [0, 1].
+float target_weight(const MorphTarget& t, const fba::Pose& pose);
+
 // --- Sampling a stream into keys -------------------------------------------
 //
 // Stream frame i (0, 1, ... of the exported range, skipped frames already held

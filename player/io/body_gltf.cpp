@@ -62,13 +62,23 @@ Status read_accessor(const tg::Model& model, int index, int comps, std::vector<f
 
 }  // namespace
 
-Status write_gltf_body(const Body& body_in, const std::string& path, const BodyAnimation* anim) {
+Status write_gltf_body(const Body& body_in, const std::string& path, const BodyAnimation* anim, const BodyFaceGltf* face) {
   Body body = body_in;
   if (Status s = check_body(&body); !s.ok()) return Status::error(Errc::kInvalidArgument, s.message);
+  const std::size_t nj = body.joints.size();
+  const std::size_t nf_joints = face ? face->joints.size() : 0;
+  if (face) {
+    if (face->skin.size() != body.meshes.meshes.size() || face->targets.size() != body.meshes.meshes.size())
+      return Status::error(Errc::kInvalidArgument, "body glTF: the face part needs skin weights and targets per mesh");
+    for (const auto& j : face->joints)
+      if (j.parent < 0 || j.parent >= static_cast<int>(nj)) return Status::error(Errc::kInvalidArgument, "body glTF: face joint '" + j.name + "' has no body parent");
+    for (std::size_t m = 0; m < face->skin.size(); ++m)
+      if (face->skin[m].joints.size() != body.meshes.meshes[m].positions.size())
+        return Status::error(Errc::kInvalidArgument, "body glTF: face skin weights: one entry per vertex needed");
+  }
   GltfBuilder w("fba");
   tg::Scene scene;
-  // Joint nodes.
-  const std::size_t nj = body.joints.size();
+  // Joint nodes: the body's, then the face's (children of body joints, extras.mpeg4.face_joint).
   for (std::size_t j = 0; j < nj; ++j) {
     tg::Node n;
     n.name = body.joints[j].name;
@@ -82,42 +92,66 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
     if (body.joints[j].parent >= 0) w.model.nodes[static_cast<std::size_t>(body.joints[j].parent)].children.push_back(static_cast<int>(j));
     else root = static_cast<int>(j);
   }
+  for (std::size_t k = 0; k < nf_joints; ++k) {
+    const BodyFaceGltf::Joint& fj = face->joints[k];
+    tg::Node n;
+    n.name = fj.name;
+    const glm::vec3 t = fj.pivot - body.joints[static_cast<std::size_t>(fj.parent)].centre;
+    n.translation = {t.x, t.y, t.z};
+    tg::Value::Object jx;
+    jx["face_joint"] = tg::Value(true);
+    jx["pivot"] = vec3_value(fj.pivot);
+    tg::Value::Object ex;
+    ex["mpeg4"] = tg::Value(jx);
+    n.extras = tg::Value(ex);
+    w.model.nodes.push_back(n);
+    w.model.nodes[static_cast<std::size_t>(fj.parent)].children.push_back(static_cast<int>(nj + k));
+  }
   scene.nodes.push_back(root);
   // Skin.
-  std::vector<float> ibm(nj * 16, 0.0f);
-  for (std::size_t j = 0; j < nj; ++j) {
+  const std::size_t nskin = nj + nf_joints;
+  std::vector<float> ibm(nskin * 16, 0.0f);
+  for (std::size_t j = 0; j < nskin; ++j) {
+    const glm::vec3 c = j < nj ? body.joints[j].centre : face->joints[j - nj].pivot;
     float* m = &ibm[j * 16];
     m[0] = m[5] = m[10] = m[15] = 1.0f;
-    m[12] = -body.joints[j].centre.x;
-    m[13] = -body.joints[j].centre.y;
-    m[14] = -body.joints[j].centre.z;
+    m[12] = -c.x, m[13] = -c.y, m[14] = -c.z;
   }
   tg::Skin skin;
   skin.name = "hanim";
   skin.skeleton = root;
-  for (std::size_t j = 0; j < nj; ++j) skin.joints.push_back(static_cast<int>(j));
-  skin.inverseBindMatrices = w.add_accessor(w.add_view(ibm.data(), ibm.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, nj);
+  for (std::size_t j = 0; j < nskin; ++j) skin.joints.push_back(static_cast<int>(j));
+  skin.inverseBindMatrices = w.add_floats(ibm, TINYGLTF_TYPE_MAT4, nskin, false);
   w.model.skins.push_back(skin);
   FeaturePointExtras fpx;  // the head's feature points, stored as a face .glb stores them
   if (Status s = feature_point_extras(body.meshes, &fpx); !s.ok()) return s;
   // Meshes.
+  std::vector<int> mesh_node(body.meshes.meshes.size(), -1);
   for (std::size_t m = 0; m < body.meshes.meshes.size(); ++m) {
     Mesh mesh = body.meshes.meshes[m];
     if (mesh.normals.size() != mesh.positions.size()) compute_normals(mesh);
-    const SkinWeights& sw = body.skin[m];
+    const SkinWeights& sw = face ? face->skin[m] : body.skin[m];
     const std::size_t n = mesh.positions.size();
     tg::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    const int pa = w.add_accessor(w.add_view(mesh.positions.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (const auto& p : mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    w.model.accessors[static_cast<std::size_t>(pa)].minValues = {lo.x, lo.y, lo.z};
-    w.model.accessors[static_cast<std::size_t>(pa)].maxValues = {hi.x, hi.y, hi.z};
-    prim.attributes["POSITION"] = pa;
+    prim.attributes["POSITION"] = w.add_vec3(mesh.positions, TINYGLTF_TARGET_ARRAY_BUFFER);
     prim.attributes["NORMAL"] = w.add_accessor(w.add_view(mesh.normals.data(), n * 12, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
     prim.attributes["JOINTS_0"] = w.add_accessor(w.add_view(sw.joints.data(), n * 8, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n);
     prim.attributes["WEIGHTS_0"] = w.add_accessor(w.add_view(sw.weights.data(), n * 16, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
     prim.indices = w.add_accessor(w.add_view(mesh.triangles.data(), mesh.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, mesh.triangles.size() * 3);
+    std::vector<std::string> names;
+    tg::Value::Array meaning;
+    if (face)
+      for (const BodyFaceGltf::Target& t : face->targets[m]) {
+        std::map<std::string, int> attr;
+        attr["POSITION"] = w.add_target(n, t.vertices.data(), t.deltas.data(), t.vertices.size());
+        prim.targets.push_back(std::move(attr));
+        names.push_back(t.name);
+        tg::Value::Object o;
+        o["field"] = tg::Value(t.field);
+        o["scale"] = tg::Value(t.scale);
+        meaning.emplace_back(o);
+      }
     tg::Material mat;
     mat.name = mesh.name;
     const glm::vec4 c = mesh.role == MeshRole::kSkin ? glm::vec4(0.80f, 0.55f, 0.45f, 1.0f)
@@ -135,8 +169,13 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
     tg::Value::Object mx;
     mx["role"] = tg::Value(std::string(to_string(mesh.role)));
     if (!fpx.mesh[m].empty()) mx["feature_points"] = tg::Value(fpx.mesh[m]);
+    if (!meaning.empty()) mx["targets"] = tg::Value(std::move(meaning));
     tg::Value::Object extras;
     extras["mpeg4"] = tg::Value(mx);
+    if (!names.empty()) {
+      extras["targetNames"] = string_array(names);
+      gm.weights.assign(names.size(), 0.0);
+    }
     gm.extras = tg::Value(extras);
     w.model.meshes.push_back(gm);
     tg::Node node;
@@ -144,26 +183,27 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
     node.mesh = static_cast<int>(w.model.meshes.size() - 1);
     node.skin = 0;
     w.model.nodes.push_back(node);
-    scene.nodes.push_back(static_cast<int>(w.model.nodes.size() - 1));
+    mesh_node[m] = static_cast<int>(w.model.nodes.size() - 1);
+    scene.nodes.push_back(mesh_node[m]);
   }
   if (anim && !anim->local.empty()) {
     const std::size_t nf = anim->local.size();
     if (anim->root.size() != nf || !(anim->frame_rate > 0.0))
       return Status::error(Errc::kInvalidArgument, "body animation: one root position per frame and a positive rate needed");
+    if (face && (face->weights.size() != nf || face->rotation.size() != nf || face->translation.size() != nf))
+      return Status::error(Errc::kInvalidArgument, "body animation: the face part needs one key per frame");
     std::vector<float> times(nf);
     for (std::size_t f = 0; f < nf; ++f) {
       if (anim->local[f].size() != nj) return Status::error(Errc::kInvalidArgument, "body animation: one rotation per joint needed");
       times[f] = static_cast<float>(static_cast<double>(f) / anim->frame_rate);
     }
-    const int ta = w.add_accessor(w.add_view(times.data(), nf * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, nf);
-    w.model.accessors[static_cast<std::size_t>(ta)].minValues = {times.front()};
-    w.model.accessors[static_cast<std::size_t>(ta)].maxValues = {times.back()};
+    const int ta = w.add_floats(times, TINYGLTF_TYPE_SCALAR, nf, true);
     tg::Animation a;
     a.name = "bap";
-    auto add_channel = [&](int node, const char* target, int output) {
+    auto add_channel = [&](int node, const char* target, const std::vector<float>& values, int type, std::size_t count) {
       tg::AnimationSampler s;
       s.input = ta;
-      s.output = output;
+      s.output = w.add_floats(values, type, count, false);
       s.interpolation = "LINEAR";
       a.samplers.push_back(s);
       tg::AnimationChannel c;
@@ -172,24 +212,46 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
       c.target_path = target;
       a.channels.push_back(c);
     };
-    for (std::size_t j = 0; j < nj; ++j) {
+    // Rotation keys of one node, consecutive keys in one hemisphere (shortest-path interpolation).
+    auto rotation_channel = [&](int node, auto&& rotation_at) {
       bool moves = false;
       std::vector<float> q(nf * 4);
       for (std::size_t f = 0; f < nf; ++f) {
-        glm::quat r = glm::normalize(anim->local[f][j]);
-        if (f > 0 && glm::dot(r, glm::quat(q[(f - 1) * 4 + 3], q[(f - 1) * 4], q[(f - 1) * 4 + 1], q[(f - 1) * 4 + 2])) < 0.0f)
-          r = -r;  // keep consecutive keys in one hemisphere (shortest-path interpolation)
+        glm::quat r = glm::normalize(rotation_at(f));
+        if (f > 0 && glm::dot(r, glm::quat(q[(f - 1) * 4 + 3], q[(f - 1) * 4], q[(f - 1) * 4 + 1], q[(f - 1) * 4 + 2])) < 0.0f) r = -r;
         q[f * 4] = r.x, q[f * 4 + 1] = r.y, q[f * 4 + 2] = r.z, q[f * 4 + 3] = r.w;
         moves |= std::abs(r.w) < 1.0f - 1e-7f;
       }
-      if (!moves) continue;
-      add_channel(static_cast<int>(j), "rotation",
-                  w.add_accessor(w.add_view(q.data(), q.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nf));
-    }
+      if (moves) add_channel(node, "rotation", q, TINYGLTF_TYPE_VEC4, nf);
+    };
+    for (std::size_t j = 0; j < nj; ++j) rotation_channel(static_cast<int>(j), [&](std::size_t f) { return anim->local[f][j]; });
     std::vector<float> t(nf * 3);
     for (std::size_t f = 0; f < nf; ++f)  // the root has no parent: its translation is its position
       for (int k = 0; k < 3; ++k) t[f * 3 + static_cast<std::size_t>(k)] = anim->root[f][k];
-    add_channel(root, "translation", w.add_accessor(w.add_view(t.data(), t.size() * 4, 0), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nf));
+    add_channel(root, "translation", t, TINYGLTF_TYPE_VEC3, nf);
+    for (std::size_t k = 0; face && k < nf_joints; ++k) {
+      const BodyFaceGltf::Joint& fj = face->joints[k];
+      rotation_channel(static_cast<int>(nj + k), [&](std::size_t f) { return face->rotation[f][k]; });
+      const glm::vec3 rest = fj.pivot - body.joints[static_cast<std::size_t>(fj.parent)].centre;
+      bool moves = false;
+      for (std::size_t f = 0; f < nf; ++f) {
+        const glm::vec3 v = rest + face->translation[f][k];
+        for (int c = 0; c < 3; ++c) t[f * 3 + static_cast<std::size_t>(c)] = v[c];
+        moves |= face->translation[f][k] != glm::vec3(0.0f);
+      }
+      if (moves) add_channel(static_cast<int>(nj + k), "translation", t, TINYGLTF_TYPE_VEC3, nf);
+    }
+    for (std::size_t m = 0; face && m < body.meshes.meshes.size(); ++m) {
+      const std::size_t nt = face->targets[m].size();
+      if (nt == 0) continue;
+      std::vector<float> wv(nf * nt);
+      for (std::size_t f = 0; f < nf; ++f) {
+        if (face->weights[f].size() != body.meshes.meshes.size() || face->weights[f][m].size() != nt)
+          return Status::error(Errc::kInvalidArgument, "body animation: one weight per morph target and frame needed");
+        for (std::size_t i = 0; i < nt; ++i) wv[f * nt + i] = face->weights[f][m][i];
+      }
+      add_channel(mesh_node[m], "weights", wv, TINYGLTF_TYPE_SCALAR, nf * nt);
+    }
     w.model.animations.push_back(a);
   }
   tg::Value::Object map;
@@ -205,16 +267,12 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   scene.extras = tg::Value(sextras);
   w.model.scenes.push_back(scene);
   w.model.defaultScene = 0;
-  if (w.over_budget()) return Status::error(Errc::kOutOfRange, path + ": the body needs more than 2 GiB of glTF buffer");
-
-  std::ostringstream out;
-  tg::TinyGLTF writer;
-  const bool binary = std::filesystem::path(path).extension() != ".gltf";
-  if (!writer.WriteGltfSceneToStream(&w.model, out, !binary, binary))
-    return Status::error(Errc::kIoError, path + ": cannot serialise glTF");
+  std::vector<std::uint8_t> bytes;
+  if (Status s = serialise_gltf(w, std::filesystem::path(path).extension() != ".gltf", &bytes); !s.ok())
+    return Status::error(s.code, path + ": " + s.message);
   codec::AtomicFile file;
   if (Status st = file.open(path); !st) return st;
-  file.write(out.str());
+  file.write(bytes.data(), bytes.size());
   return file.commit();
 }
 
@@ -229,7 +287,18 @@ Status read_gltf_body(const std::string& path, Body* body, std::vector<std::stri
   out.meshes.name = out.name;
   // Joints: skin order; parents from the node tree.
   std::map<int, int> joint_of_node;
-  for (std::size_t j = 0; j < skin.joints.size(); ++j) joint_of_node[skin.joints[j]] = static_cast<int>(j);
+  auto is_face_joint = [&](int node) {
+    if (node < 0 || node >= static_cast<int>(model.nodes.size())) return false;
+    const tg::Value& ex = model.nodes[static_cast<std::size_t>(node)].extras;
+    return ex.IsObject() && ex.Has("mpeg4") && ex.Get("mpeg4").Has("face_joint");
+  };
+  // Skin joint -> body joint (face joints: -1, their weights go to their parent).
+  std::vector<int> body_joint_of_skin(skin.joints.size(), -1);
+  for (std::size_t j = 0; j < skin.joints.size(); ++j)
+    if (!is_face_joint(skin.joints[j])) {
+      body_joint_of_skin[j] = static_cast<int>(joint_of_node.size());
+      joint_of_node[skin.joints[j]] = body_joint_of_skin[j];
+    }
   std::vector<int> node_parent(model.nodes.size(), -1);
   for (std::size_t n = 0; n < model.nodes.size(); ++n)
     for (int c : model.nodes[n].children)
@@ -245,6 +314,7 @@ Status read_gltf_body(const std::string& path, Body* body, std::vector<std::stri
   for (std::size_t j = 0; j < skin.joints.size(); ++j) {
     const int node = skin.joints[j];
     if (node < 0 || node >= static_cast<int>(model.nodes.size())) return Status::error(Errc::kSyntax, path + ": skin joint out of range");
+    if (body_joint_of_skin[j] < 0) continue;
     const tg::Node& nd = model.nodes[static_cast<std::size_t>(node)];
     for (int n = node; n >= 0; n = node_parent[static_cast<std::size_t>(n)]) {
       const tg::Node& a = model.nodes[static_cast<std::size_t>(n)];
@@ -295,8 +365,12 @@ Status read_gltf_body(const std::string& path, Body* body, std::vector<std::stri
         glm::vec4 ws;
         for (int k = 0; k < 4; ++k) {
           const float jf = jts[v * 4 + static_cast<std::size_t>(k)];
-          if (!(jf >= 0.0f && jf < static_cast<float>(out.joints.size()))) return Status::error(Errc::kSyntax, ctx + ": joint index out of range at vertex " + std::to_string(v));
-          js[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(jf);
+          if (!(jf >= 0.0f && jf < static_cast<float>(skin.joints.size()))) return Status::error(Errc::kSyntax, ctx + ": joint index out of range at vertex " + std::to_string(v));
+          int bj = body_joint_of_skin[static_cast<std::size_t>(jf)];
+          for (int up = skin.joints[static_cast<std::size_t>(jf)]; bj < 0 && up >= 0; up = node_parent[static_cast<std::size_t>(up)])
+            if (joint_of_node.count(up)) bj = joint_of_node[up];
+          if (bj < 0) return Status::error(Errc::kSyntax, ctx + ": a face joint with no body joint above it");
+          js[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(bj);
           ws[k] = wts[v * 4 + static_cast<std::size_t>(k)];
         }
         sw.joints.push_back(js);
@@ -398,6 +472,8 @@ Status read_gltf_body_animation(const std::string& path, const Body& body, BodyA
       anim.root.assign(nf, body.joints[0].centre);
     }
     if (in != times) return Status::error(Errc::kUnsupported, path + ": channels with different key times");
+    const tg::Value& nx = model.nodes[static_cast<std::size_t>(c.target_node)].extras;
+    if (c.target_path == "weights" || (nx.IsObject() && nx.Has("mpeg4") && nx.Get("mpeg4").Has("face_joint"))) continue;  // the face part
     const int j = body.find_joint(model.nodes[static_cast<std::size_t>(c.target_node)].name);
     if (j < 0) return Status::error(Errc::kUnsupported, path + ": channel on a node that is no body joint");
     std::vector<float> v;
