@@ -1,10 +1,16 @@
 // Body exports checked by a real client: Blender's BVH and glTF importers read
 // the exported perfumist_basicMotion (.bvh, and .glb with --body) and the bone
 // heads, at several frames, are where fba's posed skeleton puts the joints
-// (within 0.1 mm).
+// (within 0.1 mm). The face on the body: Blender plays the exported angry_0
+// (FAPs + BAPs) through its shape keys and armature (tests/blender/evaluate.py)
+// and every skin, eye, teeth and tongue vertex is where BodyFaceRig puts it.
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "fba/body/body_face_rig.h"
 #include "fba/body/body_rig.h"
 #include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
@@ -83,6 +90,97 @@ TEST_P(BodyBlender, BlenderReadsTheExportWithTheSameJointPositions) {
   EXPECT_EQ(compared, static_cast<int>(frames.size() * body.joints.size()));
   EXPECT_LT(worst, 1e-4) << "metres";
   EXPECT_GT(moved, 0.01) << "the compared frames must show motion";
+}
+
+// evaluate.py's output: per mesh, per frame (-1: rest), the vertices.
+std::map<std::string, std::map<int, std::vector<glm::dvec3>>> read_evaluated(const std::string& path) {
+  std::map<std::string, std::map<int, std::vector<glm::dvec3>>> out;
+  std::ifstream in(path);
+  std::string line;
+  std::vector<glm::dvec3>* frame = nullptr;
+  std::string mesh;
+  while (std::getline(in, line)) {
+    std::istringstream ss(line);
+    std::string word;
+    ss >> word;
+    if (word == "mesh") {
+      ss >> mesh;
+      // Blender renames an object whose name is taken ("skin.001"): strip the suffix.
+      if (const auto dot = mesh.rfind('.'); dot != std::string::npos && mesh.size() - dot == 4) mesh = mesh.substr(0, dot);
+      frame = nullptr;
+    } else if (word == "frame") {
+      int k = 0;
+      ss >> k;
+      frame = &out[mesh][k];
+    } else if (word == "shape_keys" || word == "actions") {
+      frame = nullptr;
+    } else if (frame) {
+      glm::dvec3 p;
+      std::istringstream v(line);
+      if (v >> p.x >> p.y >> p.z) frame->push_back(p);
+    }
+  }
+  return out;
+}
+
+TEST(BodyFaceBlender, FaceMorphsAndBonesPlayTogether) {
+  FBA_REQUIRE_SHARED();
+  const std::string stream = (test::shared_dir() / "conformance/fba/streams/angry_0.fba").string();
+  const std::string base = (std::filesystem::temp_directory_path() / ("fba_test_body_face_blender_" + std::to_string(::getpid()))).string();
+  const std::string glb = base + ".glb", txt = base + ".txt";
+  const auto ex = test::run_fbaplayer("export '" + stream + "' --body '" + (test::source_dir() / "samples/bodies/makehuman.glb").string() +
+                                      "' -o '" + glb + "'");
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  ASSERT_NE(ex.out.find("morph targets"), std::string::npos) << ex.out;
+  const std::vector<int> frames = {27, 30, 61};
+  int code = -1;
+  const std::string log = run("blender -b --factory-startup -noaudio --python '" + (test::source_dir() / "tests/blender/evaluate.py").string() +
+                                  "' -- '" + glb + "' '" + txt + "' 25 27,30,61",
+                              &code);
+  ASSERT_EQ(code, 0) << log;
+  const auto blender = read_evaluated(txt);
+  std::filesystem::remove(glb);
+  std::filesystem::remove(txt);
+
+  Body body;
+  std::vector<std::string> w;
+  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
+  BodyFaceRig rig;
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok());
+  player::Playback pb;
+  ASSERT_TRUE(pb.open(stream).ok());
+  BodyFaceFrame f = rig.make_frame();
+  FapValues fv;
+  std::int64_t n = 0;
+  double worst = 0.0, lips = 0.0;
+  int compared = 0;
+  while (pb.next(&fv, &n)) {
+    if (std::find(frames.begin(), frames.end(), static_cast<int>(n)) == frames.end()) continue;
+    rig.animate(fv, pb.bap_values(), &f);
+    for (std::size_t m = 0; m < body.meshes.meshes.size(); ++m) {
+      const Mesh& mesh = body.meshes.meshes[m];
+      ASSERT_TRUE(blender.count(mesh.name)) << mesh.name;
+      // Blender keeps the vertices triangles use, in index order.
+      std::set<std::uint32_t> used;
+      for (const auto& t : mesh.triangles) used.insert({t.x, t.y, t.z});
+      const auto& theirs = blender.at(mesh.name).at(static_cast<int>(n));
+      ASSERT_EQ(theirs.size(), used.size()) << mesh.name;
+      std::size_t i = 0;
+      for (std::uint32_t v : used) {
+        worst = std::max(worst, glm::length(theirs[i++] - glm::dvec3(f.positions[m][v])));
+        ++compared;
+      }
+    }
+    // The face moves relative to the skull (the lower lip, 2.3, with the jaw and muscles).
+    const auto& p23 = body.meshes.fps[static_cast<std::size_t>(fp_dense_index({2, 3}))];
+    const glm::dmat4 to_head = glm::inverse(glm::dmat4(f.skinning[static_cast<std::size_t>(rig.skullbase())]));
+    const glm::dvec3 local = glm::dvec3(to_head * glm::dvec4(glm::dvec3(f.positions[static_cast<std::size_t>(p23->mesh)][static_cast<std::size_t>(p23->vertex)]), 1.0));
+    lips = std::max(lips, glm::length(local - glm::dvec3(p23->position)));
+  }
+  std::printf("Blender vs BodyFaceRig: %d vertices, worst %.3g m; lower lip on the head moves up to %.3g m\n", compared, worst, lips);
+  EXPECT_GT(compared, 3 * 13000);
+  EXPECT_LT(worst, 1e-4) << "metres";
+  EXPECT_GT(lips, 2e-3) << "the lower lip moves on the head at the compared frames";
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, BodyBlender, ::testing::Values(".bvh", ".glb"),

@@ -1,6 +1,8 @@
 // Body glTF: the sample body round-trips through write/read; perfumist's
 // skeleton animation exported and read back gives the posed joint rotations
-// within 1e-6 rad; the Khronos validator finds no issue in either file.
+// within 1e-6 rad; the face on the body (angry_0: FAPs and BAPs) exported with
+// its morph targets and face joints reads back as the same body and joint
+// rotations; the Khronos validator finds no issue in any of the files.
 #include <unistd.h>
 
 #include <sys/wait.h>
@@ -14,7 +16,9 @@
 
 #include <gtest/gtest.h>
 
+#include "fba/body/body_face_rig.h"
 #include "fba/body/body_rig.h"
+#include "player/gltf/body_face_export.h"
 #include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
 #include "tests/support/shared_data.h"
@@ -96,6 +100,67 @@ TEST(BodyGltf, RoundTripAndAnimation) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 0) << text;
   EXPECT_NE(text.find("moving.glb: 0 errors, 0 warnings"), std::string::npos) << text;
+  fs::remove_all(dir);
+}
+
+TEST(BodyGltf, FaceOnTheBodyRoundTrip) {
+  FBA_REQUIRE_SHARED();
+  const fs::path dir = fs::temp_directory_path() / ("fba_test_body_gltf_face_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Body body;
+  std::vector<std::string> w;
+  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
+  BodyFaceRig rig;
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok());
+  player::Playback pb;
+  ASSERT_TRUE(pb.open((test::shared_dir() / "conformance/fba/streams/angry_0.fba").string()).ok());
+  player::BodyAnimation anim;
+  anim.frame_rate = pb.frame_rate();
+  player::ExportAnimation keys;
+  BodyFaceFrame frame = rig.make_frame();
+  FapValues fv;
+  std::int64_t n = 0;
+  while (pb.next(&fv, &n)) {
+    rig.animate(fv, pb.bap_values(), &frame);
+    anim.local.push_back(frame.body.local);
+    anim.root.emplace_back(frame.body.world[0][3]);
+    keys.poses.push_back(frame.face.pose);
+  }
+  player::BodyFaceGltf face;
+  ASSERT_TRUE(player::body_face_gltf(rig, keys, &face).ok());
+  std::size_t targets = 0;
+  for (const auto& t : face.targets) targets += t.size();
+  EXPECT_GT(targets, 50u) << "the face rig's fields as morph targets";
+  ASSERT_EQ(face.joints.size(), 3u);
+  const std::string path = (dir / "face.glb").string();
+  ASSERT_TRUE(player::write_gltf_body(body, path, &anim, &face).ok());
+  // The body reads back (face joints skipped, their weights folded into skullbase / the eyeballs).
+  Body back;
+  const Status s = player::read_gltf_body(path, &back, &w);
+  ASSERT_TRUE(s.ok()) << s.message;
+  ASSERT_EQ(back.joints.size(), body.joints.size());
+  for (std::size_t m = 0; m < body.meshes.meshes.size(); ++m) EXPECT_EQ(back.meshes.meshes[m].positions, body.meshes.meshes[m].positions);
+  for (int d = 0; d < kNumFeaturePoints; ++d) EXPECT_EQ(back.meshes.fps[static_cast<std::size_t>(d)].has_value(), body.meshes.fps[static_cast<std::size_t>(d)].has_value());
+  // Joint rotations (skullbase with the FAP head rotation) read back within 1e-6 rad.
+  player::BodyAnimation read;
+  const Status rs = player::read_gltf_body_animation(path, body, &read);
+  ASSERT_TRUE(rs.ok()) << rs.message;
+  ASSERT_EQ(read.local.size(), anim.local.size());
+  double worst = 0.0, head = 0.0;
+  const std::size_t skull = static_cast<std::size_t>(body.find_joint("skullbase"));
+  for (std::size_t f = 0; f < anim.local.size(); ++f) {
+    for (std::size_t j = 0; j < body.joints.size(); ++j) worst = std::max(worst, angle_between(anim.local[f][j], read.local[f][j]));
+    head = std::max(head, angle_between(read.local[f][skull], glm::quat(1, 0, 0, 0)));
+  }
+  EXPECT_LT(worst, 1e-6) << "rad";
+  EXPECT_GT(head, 0.3) << "angry_0 turns the head (FAPs 48-50) by more than 0.3 rad on skullbase";
+  const fs::path script = test::source_dir() / "tests/gltf_validator/validate.js";
+  const std::string log = (dir / "validator.log").string();
+  const int rc = std::system(("node '" + script.string() + "' '" + path + "' > '" + log + "' 2>&1").c_str());
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 0) << text;
+  EXPECT_NE(text.find("face.glb: 0 errors, 0 warnings"), std::string::npos) << text;
   fs::remove_all(dir);
 }
 
