@@ -1,13 +1,17 @@
 // Body benchmarks: one BAP frame -> posed skeleton (69 joints) -> skinned
 // positions of the sample body (13 380 skin vertices + eyes, teeth, tongue),
 // and rendering the body at 512x512. Frames are the real perfumist_basicMotion
-// stream's, cycled.
+// stream's, cycled. Face + body together: one FAP + BAP frame of angry_0 (both
+// parts) -> the head's muscle rig, then the merged skin of the whole body
+// (fba/body/body_face_rig.h), and the head's face rig alone for comparison.
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "fba/body/body_face_rig.h"
 #include "fba/body/body_rig.h"
+#include "fba/mapping/animate.h"
 #include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
 #include "player/render/body_view.h"
@@ -37,6 +41,63 @@ const Fixture& fixture() {
   static const Fixture f;
   return f;
 }
+
+// angry_0's FAP + BAP frames.
+struct FaceBodyFrames {
+  std::vector<FapValues> faps;
+  std::vector<BapValues> baps;
+  FaceBodyFrames() {
+    player::Playback pb;
+    if (pb.open(std::string(FBA_SHARED_DIR) + "/conformance/fba/streams/angry_0.fba").ok()) {
+      FapValues fv;
+      std::int64_t n = 0;
+      while (pb.next(&fv, &n)) faps.push_back(fv), baps.push_back(pb.bap_values());
+    }
+    if (faps.empty()) faps.emplace_back(), baps.push_back(BapValues{});
+  }
+};
+
+const FaceBodyFrames& face_body_frames() {
+  static const FaceBodyFrames f;
+  return f;
+}
+
+void BM_BodyFaceFrame(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FaceBodyFrames& fb = face_body_frames();
+  BodyFaceRig rig;
+  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok()) {
+    state.SkipWithError("cannot build the face on samples/bodies/makehuman.glb");
+    return;
+  }
+  BodyFaceFrame frame = rig.make_frame();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % fb.faps.size();
+    rig.animate(fb.faps[k], fb.baps[k], &frame);
+    benchmark::DoNotOptimize(frame.positions[0].data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BodyFaceFrame)->Unit(benchmark::kMicrosecond);
+
+void BM_HeadFaceRigOnly(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FaceBodyFrames& fb = face_body_frames();
+  BodyFaceRig rig;
+  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok()) {
+    state.SkipWithError("cannot build the face on samples/bodies/makehuman.glb");
+    return;
+  }
+  RigFrame frame = make_frame(rig.face_rig());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    animate(rig.face_rig(), fb.faps[i++ % fb.faps.size()], &frame);
+    benchmark::DoNotOptimize(frame.positions[0].data());
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HeadFaceRigOnly)->Unit(benchmark::kMicrosecond);
 
 void BM_BodyPoseAndSkin(benchmark::State& state) {
   const Fixture& f = fixture();
