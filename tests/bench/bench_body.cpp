@@ -62,14 +62,22 @@ const FaceBodyFrames& face_body_frames() {
   return f;
 }
 
+// The face on the sample body, or null (the benchmark is marked skipped with an error).
+const BodyFaceRig* face_rig(benchmark::State& state) {
+  static BodyFaceRig rig;
+  static const Status built = fixture().loaded.ok()
+                                  ? rig.init(fixture().body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage))
+                                  : fixture().loaded;
+  if (built.ok()) return &rig;
+  state.SkipWithError("cannot build the face on samples/bodies/makehuman.glb");
+  return nullptr;
+}
+
 void BM_BodyFaceFrame(benchmark::State& state) {
-  const Fixture& f = fixture();
   const FaceBodyFrames& fb = face_body_frames();
-  BodyFaceRig rig;
-  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok()) {
-    state.SkipWithError("cannot build the face on samples/bodies/makehuman.glb");
-    return;
-  }
+  const BodyFaceRig* r = face_rig(state);
+  if (!r) return;
+  const BodyFaceRig& rig = *r;
   BodyFaceFrame frame = rig.make_frame();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -82,13 +90,10 @@ void BM_BodyFaceFrame(benchmark::State& state) {
 BENCHMARK(BM_BodyFaceFrame)->Unit(benchmark::kMicrosecond);
 
 void BM_HeadFaceRigOnly(benchmark::State& state) {
-  const Fixture& f = fixture();
   const FaceBodyFrames& fb = face_body_frames();
-  BodyFaceRig rig;
-  if (!f.loaded.ok() || !rig.init(f.body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok()) {
-    state.SkipWithError("cannot build the face on samples/bodies/makehuman.glb");
-    return;
-  }
+  const BodyFaceRig* r = face_rig(state);
+  if (!r) return;
+  const BodyFaceRig& rig = *r;
   RigFrame frame = make_frame(rig.face_rig());
   std::size_t i = 0;
   for (auto _ : state) {
