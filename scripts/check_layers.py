@@ -19,7 +19,7 @@ import sys
 FBA = ["fba/standard", "fba/face", "fba/muscles", "fba/rig", "fba/mapping", "fba/eval"]
 # folder -> the other project folders it may include.
 LAYERS = {FBA[i]: FBA[:i] for i in range(len(FBA))}
-LAYERS["fba/body"] = ["fba/standard", "fba/face"]
+LAYERS["fba/body"] = ["fba/standard", "fba/face", "fba/rig", "fba/mapping"]  # the face on the body runs build_rig
 LAYERS["codec"] = ["fba/standard"]
 _core = FBA + ["fba/body", "codec"]
 LAYERS["player/render"] = _core

@@ -13,6 +13,7 @@
 
 #include "codec/atomic_file.h"
 #include "player/gltf/gltf_writer.h"
+#include "player/io/gltf_model.h"
 
 namespace fba::player {
 namespace {
@@ -267,6 +268,7 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   scene.extras = tg::Value(sextras);
   w.model.scenes.push_back(scene);
   w.model.defaultScene = 0;
+  if (w.over_budget()) return Status::error(Errc::kOutOfRange, path + ": the body needs more than 2 GiB of glTF buffer");
   std::vector<std::uint8_t> bytes;
   if (Status s = serialise_gltf(w, std::filesystem::path(path).extension() != ".gltf", &bytes); !s.ok())
     return Status::error(s.code, path + ": " + s.message);

@@ -31,6 +31,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "fba/body/body.h"
+#include "player/gltf/body_face_export.h"  // BodyFaceGltf
 #include "fba/standard/status.h"
 
 namespace fba::player {
@@ -46,39 +47,13 @@ struct BodyAnimation {
   std::vector<glm::vec3> root;                 // [frame]: the root joint's position (metres)
 };
 
-// The face on the body (fba/body/body_face_rig.h) as written with it:
-// three more skin joints (the face rig's jaw and eyes: nodes named "jaw",
-// "eye_l", "eye_r", children of their body joint, translation = pivot - parent
-// centre, inverse bind T(-pivot), extras.mpeg4 = {"face_joint": true, "pivot"}),
-// the merged skin weights, morph targets per mesh (POSITION deltas at listed
-// vertices, sparse; names in extras.targetNames, field and scale in
-// extras.mpeg4.targets as player/gltf/gltf_export.h writes them) and their keys.
-struct BodyFaceGltf {
-  struct Joint {
-    std::string name;
-    int parent = -1;        // body joint
-    glm::vec3 pivot{0.0f};  // metres
-  };
-  struct Target {
-    std::string name, field;
-    double scale = 1.0;                  // field weight = scale x target weight
-    std::vector<std::uint32_t> vertices;  // ascending, unique
-    std::vector<glm::vec3> deltas;        // metres per unit target weight
-  };
-  std::vector<Joint> joints;                           // skin joints after the body's
-  std::vector<SkinWeights> skin;                       // per body mesh, indices into body joints then `joints`
-  std::vector<std::vector<Target>> targets;            // per body mesh
-  std::vector<std::vector<std::vector<float>>> weights;  // [frame][mesh][target], in [0, 1]
-  std::vector<std::vector<glm::quat>> rotation;        // [frame][face joint]: local rotation
-  std::vector<std::vector<glm::vec3>> translation;     // [frame][face joint]: added to the rest translation
-};
-
 // Writes atomically (on the glTF writer core, player/gltf/gltf_writer.h),
 // with `animation` (optional) as glTF animation 0 "bap": one LINEAR rotation
 // channel per joint that ever turns and one translation channel for the root
 // (key times in seconds, one per frame), so a glTF client shows the body as
 // fbaplayer render does; with `face`, the face joints' rotation/translation
-// channels (those that move) and each mesh's morph weights too.
+// channels (those that move) and each mesh's morph weights too (BodyFaceGltf,
+// player/gltf/body_face_export.h).
 // Errors: kInvalidArgument (body fails check_body, animation or face sizes), kIoError.
 Status write_gltf_body(const Body& body, const std::string& path, const BodyAnimation* animation = nullptr,
                        const BodyFaceGltf* face = nullptr);
