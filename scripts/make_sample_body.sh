@@ -15,9 +15,14 @@ out=samples/bodies
 [ -d "$src" ] || { echo "error: $src not found" >&2; exit 1; }
 mkdir -p "$out"
 
-# Import (re-posed from MakeHuman's A-pose to the H-Anim neutral posture), write the .glb,
+# Import (re-posed from MakeHuman's A-pose to the H-Anim neutral posture), place the head's
+# feature points by geometry (fba/body/body_head.h: eyes opened, mouth cut), write the .glb,
 # keep the listing (skeleton, joints the body lacks, re-pose notes).
-"$player" body "$src" --write "$out/makehuman.glb" > "$out/makehuman.txt"
+"$player" body "$src" --place --write "$out/makehuman.glb" > "$out/makehuman.txt"
+# The head as a face with its feature points drawn (placement check).
+"$player" body "$out/makehuman.glb" --head "$out/makehuman-head.glb" > /dev/null
+"$player" face "$out/makehuman-head.glb" --fp-image "$out/makehuman-fp.png" --size 900 > /dev/null
+rm -f "$out/makehuman-head.glb"
 install -m 644 "$src/LICENSE.ASSETS.md" "$out/makehuman.LICENSE.md"
 
 cat > "$out/NOTICE" <<'NOTE'
@@ -34,6 +39,13 @@ makehuman.glb  from shared/data/bodies/makehuman (MakeHuman 1.x base mesh hm08, 
                Re-posed from MakeHuman's A-pose to the H-Anim neutral posture (arms
                down, palms facing the thighs; arms 8 degrees out so the hands clear
                the thighs), which is the bind pose: all-zero BAPs show it.
-makehuman.txt  the command's listing (joints, centres, joints the body lacks).
+               The head's MPEG-4 feature points are placed by geometry
+               (fba/body/body_head.h: the eye sockets hidden behind the eyeballs
+               opened, the stomion on the outer lip profile, the rest by
+               fba/face/fp_placement, the lips cut apart along the mouth line) and
+               stored in the meshes' and scene's extras.mpeg4.feature_points.
+makehuman.txt  the command's listing (joints, centres, joints the body lacks, the
+               FPs with the rule that placed each).
+makehuman-fp.png  the head (fbaplayer body --head) with its feature points drawn.
 NOTE
 echo "wrote $out"
