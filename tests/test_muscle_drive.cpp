@@ -11,13 +11,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <algorithm>
+#include <glm/geometric.hpp>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "fba/eval/fap_fidelity.h"
+#include "fba/mapping/animate.h"
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
 #include "tests/support/eval_faces.h"
@@ -95,10 +98,11 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) {
 
 // Muscle-driven (FAP, sign) rows per face after issue 15's first step (the lip
 // corners: smile 12/13/59/60 +, frown 12/13/59/60 -, by zygomaticus major and
-// depressor anguli oris on every face; the lids on MediaPipe and cgal-head);
+// depressor anguli oris on every face; the lids on every face, Song's since
+// fba/muscles/eyelid_closure.h);
 // before: Song 11, MediaPipe 25, cgal-head 12 of 49 (muscle_share.py). A
 // ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 19}, {"mediapipe", 33}, {"cgal-head", 20}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 23}, {"mediapipe", 33}, {"cgal-head", 20}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the
@@ -141,6 +145,90 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
   std::printf("%s: %d/%d (FAP, sign) muscle-driven; not yet:%s\n", GetParam().c_str(), driven, total, low.c_str());
   EXPECT_EQ(total, 49);
   EXPECT_GE(driven, kMuscleDrivenFloor.at(GetParam())) << "not muscle-driven:" << low;
+}
+
+// A blink closes the eye (issue 15: the orbicularis oculi halves close the lids
+// until 3.1 meets 3.3, with the eyeball covered): FAPs 19-22 at the values that
+// make the lid FPs meet (19 + 21 = 1024 IRISD, the upper lid travelling 70%)
+// cover the eyeball along the whole opening, not only at the FPs, without the
+// fold limiter stepping in. Seen from the front (rays along +Z, the view of the
+// renders), an eyeball vertex facing the viewer is covered when a skin triangle
+// lies in front of it. In the neutral pose many are uncovered (Song: 19 of 51
+// per eye; the check can fail: on main, where Song's lids were deformer-driven,
+// the blink showed the eyeball's white along the opening); after the blink at
+// most 10% may be (measured: 3 and 2 of 51, on the line where the margins meet).
+// Faces without eyeball meshes (MediaPipe, cgal-head) check the limiter only.
+int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm::vec3>>& pos, int eye, int* facing) {
+  const std::vector<glm::vec3>& e = pos[eye];
+  const std::vector<glm::vec3>& sk = pos[rig.skin_mesh];
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const glm::vec3& q : e) {
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  // Skin triangles whose front-view box overlaps the eyeball's.
+  std::vector<glm::uvec3> near;
+  for (const glm::uvec3& t : rig.triangles[rig.skin_mesh]) {
+    const glm::vec3 a = sk[t.x], b = sk[t.y], c = sk[t.z];
+    if (std::max({a.x, b.x, c.x}) < lo.x || std::min({a.x, b.x, c.x}) > hi.x) continue;
+    if (std::max({a.y, b.y, c.y}) < lo.y || std::min({a.y, b.y, c.y}) > hi.y) continue;
+    near.push_back(t);
+  }
+  int uncovered = 0;
+  *facing = 0;
+  for (const glm::vec3& q : e) {
+    const glm::vec3 n = q - centre;
+    if (!(n.z > 0.5f * glm::length(n))) continue;  // facing the viewer
+    ++*facing;
+    bool covered = false;
+    for (const glm::uvec3& t : near) {
+      const glm::dvec2 a(sk[t.x]), b(sk[t.y]), c(sk[t.z]), p(q);
+      const double d = (b.y - c.y) * (a.x - c.x) + (c.x - b.x) * (a.y - c.y);
+      if (!(std::abs(d) > 0.0)) continue;
+      const double l1 = ((b.y - c.y) * (p.x - c.x) + (c.x - b.x) * (p.y - c.y)) / d;
+      const double l2 = ((c.y - a.y) * (p.x - c.x) + (a.x - c.x) * (p.y - c.y)) / d;
+      const double l3 = 1.0 - l1 - l2;
+      if (l1 < 0 || l2 < 0 || l3 < 0) continue;
+      const double z = l1 * sk[t.x].z + l2 * sk[t.y].z + l3 * sk[t.z].z;
+      if (z > q.z) {
+        covered = true;
+        break;
+      }
+    }
+    if (!covered) {
+      ++uncovered;
+      if (std::getenv("FBA_BLINK_DEBUG")) std::printf("  uncovered eyeball vertex (%.2f %.2f %.2f)\n", q.x, q.y, q.z);
+    }
+  }
+  return uncovered;
+}
+
+TEST_P(MuscleDrive, BlinkCoversTheEyeballs) {
+  Face face;
+  ASSERT_TRUE(eval::load_sample_face(FBA_SOURCE_DIR, GetParam(), &face));
+  Rig rig;
+  ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+  FapValues values;
+  values.value[19 - 1] = values.value[20 - 1] = 717;
+  values.value[21 - 1] = values.value[22 - 1] = 307;
+  RigFrame frame = make_frame(rig);
+  animate(rig, values, &frame);
+  EXPECT_EQ(frame.fold.fields_limited, 0) << "the limiter scaled the blink back to " << frame.fold.min_scale;
+  for (const MeshRole role : {MeshRole::kEyeLeft, MeshRole::kEyeRight}) {
+    const int eye = face.find_mesh(role);
+    if (eye < 0) {
+      std::printf("%s: no eyeball mesh (role %d), coverage not measured\n", GetParam().c_str(), static_cast<int>(role));
+      continue;
+    }
+    int facing0 = 0, facing = 0;
+    const int open0 = uncovered_eyeball_vertices(rig, rig.neutral, eye, &facing0);
+    const int open = uncovered_eyeball_vertices(rig, frame.positions, eye, &facing);
+    std::printf("%s %s: eyeball vertices facing the viewer uncovered: neutral %d of %d, blink %d\n",
+                GetParam().c_str(), face.meshes[eye].name.c_str(), open0, facing0, open);
+    EXPECT_GT(open0, facing0 / 10) << "the neutral eye should be open";
+    EXPECT_LE(open, facing / 10) << face.meshes[eye].name;
+  }
 }
 
 // The goal of issue 15 (not met yet: see the ratchet above and README "Known gaps").

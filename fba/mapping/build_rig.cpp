@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "fba/mapping/fap_mapping.h"
+#include "fba/muscles/eyelid_closure.h"
 #include "fba/rig/skin_binding.h"
 
 namespace fba {
@@ -227,6 +228,14 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
     } else {
       const bool split = def.cut == ZoneCut::kEyelids;
       const SphincterMuscle sm = make_sphincter_muscle(k[0], k[1], k[2]);
+      // The eye opening the halves close (fba/muscles/eyelid_closure.h): corners and lid FPs.
+      const bool left_eye = def.side == Side::kLeft;
+      const FpId eye_fps[4] = {left_eye ? FpId{3, 7} : FpId{3, 12}, left_eye ? FpId{3, 11} : FpId{3, 8},
+                               left_eye ? FpId{3, 1} : FpId{3, 2}, left_eye ? FpId{3, 3} : FpId{3, 4}};
+      bool have_eye = split;
+      for (FpId id : eye_fps) have_eye = have_eye && face.has_fp(id);
+      if (split && !have_eye)
+        rig.notes.push_back(std::string(def.name) + ": no eye corners or lid FPs, Waters' radial pull closes the lids");
       for (SphincterHalf half : split ? std::vector<SphincterHalf>{SphincterHalf::kUpper, SphincterHalf::kLower}
                                       : std::vector<SphincterHalf>{SphincterHalf::kWhole}) {
         MuscleInstance inst;
@@ -247,16 +256,30 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         f.muscle = mi;
         FieldPart part;
         part.mesh = rig.skin_mesh;
+        EyelidMargin margin;
+        if (have_eye && half != SphincterHalf::kWhole)
+          margin = make_eyelid_margin(face.fp_position(eye_fps[0]), face.fp_position(eye_fps[1]),
+                                      face.fp_position(eye_fps[half == SphincterHalf::kUpper ? 2 : 3]));
+        const bool lid_model = margin.half_width > 0.0 && margin.height > 0.0;
+        if (have_eye && half != SphincterHalf::kWhole && !lid_model)
+          rig.notes.push_back(f.name + ": lid FP not between the eye corners, Waters' radial pull closes the lid");
         for (std::uint32_t v : compute_zone(skin, rig.skin_topology, rig.regions, sm, half, def.cut, def.side)) {
-          // The zone tells the halves apart (by the lid labels when the face has them).
-          const glm::dvec3 d = displacement(sm, glm::dvec3(skin.positions[v]), SphincterHalf::kWhole);
+          // The zone tells the halves apart (by the lid labels when the face has them);
+          // a lid half closes its lid across the eye (fba/muscles/eyelid_closure.h).
+          const glm::dvec3 p(skin.positions[v]);
+          const glm::dvec3 d = lid_model ? lid_closing_displacement(sm, margin, p) : displacement(sm, p, SphincterHalf::kWhole);
           if (glm::length(d) <= 0.0) continue;
           part.vertices.push_back(v);
           part.deltas.push_back(glm::vec3(d));
         }
         if (part.vertices.empty()) rig.notes.push_back(f.name + ": empty zone");
-        relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, full_contraction(sm),
-                          kFoldMargin, kFoldIterations, &part.deltas);
+        // A lid half is shaped for closing the eye alone (its FP crossing the
+        // whole opening, FAP 19 at 1024 IRISD), more than a quarter of b.
+        double full_sm = full_contraction(sm);
+        if (lid_model)
+          full_sm = std::max(full_sm, glm::length(glm::dvec3(face.fp_position(eye_fps[2]) - face.fp_position(eye_fps[3]))));
+        relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices, full_sm, kFoldMargin,
+                          kFoldIterations, &part.deltas);
         f.parts.push_back(std::move(part));
         inst.field = static_cast<int>(rig.fields.size());
         add_field(&rig, std::move(f));

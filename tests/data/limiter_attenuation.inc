@@ -12,10 +12,19 @@
 // corner fields engage the limiter more on real streams (MediaPipe, cgal-head)
 // and cgal-head angry_0 folds up to 5 small triangles (plain geometry) in 10
 // frames: a known regression, bounds raised on purpose (README "Known gaps").
+// Re-measured after the eyelids became muscle-driven (upperface, issue 15:
+// fba/muscles/eyelid_closure.h): lowered where the lids no longer engage the
+// limiter; two bounds raised, both on frames that push a lid past the other:
+// Song headmotion_long least 0.4096 -> 0.3277 (frames 19-20: FAP 19 = 1833,
+// 170% of its range, 22 = 1534; the upper lid crosses the eye line by 2.5x its
+// height and folds the socket-side lid strips, the limiter takes one more
+// step), cgal-head headmotion_long plain folds 1 -> 9 frames (FAP 19 >= 1164,
+// over 100% of the range: the left upper lid passes its inner corner and folds
+// one tiny triangle there, v541-v500-v499, that the limiter does not test).
     {"cgal-head", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"cgal-head", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"cgal-head", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"cgal-head", "angry_0.fap", 0.2157, 0.4096, 10},  // limited 22 of 102 frames; plain folds: worst 5 head:5 (frame 62)
+    {"cgal-head", "angry_0.fap", 0.0490, 0.8000, 0},  // limited 5 of 102 frames; plain folds: worst 0
     {"cgal-head", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"cgal-head", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"cgal-head", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
@@ -26,10 +35,10 @@
     {"cgal-head", "expression sadness", 0.0000, 1.0000, 0},
     {"cgal-head", "expression surprise", 0.0000, 1.0000, 0},
     {"cgal-head", "fear.fap", 0.0561, 0.8000, 1},  // limited 6 of 107 frames; plain folds: worst 1 head:1 (frame 74)
-    {"cgal-head", "headmotion_long.fap", 0.0799, 0.2097, 1},  // limited 180 of 2253 frames; plain folds: worst 1 head:1 (frame 1239)
+    {"cgal-head", "headmotion_long.fap", 0.0617, 0.4096, 9},  // limited 139 of 2253 frames; plain folds: worst 1 head:1 (frame 473)
     {"cgal-head", "interpolation_emot.fap", 0.6696, 0.4096, 0},  // limited 150 of 224 frames; plain folds: worst 0
     {"cgal-head", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"cgal-head", "partial_0.fap", 0.0650, 0.4096, 0},  // limited 8 of 123 frames; plain folds: worst 0
+    {"cgal-head", "partial_0.fap", 0.0081, 0.8000, 0},  // limited 1 of 123 frames; plain folds: worst 0
     {"cgal-head", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
     {"cgal-head", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
     {"cgal-head", "viseme CH", 0.0000, 1.0000, 0},
@@ -50,7 +59,7 @@
     {"mediapipe", "7_basic_emotion.fap", 0.0000, 1.0000, 0},  // limited 0 of 7 frames; plain folds: worst 0
     {"mediapipe", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"mediapipe", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"mediapipe", "angry_0.fap", 0.1471, 0.5120, 0},  // limited 15 of 102 frames; plain folds: worst 0
+    {"mediapipe", "angry_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 102 frames; plain folds: worst 0
     {"mediapipe", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"mediapipe", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"mediapipe", "basic_emotion.fap", 0.0000, 1.0000, 0},  // limited 0 of 13 frames; plain folds: worst 0
@@ -61,10 +70,10 @@
     {"mediapipe", "expression sadness", 0.0000, 1.0000, 0},
     {"mediapipe", "expression surprise", 0.0000, 1.0000, 0},
     {"mediapipe", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
-    {"mediapipe", "headmotion_long.fap", 0.0786, 0.2621, 1},  // limited 177 of 2253 frames; plain folds: worst 1 canonical_face_model:1 (frame 476)
-    {"mediapipe", "interpolation_emot.fap", 0.5625, 0.5120, 0},  // limited 126 of 224 frames; plain folds: worst 0
+    {"mediapipe", "headmotion_long.fap", 0.0000, 1.0000, 0},  // limited 0 of 2253 frames; plain folds: worst 0
+    {"mediapipe", "interpolation_emot.fap", 0.5268, 0.5120, 0},  // limited 118 of 224 frames; plain folds: worst 0
     {"mediapipe", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"mediapipe", "partial_0.fap", 0.0488, 0.5120, 0},  // limited 6 of 123 frames; plain folds: worst 0
+    {"mediapipe", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
     {"mediapipe", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
     {"mediapipe", "thinking_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 116 frames; plain folds: worst 0
     {"mediapipe", "viseme CH", 0.0000, 1.0000, 0},
@@ -85,7 +94,7 @@
     {"song", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"song", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"song", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"song", "angry_0.fap", 0.0490, 0.8000, 5},  // limited 5 of 102 frames; plain folds: worst 2 song_eyeblow_upper:2 (frame 70)
+    {"song", "angry_0.fap", 0.0000, 1.0000, 4},  // limited 0 of 102 frames; plain folds: worst 2 song_head:1 song_eyeblow_upper:1 (frame 70)
     {"song", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"song", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"song", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
@@ -96,7 +105,7 @@
     {"song", "expression sadness", 0.0000, 1.0000, 0},
     {"song", "expression surprise", 0.0000, 1.0000, 0},
     {"song", "fear.fap", 0.5234, 0.6400, 12},  // limited 56 of 107 frames; plain folds: worst 2 song_head:2 (frame 15)
-    {"song", "headmotion_long.fap", 0.0617, 0.4096, 1},  // limited 139 of 2253 frames; plain folds: worst 1 song_head:1 (frame 754)
+    {"song", "headmotion_long.fap", 0.0617, 0.3277, 0},  // limited 139 of 2253 frames; plain folds: worst 0
     {"song", "interpolation_emot.fap", 0.6562, 0.3277, 0},  // limited 147 of 224 frames; plain folds: worst 0
     {"song", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
     {"song", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
