@@ -99,10 +99,11 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) {
 // Muscle-driven (FAP, sign) rows per face after issue 15's first step (the lip
 // corners: smile 12/13/59/60 +, frown 12/13/59/60 -, by zygomaticus major and
 // depressor anguli oris on every face; the lids on every face, Song's since
-// fba/muscles/eyelid_closure.h);
+// fba/muscles/eyelid_closure.h; lift_cheek 41/42 + by Cheek Sup as the cheek
+// raiser, fba/muscles/muscle_table.cpp);
 // before: Song 11, MediaPipe 25, cgal-head 12 of 49 (muscle_share.py). A
 // ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 23}, {"mediapipe", 33}, {"cgal-head", 20}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 25}, {"mediapipe", 35}, {"cgal-head", 22}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the

@@ -215,9 +215,37 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         if (zone_max > 0.0 && across_max > 0.0)
           carry_field_across_commissure(skin, rig.skin_topology, rig.regions, other, across, across_deltas,
                                         full * across_max / zone_max, &part.vertices, &part.deltas);
+        double fade_width = approach * full * cut_max / zone_max;
+        // A cheek muscle pulling its insertion towards the lower lid (the
+        // cheek raiser, Cheek Sup: FAPs 41/42) fades over the whole skin
+        // between its insertion and that cut, so the lifted cheek compresses
+        // evenly below the lid instead of in the ring of triangles next to it
+        // (the analytic field near AP, beside the lid, is small, so the width
+        // above is a fraction of that gap).
+        if (def.cut == ZoneCut::kBelowEyes && zone_max > 0.0 && cut_max > 0.0 && !part.vertices.empty()) {
+          glm::dvec3 centroid(0.0);
+          for (std::uint32_t v : cut) centroid += glm::dvec3(skin.positions[v]);
+          centroid /= static_cast<double>(cut.size());
+          const glm::dvec3 to_cut = centroid - k[1], pull = k[0] - k[1];
+          const bool towards = glm::length(to_cut) > 0.0 && glm::length(pull) > 0.0 &&
+                               glm::dot(glm::normalize(to_cut), glm::normalize(pull)) > 0.5;
+          if (towards) {
+            std::vector<std::uint32_t> seeds;
+            for (std::uint32_t v : cut) seeds.push_back(rig.skin_topology.canon(v));
+            std::vector<char> in_c(skin.positions.size(), 0);
+            for (std::uint32_t v : part.vertices) in_c[rig.skin_topology.canon(v)] = 1;
+            const std::vector<double> g = geodesic_distances(skin, rig.skin_topology, in_c, seeds,
+                                                             std::numeric_limits<double>::infinity());
+            std::uint32_t ip = part.vertices[0];
+            for (std::uint32_t v : part.vertices)
+              if (glm::length(glm::dvec3(skin.positions[v]) - k[1]) < glm::length(glm::dvec3(skin.positions[ip]) - k[1]))
+                ip = v;
+            const double to_ip = g[rig.skin_topology.canon(ip)];
+            if (std::isfinite(to_ip)) fade_width = std::max(fade_width, to_ip);
+          }
+        }
         if (zone_max > 0.0 && cut_max > 0.0)
-          fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, approach * full * cut_max / zone_max,
-                             &part.deltas);
+          fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, fade_width, &part.deltas);
       }
       relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
                         full_contraction(inst.linear), kFoldMargin, kFoldIterations, &part.deltas);

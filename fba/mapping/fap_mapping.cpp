@@ -80,8 +80,8 @@ const std::array<FapRule, kNumFaps> kFapRules = {{
   {38, "corrugator_supercilii_r", "deformer"},
   {39, "cheek_center_l+cheek_inf_l", "deformer"},              // puff_l_cheek: the paper's cheek muscles
   {40, "cheek_center_r+cheek_inf_r", "deformer"},
-  {41, "cheek_sup_l", ""},                                     // lift_l_cheek (unidirectional)
-  {42, "cheek_sup_r", ""},
+  {41, "cheek_sup_l", "deformer"},                             // lift_l_cheek (unidirectional; streams send < 0 too:
+  {42, "cheek_sup_r", "deformer"},                             // a muscle does not push, the deformer lowers the cheek)
   {43, "tongue", ""}, {44, "tongue", ""}, {45, "tongue", ""}, {46, "tongue", ""},  // tongue mesh deformers
   {47, "tongue", ""},                                          // tongue_roll: a bending field
   {48, "head", ""}, {49, "head", ""}, {50, "head", ""},        // head pitch, yaw, roll about 7.1
@@ -928,7 +928,7 @@ Status calibrate_fap_mapping(const Face& face, const RigOptions& options, Rig* r
     const bool pos_ok = b.calibrate_side(info.fp, axis_index, target, pos_rule == "tongue" ? "deformer" : pos_rule,
                                          amplitude, fold_free_counts(n, +1), &drive.positive, &why_pos);
     bool neg_ok = false;
-    if (!info.unidirectional && !neg_rule.empty())
+    if (!neg_rule.empty())
       neg_ok = b.calibrate_side(info.fp, axis_index, target_neg, neg_rule, amplitude, fold_free_counts(n, -1),
                                 &drive.negative, &why_neg);
     else if (pos_ok) {

@@ -99,8 +99,14 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   row("cheek_inf_l").key = {kKInfL, P(5, 1), P(2, 11)};
   row("cheek_center_r").key = {kKInfR, P(5, 2), P(2, 14)};
   row("cheek_center_l").key = {kKInfL, P(5, 1), P(2, 13)};
-  row("cheek_sup_r").key = {kKSupR, P(5, 2) + (P(5, 4) - P(5, 2)) / 2, P(5, 4)};
-  row("cheek_sup_l").key = {kKSupL, P(5, 1) + (P(5, 3) - P(5, 1)) / 2, P(5, 3)};
+  // Cheek Sup serves lift_cheek (FAPs 41/42: the cheekbone FP 5.3/5.4 rises).
+  // With its attachment at K (beside 5.1, below 5.3) it pulled 5.3 down
+  // (cosine -0.91 on Song). Corrected as the cheek raiser (the orbital
+  // orbicularis oculi lifting the cheek towards the eye): attachment above the
+  // cheekbone FP, continuing the cheek line 5.1 -> 5.3 by its length, insertion
+  // at 5.3, reference halfway down to 5.1 (the moved cheek).
+  row("cheek_sup_r").key = {P(5, 4) + (P(5, 4) - P(5, 2)), P(5, 4), P(5, 4) + (P(5, 2) - P(5, 4)) / 2};
+  row("cheek_sup_l").key = {P(5, 3) + (P(5, 3) - P(5, 1)), P(5, 3), P(5, 3) + (P(5, 1) - P(5, 3)) / 2};
   // Orbicularis oculi: the printed epicentre, midway between the eye corners,
   // lies deep in the socket on faces whose corners are the eye loop's x
   // extremes (Song: 9 mm behind the lid margins), so the lids were pulled into
