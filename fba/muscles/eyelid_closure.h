@@ -1,4 +1,4 @@
-// How a half of the orbicularis oculi closes its lid: the lid margin slides
+// How a half of the orbicularis oculi closes its lid (docs/muscles.md): the lid margin slides
 // across the eye to meet the other lid along its whole length, and the lid
 // corners stay.
 //
