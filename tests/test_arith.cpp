@@ -97,6 +97,42 @@ TEST(ArithModel, MatchesTheReferenceModelExactly) {
   }
 }
 
+// init() clears only what the updates wrote (arith_model.cpp): one model
+// re-initialised to other sizes, after any number of updates and halvings,
+// must equal a fresh reference model every time (every cumul, every find).
+TEST(ArithModel, ReinitIsAFreshModel) {
+  FBA_RANDOM_SEED(seed);
+  std::mt19937 rng(seed);
+  ArithModel m;
+  int halvings = 0;
+  for (int round = 0; round < 60; ++round) {
+    const int n = round % 5 == 0 ? 3721 : 1 + static_cast<int>(rng() % (round % 2 ? 40 : 3721));
+    m.init(n);
+    ReferenceModel ref(n);
+    const int updates = static_cast<int>(rng() % (round % 3 == 0 ? 30000 : 50));
+    for (int i = 0; i < updates; ++i) {
+      const int sym = rng() % 4 ? static_cast<int>(rng() % (1 + n / 50)) : static_cast<int>(rng() % n);
+      if (ref.cumul[0] == ArithModel::kMaxFrequency) ++halvings;
+      m.update(sym);
+      ref.update(sym);
+    }
+    ASSERT_EQ(m.size(), n);
+    ASSERT_EQ(m.total(), static_cast<std::uint32_t>(ref.cumul[0])) << "seed " << seed << " round " << round;
+    for (int j = 0; j <= n; ++j)
+      ASSERT_EQ(m.cumul(j), static_cast<std::uint32_t>(ref.cumul[j]))
+          << "rerun with FBA_SEED=" << seed << ": round " << round << " n " << n << " j " << j;
+    for (int j = 0; j < n; ++j) ASSERT_EQ(m.freq(j), static_cast<std::uint32_t>(ref.freq[j]));
+    for (std::uint32_t cum = 0; cum < m.total(); cum += 1 + m.total() / 300) {
+      std::uint32_t cs = 0;
+      const int s = m.find(cum, &cs);
+      ASSERT_LE(static_cast<std::uint32_t>(ref.cumul[s + 1]), cum) << "seed " << seed << " round " << round;
+      ASSERT_LT(cum, static_cast<std::uint32_t>(ref.cumul[s]));
+      ASSERT_EQ(cs, static_cast<std::uint32_t>(ref.cumul[s]));
+    }
+  }
+  EXPECT_GT(halvings, 5) << "seed " << seed << ": the rounds must exercise the halving";
+}
+
 TEST(Arith, UniformShortcutEqualsAFreshModel) {
   FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
