@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses with clang and runs each for SECONDS (default 60),
 # seeded from the sample files. Fails on any crash or sanitizer report. Prints the
-# executions per harness at the end and flags those below MIN_EXECS (default
-# 100000: too few to find anything; bound the input with tests/fuzz/<name>.max_len);
-# with FUZZ_STRICT=1 a harness below MIN_EXECS fails the run.
+# executions per harness at the end (and its CPU time) and flags those below
+# MIN_EXECS (default 100000: too few to find anything; bound the input with
+# tests/fuzz/<name>.max_len).
+# FUZZ_STRICT=1 (CI) makes that an error, without depending on how busy the
+# machine is: a harness fails when, at the rate it ran per second of CPU, SECONDS
+# of one core would give fewer than MIN_EXECS executions (the harness is too
+# slow). A harness that is fast enough but got less CPU (a busy machine) is run
+# again on its corpus until it has MIN_EXECS executions in all (for at most
+# 4 x SECONDS more), and fails only if it still has fewer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -15,6 +21,19 @@ fuzzers=$(sed -n 's/^fba_add_fuzzer(\([a-z_0-9]*\).*/\1/p' tests/fuzz/CMakeLists
 cmake --build build-fuzz -j"$(nproc)" --target $fuzzers
 summary=()
 slow=0
+# run_fuzzer NAME LOG ARGS...: runs a harness; its CPU seconds (user + sys) go to
+# LOG.time. Exits on a crash, a timeout or a sanitizer report.
+run_fuzzer() {
+  local f=$1 log=$2
+  shift 2
+  if ! /usr/bin/time -f '%U %S' -o "$log.time.raw" "./build-fuzz/tests/fuzz/$f" -timeout=10 \
+      -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=build-fuzz/ "$@" >"$log" 2>&1; then
+    tail -n 60 "$log"
+    echo "fuzz: $f FAILED (log: $log, reproducer: build-fuzz/crash-* / timeout-* / oom-*)"
+    exit 1
+  fi
+  tail -n 1 "$log.time.raw" | awk '{ print $1 + $2 }' >"$log.time"
+}
 for f in $fuzzers; do
   corpus=build-fuzz/corpus/$f
   mkdir -p "$corpus"
@@ -29,30 +48,44 @@ for f in $fuzzers; do
   [ -f "tests/fuzz/$f.max_len" ] && max_len=(-max_len="$(cat "tests/fuzz/$f.max_len")")
   echo "fuzz: $f for ${seconds}s ${max_len[*]:-}"
   log=build-fuzz/$f.log
-  if ! "./build-fuzz/tests/fuzz/$f" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      "${max_len[@]}" -print_final_stats=1 -artifact_prefix=build-fuzz/ "$corpus" >"$log" 2>&1; then
-    tail -n 60 "$log"
-    echo "fuzz: $f FAILED (log: $log, reproducer: build-fuzz/crash-* / timeout-* / oom-*)"
-    exit 1
-  fi
+  run_fuzzer "$f" "$log" -max_total_time="$seconds" "${max_len[@]}" "$corpus"
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  execs=${execs:-0}
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -n 1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 || true)
-  line=$(printf '%-20s %9s executions in %ss (%s/s), %s, peak %s MB' "$f" "${execs:-0}" "$seconds" \
-    "$(( ${execs:-0} / seconds ))" "${cov:-cov: ?}" "${rss:-?}")
+  # CPU seconds (user + sys) and what SECONDS of one core would give at that rate.
+  cpu=$(tail -n 1 "$log.time")
+  per_core=$(awk -v e="$execs" -v c="$cpu" -v s="$seconds" 'BEGIN { printf "%d", (c > 0 ? e * s / c : 0) }')
+  line=$(printf '%-20s %9s executions in %ss (%s/s), %.0fs CPU (%s/s of CPU), %s, peak %s MB' "$f" "$execs" \
+    "$seconds" "$(( execs / seconds ))" "$cpu" "$(( per_core / seconds ))" "${cov:-cov: ?}" "${rss:-?}")
   echo "fuzz: $line"
   summary+=("$line")
-  if [ "${execs:-0}" -lt "$min_execs" ]; then
-    echo "fuzz: $f ran ${execs:-0} < $min_execs executions"
-    summary[${#summary[@]}-1]+="  BELOW $min_execs"
+  if [ "$per_core" -lt "$min_execs" ]; then
+    echo "fuzz: $f is too slow: $per_core < $min_execs executions in ${seconds}s of one core"
+    summary[${#summary[@]}-1]+="  TOO SLOW: $per_core < $min_execs per ${seconds}s of CPU"
     slow=1
+  elif [ "$execs" -lt "$min_execs" ]; then
+    if [ "${FUZZ_STRICT:-0}" = 1 ]; then
+      # Fast enough, but the machine was busy: top up to MIN_EXECS.
+      more=$(( min_execs - execs ))
+      echo "fuzz: $f ran $execs < $min_execs executions with ${cpu}s of CPU (a busy machine): $more more"
+      run_fuzzer "$f" "$log.more" -runs="$more" -max_total_time="$(( 4 * seconds ))" "${max_len[@]}" "$corpus"
+      extra=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log.more" | tail -n 1)
+      execs=$(( execs + ${extra:-0} ))
+      summary[${#summary[@]}-1]+="  +${extra:-0} (busy machine: run again to $execs)"
+    fi
+    if [ "$execs" -lt "$min_execs" ]; then
+      echo "fuzz: $f ran $execs < $min_execs executions"
+      summary[${#summary[@]}-1]+="  BELOW $min_execs"
+      slow=1
+    fi
   fi
 done
 echo "== fuzz executions per harness =="
 printf '%s\n' "${summary[@]}"
 if [ "$slow" -ne 0 ]; then
   if [ "${FUZZ_STRICT:-0}" = 1 ]; then
-    echo "fuzz: FAILED: a harness ran fewer than $min_execs executions (see above)"
+    echo "fuzz: FAILED: a harness is too slow for, or ran fewer than, $min_execs executions (see above)"
     exit 1
   fi
   echo "fuzz: warning: a harness ran fewer than $min_execs executions (FUZZ_STRICT=1 makes this an error)"
