@@ -1,6 +1,7 @@
 """Checks of batch outputs that do not use fbaplayer's code: a PNG and a GLB
 reader of their own (from the PNG 1.2 and glTF 2.0 specifications), and the
-manifest against the files on disk.
+manifest against the files on disk. Also the set-up both front-end tests share
+(arguments, ../shared, the corpus, the work folder, the job listing).
 
 Based on: PNG (ISO/IEC 15948) chunk layout, CRC-32, zlib stream, scanline
 filters 0-4; glTF 2.0 GLB container (12-byte header, JSON and BIN chunks),
@@ -8,7 +9,9 @@ bufferViews/accessors byte ranges.
 """
 import json
 import os
+import shutil
 import struct
+import sys
 import zlib
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -175,6 +178,39 @@ def corpus(shared):
         for d, _, names in os.walk(folder):
             found += [os.path.join(d, n) for n in names if pick(n) and not n.startswith(".")]
     return sorted(found)
+
+
+def test_arguments(doc):
+    """FBAPLAYER SHARED_DIR WORK_DIR of a front-end test, as absolute paths (FBA_SHARED overrides SHARED_DIR, as
+    tests/support/shared_data.h). Wrong arguments: prints the usage `doc`, exit 2; no shared data: SKIP, exit 77."""
+    if len(sys.argv) != 4:
+        print(doc)
+        sys.exit(2)
+    fbaplayer, shared, work = (os.path.abspath(a) for a in sys.argv[1:])
+    shared = os.environ.get("FBA_SHARED", shared)
+    if not os.path.isdir(os.path.join(shared, "conformance/fba/streams")):
+        print("SKIP: no shared data at %s" % shared)
+        sys.exit(77)
+    return fbaplayer, shared, work
+
+
+def fresh_work(work, shared):
+    """Empties the work folder `work` and returns corpus(shared)."""
+    inputs = corpus(shared)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    return inputs
+
+
+def write_listing(path, inputs, comment=None):
+    """The front ends' input listing: one path a line, after an optional `# comment` line."""
+    with open(path, "w") as f:
+        f.write(("# %s\n" % comment if comment else "") + "".join(p + "\n" for p in inputs))
+
+
+def command_arguments():
+    """`-c CMD` for each of COMMANDS, as both front ends take them."""
+    return [a for cmd, _ in COMMANDS for a in ("-c", cmd)]
 
 
 def body_only(path):

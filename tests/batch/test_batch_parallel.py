@@ -77,28 +77,17 @@ def same_output(a, b):
 
 
 def main():
-    if len(sys.argv) != 4:
-        print(__doc__)
-        sys.exit(2)
-    fbaplayer, shared, work = (os.path.abspath(a) for a in sys.argv[1:])
-    shared = os.environ.get("FBA_SHARED", shared)  # as tests/shared_data.h
-    if not os.path.isdir(os.path.join(shared, "conformance/fba/streams")):
-        print("SKIP: no shared data at %s" % shared)
-        sys.exit(77)
+    fbaplayer, shared, work = batch_check.test_arguments(__doc__)
     if not shutil.which("parallel"):
         fail("GNU parallel is not installed (scripts/setup.sh installs the Debian package parallel)")
-    inputs = batch_check.corpus(shared)
+    inputs = batch_check.fresh_work(work, shared)
     if len(inputs) < 16:
         fail("expected the 8 real streams and 8 .fap files of %s, found %d inputs" % (shared, len(inputs)))
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
     listing = os.path.join(work, "inputs.txt")
-    with open(listing, "w") as f:
-        f.write("# every real stream and .fap of ../shared\n" + "".join(p + "\n" for p in inputs))
+    batch_check.write_listing(listing, inputs, "every real stream and .fap of ../shared")
     out = os.path.join(work, "out")
     argv = [FRONT_END, "-j", "2", "--fbaplayer", fbaplayer, "--root", shared, listing, out]
-    for cmd, _ in batch_check.COMMANDS:
-        argv += ["-c", cmd]
+    argv += batch_check.command_arguments()
     jobs = len(inputs) * len(batch_check.COMMANDS)
     rows_dir = os.path.join(out, ".batch", "rows")
     print("run: " + shlex.join(argv))

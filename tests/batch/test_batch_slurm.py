@@ -210,23 +210,14 @@ class Cluster:
 
 
 def main():
-    if len(sys.argv) != 4:
-        print(__doc__)
-        sys.exit(2)
-    fbaplayer, shared, work = (os.path.abspath(a) for a in sys.argv[1:])
-    shared = os.environ.get("FBA_SHARED", shared)  # as tests/shared_data.h
-    if not os.path.isdir(os.path.join(shared, "conformance/fba/streams")):
-        print("SKIP: no shared data at %s" % shared)
-        sys.exit(77)
+    fbaplayer, shared, work = batch_check.test_arguments(__doc__)
     missing = [t for t in TOOLS if not shutil.which(t)]
     if missing:
         print("FAIL: Slurm cannot start: %s not installed (scripts/setup.sh installs the Debian packages "
               "slurm-wlm and munge)" % ", ".join(missing))
         sys.exit(1)
     signal.signal(signal.SIGTERM, lambda *_: sys.exit("FAIL: terminated"))  # still runs the cleanup below
-    inputs = batch_check.corpus(shared)
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
+    inputs = batch_check.fresh_work(work, shared)
     cluster = Cluster(os.path.join(work, "slurm"))
     problems = []
     t0 = time.monotonic()
@@ -234,13 +225,10 @@ def main():
         cluster.start()
         print("slurm up on node %s in %.1f s" % (cluster.node, time.monotonic() - t0))
         listing = os.path.join(work, "inputs.txt")
-        with open(listing, "w") as f:
-            f.write("".join(p + "\n" for p in inputs))
+        batch_check.write_listing(listing, inputs)
         out = os.path.join(work, "out")
         argv = [FRONT_END, "--wait", "--tasks", "4", "--fbaplayer", fbaplayer, "--root", shared, listing, out]
-        for cmd, _ in batch_check.COMMANDS:
-            argv += ["-c", cmd]
-        argv += ["--", "--time=10"]
+        argv += batch_check.command_arguments() + ["--", "--time=10"]
         t1 = time.monotonic()
         r = subprocess.run(argv, env=cluster.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=400)
         print(r.stdout.decode(errors="replace").strip())
@@ -259,8 +247,7 @@ def main():
             problems.append("array task logs %s, expected tasks 0..3" % logs)
         # Without --wait: fba-slurm returns at once and a dependent job writes the manifest.
         small = [p for p in inputs if p.endswith(".fap")][:3]
-        with open(os.path.join(work, "small.txt"), "w") as f:
-            f.write("".join(p + "\n" for p in small))
+        batch_check.write_listing(os.path.join(work, "small.txt"), small)
         out2 = os.path.join(work, "out-nowait")
         r = subprocess.run([FRONT_END, "--tasks", "2", "--fbaplayer", fbaplayer, os.path.join(work, "small.txt"), out2,
                             "-c", "convert {in} {out}.fap --skip-existing"], env=cluster.env, stdout=subprocess.PIPE,
