@@ -81,34 +81,21 @@ int components(int type) {
   }
 }
 
-double read_component(const unsigned char* p, int component_type, bool normalized) {
-  switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-      float f;
-      std::memcpy(&f, p, 4);
-      return f;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      std::uint16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? v / 65535.0 : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-      std::uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    default: ADD_FAILURE() << "component type " << component_type; return 0;
-  }
-}
-
+// The exporter writes float and unsigned byte/short/int components only.
 int component_size(int component_type) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    default: return 4;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: ADD_FAILURE() << "component type " << component_type; return 0;
   }
+}
+
+// A component's value, decoded as the face reader decodes it (the bytes are
+// the exporter's; the evaluation below is the test's own).
+double read_component(const unsigned char* p, int component_type, bool normalized) {
+  return player::gltf_component(p, component_type, normalized);
 }
 
 // Every element of an accessor as doubles (count × components), sparse applied.
@@ -311,6 +298,17 @@ const RiggedFace* test_face() {
   (void)face;                                                          \
   (void)rig
 
+// Exports with `opt` into *bytes and parses them back into *m.
+::testing::AssertionResult export_and_parse(const Face& face, const Rig& rig, const ExportAnimation* anim,
+                                            const ExportOptions& opt, std::vector<std::uint8_t>* bytes,
+                                            tg::Model* m) {
+  const Status s = player::export_gltf(face, rig, anim, opt, bytes);
+  if (!s) return ::testing::AssertionFailure() << "export_gltf: " << s.message;
+  std::string err;
+  if (!parse_gltf(*bytes, opt.binary, m, &err)) return ::testing::AssertionFailure() << "tinygltf: " << err;
+  return ::testing::AssertionSuccess();
+}
+
 // Random FAP values: distances within ±250 FAPU counts, angles within ±0.25 rad
 // (all 66 low-level FAPs at once: joints and fields together). Seeded; printed.
 std::vector<FapValues> random_values(unsigned seed, int frames) {
@@ -401,10 +399,8 @@ TEST(GltfExport, SkinnedMatchesPlayerAtEveryKey) {
   const std::vector<FapValues> values = random_values(20261213u, 12);
   const ExportAnimation anim = poses_of(rig, values, 25.0);
   std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(player::export_gltf(face, rig, &anim, ExportOptions{}, &bytes).ok());
   tg::Model m;
-  std::string err;
-  ASSERT_TRUE(parse_gltf(bytes, true, &m, &err)) << err;
+  ASSERT_TRUE(export_and_parse(face, rig, &anim, ExportOptions{}, &bytes, &m));
   expect_faithful(m, rig, values, 25.0, (rf->name + " skinned .glb").c_str());
   expect_unit_weights(m, (rf->name + " skinned .glb").c_str());
 }
@@ -416,12 +412,10 @@ TEST(GltfExport, JsonGltfIsTheSameModel) {
   ExportOptions opt;
   opt.binary = false;
   std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(player::export_gltf(face, rig, &anim, opt, &bytes).ok());
+  tg::Model m;
+  ASSERT_TRUE(export_and_parse(face, rig, &anim, opt, &bytes, &m));
   ASSERT_GT(bytes.size(), 0u);
   EXPECT_EQ(bytes[0], '{');
-  tg::Model m;
-  std::string err;
-  ASSERT_TRUE(parse_gltf(bytes, false, &m, &err)) << err;
   expect_faithful(m, rig, values, 30.0, (rf->name + " skinned .gltf").c_str());
 }
 
@@ -432,11 +426,9 @@ TEST(GltfExport, BakedMatchesPlayerAndIsLarger) {
   ExportOptions baked;
   baked.baked = true;
   std::vector<std::uint8_t> bytes, skinned;
-  ASSERT_TRUE(player::export_gltf(face, rig, &anim, baked, &bytes).ok());
-  ASSERT_TRUE(player::export_gltf(face, rig, &anim, ExportOptions{}, &skinned).ok());
   tg::Model m;
-  std::string err;
-  ASSERT_TRUE(parse_gltf(bytes, true, &m, &err)) << err;
+  ASSERT_TRUE(export_and_parse(face, rig, &anim, baked, &bytes, &m));
+  ASSERT_TRUE(player::export_gltf(face, rig, &anim, ExportOptions{}, &skinned).ok());
   EXPECT_TRUE(m.skins.empty());
   for (const tg::Node& n : m.nodes) EXPECT_EQ(n.skin, -1);
   expect_faithful(m, rig, values, 25.0, (rf->name + " baked").c_str());
@@ -453,10 +445,8 @@ TEST(GltfExport, NamesTargetsJointsAndAnimation) {
   ExportAnimation anim = poses_of(rig, random_values(3u, 2), 25.0);
   anim.name = "joy";
   std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(player::export_gltf(face, rig, &anim, ExportOptions{}, &bytes).ok());
   tg::Model m;
-  std::string err;
-  ASSERT_TRUE(parse_gltf(bytes, true, &m, &err)) << err;
+  ASSERT_TRUE(export_and_parse(face, rig, &anim, ExportOptions{}, &bytes, &m));
   ASSERT_EQ(m.animations.size(), 1u);
   EXPECT_EQ(m.animations[0].name, "joy");
   // Morph targets of the skin mesh: every field touching it, in Rig::fields
@@ -606,10 +596,8 @@ TEST(GltfExport, ResamplingInterpolatesFapValues) {
     key_values.push_back(v);
   }
   std::vector<std::uint8_t> bytes;
-  ASSERT_TRUE(player::export_gltf(face, rig, &anim, ExportOptions{}, &bytes).ok());
   tg::Model m;
-  std::string err;
-  ASSERT_TRUE(parse_gltf(bytes, true, &m, &err)) << err;
+  ASSERT_TRUE(export_and_parse(face, rig, &anim, ExportOptions{}, &bytes, &m));
   expect_faithful(m, rig, key_values, fps, (rf->name + " resampled 25 -> 60 fps").c_str());
   // Downsampling: 25 -> 10 fps keeps frames 0, 2.5, 5, 7.5 -> 4 keys.
   ExportAnimation down;

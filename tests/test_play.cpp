@@ -578,6 +578,29 @@ TEST(Play, AudioClockDrivesThePicture) {
   EXPECT_EQ(c.wait(60), 0) << c.stderr_text();
 }
 
+// The live-input tests: play SOURCE at 64x64 with the dummy audio driver,
+// every frame on screen logged to DIR/log.txt (stdin piped when pipe_stdin).
+bool start_live(Child* c, const std::vector<std::string>& source, const fs::path& dir, bool pipe_stdin) {
+  std::vector<std::string> args = {"play"};
+  args.insert(args.end(), source.begin(), source.end());
+  for (const char* a : {"--size", "64x64", "--frame-log"}) args.push_back(a);
+  args.push_back((dir / "log.txt").string());
+  return c->start(args, dir, pipe_stdin, kDummyAudio);
+}
+
+// The paced live streams: 30 frames at 10 frames/s.
+constexpr int kLiveFrames = 30;
+constexpr double kLiveRate = 10;
+
+// The .fap of the paced text tests as a sender sends it: a frame per chunk,
+// the header with the first.
+std::vector<std::string> live_fap_chunks() {
+  const FapLines f = make_fap(kLiveFrames, kLiveRate, 20, 2000);
+  std::vector<std::string> chunks = f.frames;
+  chunks[0] = f.header + chunks[0];
+  return chunks;
+}
+
 // Sends `chunks` to `fd` one every `period_ns`, recording when each was written.
 std::vector<std::int64_t> send_paced(int fd, const std::vector<std::string>& chunks, std::int64_t period_ns) {
   std::vector<std::int64_t> sent;
@@ -628,20 +651,15 @@ void check_latency(const std::vector<Shown>& log, const std::vector<std::int64_t
 
 TEST(Play, StdinFramesAppearWhileTheSenderSends) {
   const fs::path dir = temp_dir("stdin");
-  const int frames = 30;
-  const double rate = 10;
-  const FapLines f = make_fap(frames, rate, 20, 2000);
-  std::vector<std::string> chunks = f.frames;
-  chunks[0] = f.header + chunks[0];
+  const std::vector<std::string> chunks = live_fap_chunks();
   Child c;
-  ASSERT_TRUE(c.start({"play", "-", "--size", "64x64", "--stats", "--frame-log", (dir / "log.txt").string()}, dir,
-                      true, kDummyAudio));
+  ASSERT_TRUE(start_live(&c, {"-", "--stats"}, dir, true));
   ASSERT_TRUE(wait_for_text(c, "reading stdin\n", 60)) << c.stderr_text();  // the player is up
-  const std::vector<std::int64_t> sent = send_paced(c.stdin_fd, chunks, static_cast<std::int64_t>(1e9 / rate));
+  const std::vector<std::int64_t> sent = send_paced(c.stdin_fd, chunks, static_cast<std::int64_t>(1e9 / kLiveRate));
   ASSERT_EQ(sent.size(), chunks.size());
   c.close_stdin();
   ASSERT_EQ(c.wait(60), 0) << c.stderr_text();
-  check_latency(read_frame_log(dir / "log.txt"), sent, 1 / rate, frames);
+  check_latency(read_frame_log(dir / "log.txt"), sent, 1 / kLiveRate, kLiveFrames);
   const std::string out = c.stdout_text();
   EXPECT_NE(out.find("latency arrival -> on screen"), std::string::npos) << out;
 }
@@ -707,13 +725,11 @@ FbaChunks encode_fba(const fs::path& dir, const std::string& fap) {
 
 TEST(Play, TcpConnectFbaFramesAppearWhileTheSenderSends) {
   const fs::path dir = temp_dir("tcp_fba");
-  const int frames = 30;
-  const double rate = 10;
   unsigned seed = 2026;
   if (const char* e = std::getenv("FBA_SEED")) seed = static_cast<unsigned>(std::strtoul(e, nullptr, 10));
   SCOPED_TRACE("rerun with FBA_SEED=" + std::to_string(seed));
-  const FbaChunks fba = encode_fba(dir, make_busy_fap(frames, rate, seed).all());
-  ASSERT_EQ(fba.plane_end.size(), static_cast<size_t>(frames));
+  const FbaChunks fba = encode_fba(dir, make_busy_fap(kLiveFrames, kLiveRate, seed).all());
+  ASSERT_EQ(fba.plane_end.size(), static_cast<size_t>(kLiveFrames));
   std::vector<std::string> chunks;
   size_t at = 0;
   for (size_t k = 0; k < fba.plane_end.size(); ++k) {
@@ -723,30 +739,23 @@ TEST(Play, TcpConnectFbaFramesAppearWhileTheSenderSends) {
   }
   Listener l;
   Child c;
-  ASSERT_TRUE(c.start({"play", "tcp://127.0.0.1:" + std::to_string(l.port), "--size", "64x64", "--frame-log",
-                       (dir / "log.txt").string()},
-                      dir, false, kDummyAudio));
+  ASSERT_TRUE(start_live(&c, {"tcp://127.0.0.1:" + std::to_string(l.port)}, dir, false));
   const int fd = l.accept_one(30);
   ASSERT_GE(fd, 0) << c.stderr_text();
-  const std::vector<std::int64_t> sent = send_paced(fd, chunks, static_cast<std::int64_t>(1e9 / rate));
+  const std::vector<std::int64_t> sent = send_paced(fd, chunks, static_cast<std::int64_t>(1e9 / kLiveRate));
   ::close(fd);
   ASSERT_EQ(c.wait(60), 0) << c.stderr_text();
   // Chunk k ends where the decoder stood after plane k. The arithmetic decoder
   // reads up to 16 bits ahead, so plane k completes with the first bytes of
   // plane k + 1: about one frame period of latency, inherent to the syntax.
-  check_latency(read_frame_log(dir / "log.txt"), sent, 1 / rate, frames);
+  check_latency(read_frame_log(dir / "log.txt"), sent, 1 / kLiveRate, kLiveFrames);
 }
 
 TEST(Play, ListenFapFramesAppearWhileTheSenderSends) {
   const fs::path dir = temp_dir("listen_fap");
-  const int frames = 30;
-  const double rate = 10;
-  const FapLines f = make_fap(frames, rate, 20, 2000);
-  std::vector<std::string> chunks = f.frames;
-  chunks[0] = f.header + chunks[0];
+  const std::vector<std::string> chunks = live_fap_chunks();
   Child c;
-  ASSERT_TRUE(c.start({"play", "--listen", "0", "--size", "64x64", "--frame-log", (dir / "log.txt").string()}, dir,
-                      false, kDummyAudio));
+  ASSERT_TRUE(start_live(&c, {"--listen", "0"}, dir, false));
   int port = 0;
   for (int i = 0; i < 1500 && port == 0; ++i) {
     const std::string err = c.stderr_text();
@@ -758,10 +767,10 @@ TEST(Play, ListenFapFramesAppearWhileTheSenderSends) {
   ASSERT_GT(port, 0) << c.stderr_text();
   const int fd = connect_to(port, 10);
   ASSERT_GE(fd, 0);
-  const std::vector<std::int64_t> sent = send_paced(fd, chunks, static_cast<std::int64_t>(1e9 / rate));
+  const std::vector<std::int64_t> sent = send_paced(fd, chunks, static_cast<std::int64_t>(1e9 / kLiveRate));
   ::close(fd);
   ASSERT_EQ(c.wait(60), 0) << c.stderr_text();
-  check_latency(read_frame_log(dir / "log.txt"), sent, 1 / rate, frames);
+  check_latency(read_frame_log(dir / "log.txt"), sent, 1 / kLiveRate, kLiveFrames);
 }
 
 // A sender that stops inside a frame, or sends garbage: the error, a non-zero
@@ -795,8 +804,7 @@ TEST(Play, BrokenLiveInputIsACleanError) {
     SCOPED_TRACE(b.name + " (rerun with FBA_SEED=" + std::to_string(x) + ")");
     const fs::path dir = temp_dir("broken_" + b.name);
     Child c;
-    ASSERT_TRUE(c.start({"play", "-", "--size", "64x64", "--frame-log", (dir / "log.txt").string()}, dir, true,
-                        kDummyAudio));
+    ASSERT_TRUE(start_live(&c, {"-"}, dir, true));
     const std::vector<std::int64_t> sent = send_paced(c.stdin_fd, {b.data}, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the sender stalls, then goes away
     c.close_stdin();
@@ -813,9 +821,7 @@ TEST(Play, SenderThatStopsMidFrameOverTcpIsACleanError) {
   std::string cut = f.header + f.frames[0] + f.frames[1] + f.frames[2].substr(0, 50);
   Listener l;
   Child c;
-  ASSERT_TRUE(c.start({"play", "tcp://127.0.0.1:" + std::to_string(l.port), "--size", "64x64", "--frame-log",
-                       (dir / "log.txt").string()},
-                      dir, false, kDummyAudio));
+  ASSERT_TRUE(start_live(&c, {"tcp://127.0.0.1:" + std::to_string(l.port)}, dir, false));
   const int fd = l.accept_one(30);
   ASSERT_GE(fd, 0) << c.stderr_text();
   send_paced(fd, {cut}, 0);

@@ -159,6 +159,10 @@ struct PendingFp {
 
 }  // namespace
 
+double gltf_component(const std::uint8_t* p, int component_type, bool normalized) {
+  return read_component(p, component_type, normalized);
+}
+
 Status read_gltf_face(const std::string& path, Face* face, std::vector<std::string>* warnings) {
   tg::TinyGLTF loader;
   loader.SetImageLoader(load_image_cb, nullptr);

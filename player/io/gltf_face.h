@@ -31,6 +31,7 @@
 // FP vertex indices survive a round trip; normals are written unit length.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,12 @@ namespace fba::player {
 // kOutOfRange (an FP vertex index beyond its primitive, a bad FP id in extras:
 // "file: mesh 'skin': feature point 2.1: vertex 9000 of 468").
 Status read_gltf_face(const std::string& path, Face* face, std::vector<std::string>* warnings);
+
+// One component of a glTF accessor element, stored at p (glTF 2.0 §3.6.2:
+// float, signed/unsigned byte and short, unsigned int; `normalized` integers
+// map to [0, 1] or [-1, 1]); 0 for any other component type. p must point at
+// the component's bytes (no bounds check). What the reader above uses.
+double gltf_component(const std::uint8_t* p, int component_type, bool normalized);
 
 struct GltfWriteOptions {
   bool binary = true;         // .glb (false: .gltf JSON with a data: URI buffer)
