@@ -105,7 +105,7 @@ void ArithModel::update(int symbol) {
   if (total_ >= static_cast<std::uint32_t>(kMaxFrequency)) halve();
   if (excess_[symbol]++ == 0) touched_[touched_n_++] = static_cast<std::uint16_t>(symbol);
   ++total_;
-  add(symbol, 1);
+  for (int i = symbol + 1; i <= n_; i += i & -i) ++tree_[i];  // add(symbol, 1), the hot path
 }
 
 }  // namespace fba::codec
