@@ -16,6 +16,20 @@
 
 namespace fba::codec {
 
+ArithModel& ArithModel::operator=(ArithModel&& other) noexcept {
+  if (this == &other) return *this;
+  n_ = std::exchange(other.n_, 0);
+  top_bit_ = std::exchange(other.top_bit_, 0);
+  total_ = std::exchange(other.total_, 0u);
+  storage_ = std::move(other.storage_);
+  capacity_ = std::exchange(other.capacity_, 0);
+  excess_ = std::exchange(other.excess_, nullptr);
+  tree_ = std::exchange(other.tree_, nullptr);
+  touched_ = std::exchange(other.touched_, nullptr);
+  touched_n_ = std::exchange(other.touched_n_, 0);
+  return *this;
+}
+
 void ArithModel::init(int n) {
   assert(n >= 1 && n <= kMaxSymbols);
   clear_tree();

@@ -20,11 +20,12 @@
 // The values are identical to the reference's. n must be in 1..kMaxSymbols.
 // Allocation: the first update() after an init() to a larger n than any
 // before allocates (zeroed) storage for n; nothing else ever allocates.
-// Move-only (it owns that storage).
+// Move-only (it owns that storage; the raw pointers below point into it).
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 namespace fba::codec {
 
@@ -32,6 +33,11 @@ class ArithModel {
  public:
   static constexpr int kMaxFrequency = 16383;
   static constexpr int kMaxSymbols = kMaxFrequency;  // a larger alphabet cannot be coded
+
+  ArithModel() = default;
+  // Moves leave `other` without storage and size 0 (init() it before use).
+  ArithModel(ArithModel&& other) noexcept { *this = std::move(other); }
+  ArithModel& operator=(ArithModel&& other) noexcept;
 
   // Uniform model over n symbols (1 <= n <= kMaxSymbols).
   void init(int n);

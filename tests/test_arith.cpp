@@ -133,6 +133,28 @@ TEST(ArithModel, ReinitIsAFreshModel) {
   EXPECT_GT(halvings, 5) << "seed " << seed << ": the rounds must exercise the halving";
 }
 
+// A model owns its storage: a move carries the state, and the source can be
+// re-initialised without touching the destination.
+TEST(ArithModel, MoveCarriesTheStateAndFreesTheSource) {
+  ArithModel a;
+  a.init(100);
+  for (int i = 0; i < 50; ++i) a.update(i % 7);
+  std::vector<std::uint32_t> before(101);
+  for (int j = 0; j <= 100; ++j) before[static_cast<size_t>(j)] = a.cumul(j);
+  ArithModel b(std::move(a));
+  a.init(10);
+  a.update(3);
+  EXPECT_EQ(a.total(), 11u);
+  EXPECT_EQ(a.cumul(3), 8u);  // freq 2 at symbol 3, 1 at 4..9
+  ArithModel c;
+  c = std::move(b);
+  ASSERT_EQ(c.size(), 100);
+  for (int j = 0; j <= 100; ++j) EXPECT_EQ(c.cumul(j), before[static_cast<size_t>(j)]) << j;
+  b.init(5);
+  EXPECT_EQ(b.cumul(0), 5u);
+  for (int j = 0; j <= 100; ++j) EXPECT_EQ(c.cumul(j), before[static_cast<size_t>(j)]) << j;
+}
+
 TEST(Arith, UniformShortcutEqualsAFreshModel) {
   FBA_RANDOM_SEED(seed);
   std::mt19937 rng(seed);
