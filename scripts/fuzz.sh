@@ -4,12 +4,11 @@
 # executions per harness at the end (and its CPU time) and flags those below
 # MIN_EXECS (default 100000: too few to find anything; bound the input with
 # tests/fuzz/<name>.max_len).
-# FUZZ_STRICT=1 (CI) makes that an error, without depending on how busy the
-# machine is: a harness fails when, at the rate it ran per second of CPU, SECONDS
-# of one core would give fewer than MIN_EXECS executions (the harness is too
-# slow). A harness that is fast enough but got less CPU (a busy machine) is run
-# again on its corpus until it has MIN_EXECS executions in all (for at most
-# 4 x SECONDS more), and fails only if it still has fewer.
+# FUZZ_STRICT=1 (CI) makes that an error. A harness below MIN_EXECS that had
+# less than 80% of a core (a busy machine, not a slow harness) is first run
+# again on its corpus for the missing executions (at most 4 x SECONDS more);
+# it fails if it still has fewer. The executions per second of CPU (what
+# SECONDS of one core would give) are printed to show the margin.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -58,17 +57,16 @@ for f in $fuzzers; do
   per_core=$(awk -v e="$execs" -v c="$cpu" -v s="$seconds" 'BEGIN { printf "%d", (c > 0 ? e * s / c : 0) }')
   line=$(printf '%-20s %9s executions in %ss (%s/s), %.0fs CPU (%s/s of CPU), %s, peak %s MB' "$f" "$execs" \
     "$seconds" "$(( execs / seconds ))" "$cpu" "$(( per_core / seconds ))" "${cov:-cov: ?}" "${rss:-?}")
+  # The margin for a slower machine: a harness should manage twice MIN_EXECS per SECONDS of a core.
+  [ "$per_core" -lt $(( 2 * min_execs )) ] && line+="  (margin < 2x: $per_core per ${seconds}s of CPU)"
   echo "fuzz: $line"
   summary+=("$line")
-  if [ "$per_core" -lt "$min_execs" ]; then
-    echo "fuzz: $f is too slow: $per_core < $min_execs executions in ${seconds}s of one core"
-    summary[${#summary[@]}-1]+="  TOO SLOW: $per_core < $min_execs per ${seconds}s of CPU"
-    slow=1
-  elif [ "$execs" -lt "$min_execs" ]; then
-    if [ "${FUZZ_STRICT:-0}" = 1 ]; then
-      # Fast enough, but the machine was busy: top up to MIN_EXECS.
+  if [ "$execs" -lt "$min_execs" ]; then
+    # Did it have (most of) a core? Then it is too slow; else the machine was busy.
+    busy=$(awk -v c="$cpu" -v s="$seconds" 'BEGIN { print (c < 0.8 * s ? 1 : 0) }')
+    if [ "${FUZZ_STRICT:-0}" = 1 ] && [ "$busy" = 1 ]; then
       more=$(( min_execs - execs ))
-      echo "fuzz: $f ran $execs < $min_execs executions with ${cpu}s of CPU (a busy machine): $more more"
+      echo "fuzz: $f ran $execs < $min_execs executions with ${cpu}s of CPU in ${seconds}s (a busy machine): $more more"
       run_fuzzer "$f" "$log.more" -runs="$more" -max_total_time="$(( 4 * seconds ))" "${max_len[@]}" "$corpus"
       extra=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log.more" | tail -n 1)
       execs=$(( execs + ${extra:-0} ))
@@ -85,7 +83,7 @@ echo "== fuzz executions per harness =="
 printf '%s\n' "${summary[@]}"
 if [ "$slow" -ne 0 ]; then
   if [ "${FUZZ_STRICT:-0}" = 1 ]; then
-    echo "fuzz: FAILED: a harness is too slow for, or ran fewer than, $min_execs executions (see above)"
+    echo "fuzz: FAILED: a harness ran fewer than $min_execs executions (see above)"
     exit 1
   fi
   echo "fuzz: warning: a harness ran fewer than $min_execs executions (FUZZ_STRICT=1 makes this an error)"

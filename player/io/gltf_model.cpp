@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <exception>
 #include <filesystem>
 
 namespace fba::player {
@@ -18,8 +19,15 @@ Status load_gltf_model(tinygltf::TinyGLTF* loader, const std::string& path, bool
                        std::vector<std::string>* warnings) {
   if (!std::filesystem::exists(path)) return Status::error(Errc::kIoError, path + ": cannot open (no such file)");
   std::string err, warn;
-  const bool ok = binary ? loader->LoadBinaryFromFile(model, &err, &warn, path)
-                         : loader->LoadASCIIFromFile(model, &err, &warn, path);
+  bool ok = false;
+  try {
+    ok = binary ? loader->LoadBinaryFromFile(model, &err, &warn, path)
+                : loader->LoadASCIIFromFile(model, &err, &warn, path);
+  } catch (const std::exception& e) {
+    // tinygltf indexes some arrays with at(): e.g. a "scene" without "nodes"
+    // throws std::out_of_range (found by fuzz_face_gltf).
+    return Status::error(Errc::kSyntax, path + ": cannot parse glTF (" + e.what() + ")");
+  }
   if (!warn.empty() && warnings) warnings->push_back(path + ": " + warn);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();

@@ -20,7 +20,8 @@ std::string lower_extension(const std::string& path);
 // GLB when `binary`, else as glTF JSON. tinygltf's warnings go to `warnings`
 // (when given) as "PATH: what". Errors: kIoError "PATH: cannot open (no such
 // file)"; kSyntax "PATH: " + tinygltf's error (trailing newlines removed), or
-// "PATH: cannot parse glTF" when it gives none.
+// "PATH: cannot parse glTF" when it gives none, or "PATH: cannot parse glTF
+// (what)" when tinygltf throws.
 Status load_gltf_model(tinygltf::TinyGLTF* loader, const std::string& path, bool binary, tinygltf::Model* model,
                        std::vector<std::string>* warnings);
 
