@@ -1,8 +1,7 @@
 // Texture image decoding through stb_image (compiled here, file-local).
 #include "player/io/image_file.h"
 
-#include <fstream>
-#include <iterator>
+#include "player/io/text_file.h"
 
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
@@ -42,11 +41,11 @@ Status decode_image(const std::uint8_t* data, size_t size, const std::string& na
 }
 
 Status read_image_file(const std::string& path, Image* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::error(Errc::kIoError, path + ": cannot open");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return Status::error(Errc::kIoError, path + ": read error");
-  return decode_image(bytes.data(), bytes.size(), path, out);
+  // Through the one whole-file read: an istreambuf_iterator read of a folder
+  // (a texture URL naming one) threw std::ios_base::failure (fuzz_face_sidecar).
+  std::string bytes;
+  if (Status s = read_text_file(path, &bytes); !s) return s;
+  return decode_image(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path, out);
 }
 
 }  // namespace fba::player
