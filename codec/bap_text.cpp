@@ -16,24 +16,63 @@ Status BapTextReader::open_memory(std::string_view data, const std::string& name
 }
 
 Status BapTextReader::read_header() {
+  have_first_ = false;
+  done_ = false;
+  frames_read_ = 0;
+  layout_ = BapTextLayout{};
+  layout_.file = in_.name();
   if (!in_.next_tokens()) {
     if (!in_.status().ok()) return in_.status();
     return Status::error(Errc::kTruncated, in_.name() + ": empty file (no BAP header)");
   }
   Status s = parse_header(in_, {"3.1", "3.2"}, "BAP", &header_, &warnings_);
   if (!s.ok()) return s;
+  layout_.version = header_.version;
   bap_count_ = header_.version == "3.1" ? kNumBapsV31 : kNumBaps;
-  return s;
+  // The first frame now: its mask line tells the width (layout()).
+  status_ = Status::success();
+  last_frame_number_ = 0;
+  have_first_ = read_frame(&first_);
+  return status_;
 }
 
 bool BapTextReader::next_frame(BapFrame* frame) {
+  if (have_first_) {
+    *frame = first_;
+    have_first_ = false;
+    return true;
+  }
+  return read_frame(frame);
+}
+
+bool BapTextReader::read_frame(BapFrame* frame) {
   if (!status_.ok() || done_) return false;
   frame->mask.fill(false);
-  int set_count = 0;
-  if (!begin_frame(in_, header_, frames_read_, bap_count_, 0, frame->mask.data(), &set_count, &warnings_, &status_)) {
+  if (!next_mask_line(in_, header_, frames_read_, &status_)) {
     done_ = true;
     return false;
   }
+  const int flags = in_.token_count();
+  if (frames_read_ == 0) {
+    // The width of a 3.2 file is the first mask line's: 296, or VREng's 186.
+    if (bap_count_ == kNumBaps && flags == kNumBapsV31) bap_count_ = kNumBapsV31;
+    if (flags != bap_count_) {
+      status_ = in_.fail(Errc::kSyntax, "mask line has " + std::to_string(flags) + " flags, expected " +
+                                            (bap_count_ == kNumBaps ? "296 (BAP 3.2) or 186 (VREng's 3.2)"
+                                                                    : std::string("186 (BAP ") + header_.version + ")"));
+      return false;
+    }
+    layout_.mask_flags = bap_count_;
+    layout_.first_mask_line = in_.line_number();
+  } else if (flags != bap_count_) {
+    status_ = in_.fail(Errc::kSyntax, "mask line has " + std::to_string(flags) + " flags, expected " +
+                                          std::to_string(bap_count_) + " as the first mask line (line " +
+                                          std::to_string(layout_.first_mask_line) + ")");
+    return false;
+  }
+  int set_count = 0;
+  status_ = parse_mask(in_, bap_count_, 0, frame->mask.data(), &set_count, &warnings_);
+  if (!status_.ok() || !next_value_line(in_, &status_)) return false;
   if (in_.token_count() != 1 + set_count) {
     status_ = in_.fail(in_.token_count() < 1 + set_count ? Errc::kTruncated : Errc::kSyntax,
                        "value line has " + std::to_string(in_.token_count() - 1) + " values, the mask needs " +

@@ -174,4 +174,8 @@ std::vector<std::string> FapSource::warnings() const {
   return w;
 }
 
+const BapTextLayout* FapSource::bap_text_layout() const {
+  return bap_text_ ? &bap_text_->layout() : nullptr;
+}
+
 }  // namespace fba::codec

@@ -27,6 +27,7 @@ namespace fba::codec {
 
 class FapTextReader;
 class BapTextReader;
+struct BapTextLayout;
 class FbaDecoder;
 
 enum class StreamKind { kFapText, kBapText, kFba };
@@ -60,6 +61,10 @@ class FapSource {
   const Status& status() const { return status_; }
   // Non-fatal reader warnings (text quirks), each with its location.
   std::vector<std::string> warnings() const;
+  // The layout of the .bap text file read (version, mask width: what decides
+  // its dialect, fba/body/bap_semantics.h), nullptr when the BAPs come from an
+  // .fba stream or there are none. Valid after a successful open().
+  const BapTextLayout* bap_text_layout() const;
   // The binary decoder when kind() == kFba (syntax of the last plane), else nullptr.
   const FbaDecoder* fba_decoder() const { return fba_.get(); }
 

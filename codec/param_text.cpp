@@ -96,8 +96,7 @@ Status parse_frame_number(LineReader& in, std::int64_t previous, bool first, std
   return Status::success();
 }
 
-bool begin_frame(LineReader& in, const ParamFileHeader& header, std::int64_t frames_read, int count,
-                 int extra_allowed, bool* mask, int* set_count, Warnings* warnings, Status* status) {
+bool next_mask_line(LineReader& in, const ParamFileHeader& header, std::int64_t frames_read, Status* status) {
   if (!in.next_tokens()) {
     if (!in.status().ok()) {
       *status = in.status();
@@ -113,13 +112,23 @@ bool begin_frame(LineReader& in, const ParamFileHeader& header, std::int64_t fra
                       "more frames than the " + std::to_string(header.frame_count) + " the header declares");
     return false;
   }
-  *status = parse_mask(in, count, extra_allowed, mask, set_count, warnings);
-  if (!status->ok()) return false;
+  return true;
+}
+
+bool next_value_line(LineReader& in, Status* status) {
   if (!in.next_tokens()) {
     *status = in.status().ok() ? in.fail(Errc::kTruncated, "mask line without its value line") : in.status();
     return false;
   }
   return true;
+}
+
+bool begin_frame(LineReader& in, const ParamFileHeader& header, std::int64_t frames_read, int count,
+                 int extra_allowed, bool* mask, int* set_count, Warnings* warnings, Status* status) {
+  if (!next_mask_line(in, header, frames_read, status)) return false;
+  *status = parse_mask(in, count, extra_allowed, mask, set_count, warnings);
+  if (!status->ok()) return false;
+  return next_value_line(in, status);
 }
 
 std::string format_rate(double rate) {

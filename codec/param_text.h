@@ -59,6 +59,16 @@ Status parse_mask(LineReader& in, int count, int extra_allowed, bool* mask, int*
 Status parse_frame_number(LineReader& in, std::int64_t previous, bool first, std::int64_t* out,
                           Warnings* warnings);
 
+// The first half of begin_frame: advances to the next frame's mask line and
+// checks it against the header's frame count. Returns false at the clean end
+// of input (*status ok) or on an error (*status set); true with the reader on
+// the mask line (not parsed yet: a reader whose mask width depends on the
+// line itself, such as .bap 3.2, looks at its token count first).
+bool next_mask_line(LineReader& in, const ParamFileHeader& header, std::int64_t frames_read, Status* status);
+// The second half: advances from a parsed mask line to its value line.
+// Errors: kTruncated "mask line without its value line".
+bool next_value_line(LineReader& in, Status* status);
+
 // Starts reading the next frame: reads its mask line (`count` flags plus
 // `extra_allowed`), checks it against the header's frame count, and advances
 // to its value line. Returns false at the clean end of input (*status ok) or on

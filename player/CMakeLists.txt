@@ -32,6 +32,7 @@ add_library(fba_player
   io/bvh.cpp
   render/body_view.cpp
   playback/body_check.cpp
+  playback/bap_stream.cpp
 )
 add_library(fba::player ALIAS fba_player)
 # Where fbaplayer export --html finds three.js (player/gltf/html_viewer.h).
@@ -87,6 +88,7 @@ add_executable(fbaplayer
   cli/cli_export_body.cpp
   cli/cli_bap_info.cpp
   cli/cli_eval_body.cpp
+  cli/cli_body_options.cpp
   cli/cli_outputs.cpp
 )
 target_link_libraries(fbaplayer PRIVATE fba_live fba_player fba_codec fba_core fba_warnings)

@@ -119,7 +119,7 @@ TEST_P(BodyConventions, QuarterTurnRotatesMarkersAboutTheSpecAxis) {
   Body body = hanim_body();
   ASSERT_TRUE(check_body(&body).ok());
   BodyRig rig;
-  ASSERT_TRUE(rig.init(body, c, default_bap_units(c)).ok());
+  ASSERT_TRUE(rig.init(body, c, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   BodyPose pose;
   BodyPositions pos;
   int checked = 0;
@@ -181,7 +181,7 @@ TEST_P(BodyConventions, MirrorTwinsGiveMirrorPoses) {
     }
   ASSERT_TRUE(check_body(&body).ok());
   BodyRig rig;
-  ASSERT_TRUE(rig.init(body, c, default_bap_units(c)).ok());
+  ASSERT_TRUE(rig.init(body, c, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   BodyPose pose;
   BodyPositions left, right;
   int pairs = 0;
@@ -258,7 +258,7 @@ TEST(Body, RootTranslationInMillimetres) {
   Body body = hanim_body();
   ASSERT_TRUE(check_body(&body).ok());
   BodyRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok());
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   BapValues v{};
   v[180] = 30;   // 181 vertical: +30 mm
   v[181] = -20;  // 182 lateral (X)

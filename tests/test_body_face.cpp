@@ -114,7 +114,7 @@ glm::vec3 skinned_fp(const BodyFaceRig& rig, const BodyFaceFrame& f, FpId id) {
 TEST(BodyFace, FapsMoveTheLipsOfAPosedBody) {
   const Body body = load_sample();
   BodyFaceRig rig;
-  const Status s = rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage));
+  const Status s = rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2"));
   ASSERT_TRUE(s.ok()) << s.message;
   BapValues baps{};
   baps[180] = 30, baps[182] = -20;  // root moved 3 cm left, 2 cm back
@@ -168,7 +168,7 @@ double nose_yaw(const BodyFaceRig& rig, const BodyFaceFrame& f) {
 TEST(BodyFace, HeadRotationDoesNotDoubleUp) {
   const Body body = load_sample();
   BodyFaceRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok());
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   constexpr std::int32_t kAngle = 20000;  // 0.2 rad in both FAP (AU = 1e-5 rad) and BAP units
   FapValues yaw;
   yaw.set(49, kAngle);  // head_yaw

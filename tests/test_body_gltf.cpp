@@ -111,7 +111,7 @@ TEST(BodyGltf, FaceOnTheBodyRoundTrip) {
   std::vector<std::string> w;
   ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
   BodyFaceRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok());
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   player::Playback pb;
   ASSERT_TRUE(pb.open((test::shared_dir() / "conformance/fba/streams/angry_0.fba").string()).ok());
   player::BodyAnimation anim;

@@ -42,7 +42,7 @@ TEST(BodyStreams, EveryBodyStreamPlaysOnTheSampleBody) {
   int with_body = 0;
   for (const BapConvention c : {BapConvention::kVisage, BapConvention::kGreta, BapConvention::kVreng}) {
     BodyRig rig;
-    ASSERT_TRUE(rig.init(body, c, default_bap_units(c)).ok());
+    ASSERT_TRUE(rig.init(body, c, bap_units(BapDialect::kMpeg4, "3.2")).ok());
     BodyPose pose;
     BodyPositions pos;
     for (const auto& path : streams) {

@@ -6,6 +6,7 @@
 #include "fba/body/bap_semantics.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "fba/body/hanim.h"
@@ -286,10 +287,50 @@ std::optional<BapConvention> parse_bap_convention(std::string_view text) {
   return std::nullopt;
 }
 
-BapUnits default_bap_units(BapConvention c) {
+const char* to_string(BapDialect d) { return d == BapDialect::kVreng ? "vreng" : "mpeg4"; }
+
+std::optional<BapDialect> parse_bap_dialect(std::string_view text) {
+  if (text == "mpeg4") return BapDialect::kMpeg4;
+  if (text == "vreng") return BapDialect::kVreng;
+  return std::nullopt;
+}
+
+BapDialect bap_dialect_of_layout(std::string_view version, int mask_flags) {
+  // Spec §4.1: every vreng 3.2 file has 186 flags; §1.1: the 3.2 decodes and
+  // visage write 296. A 3.1 file says nothing about its producer.
+  return version == "3.2" && mask_flags == kNumBapsV31 ? BapDialect::kVreng : BapDialect::kMpeg4;
+}
+
+BapUnits bap_units(BapDialect d, std::string_view version) {
   BapUnits u;
-  if (c == BapConvention::kVreng) u.metres_per_unit = 1.0 / 300.0;
+  if (d == BapDialect::kVreng) {
+    u.radians_per_unit = version == "3.1" ? kVrengV31RadiansPerUnit : kVrengV32RadiansPerUnit;
+    u.metres_per_unit = kVrengMetresPerUnit;
+  }
   return u;
+}
+
+std::string describe_bap_units(BapDialect d, std::string_view version) {
+  if (d == BapDialect::kMpeg4) return "mpeg4 (rotations 1e-5 rad, translations 1 mm)";
+  return std::string("vreng ") + (version == "3.1" ? "3.1 (rotations value/1745 deg" : "3.2 (rotations value/555 deg") +
+         ", translations value/300 m)";
+}
+
+Status to_mpeg4_units(const BapFrame& in, const BapUnits& from, BapFrame* out) {
+  *out = in;
+  const BapUnits to;
+  for (int n = 1; n <= kNumBaps; ++n) {
+    const auto i = static_cast<std::size_t>(n - 1);
+    if (!in.mask[i]) continue;
+    const bool translation = bap_dof(n, BapConvention::kVisage).kind == BapDofKind::kTranslation;
+    const double ratio = translation ? from.metres_per_unit / to.metres_per_unit : from.radians_per_unit / to.radians_per_unit;
+    const double v = std::round(in.value[i] * ratio);  // std::round: half away from zero
+    if (!(std::abs(v) <= 2147483647.0))
+      return Status::error(Errc::kOutOfRange, "BAP " + std::to_string(n) + " value " + std::to_string(in.value[i]) +
+                                                  " does not fit 32 bits in 1e-5 rad / 1 mm");
+    out->value[i] = static_cast<std::int32_t>(v);
+  }
+  return Status::success();
 }
 
 BapDof bap_dof(int n, BapConvention c) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fba/body/hanim.h"
+#include "fba/standard/fap_frame.h"
 
 namespace fba {
 
@@ -42,6 +43,16 @@ Status check_body(Body* body) {
                  "' is not an H-Anim ancestor of it");
   }
   if (roots != 1) return bad("the skeleton must have exactly one root");
+  std::array<bool, kNumBaps + 1> mapped{};
+  for (const BodyExtensionBap& e : body->extension_baps) {
+    const std::string what = "extension BAP " + std::to_string(e.bap);
+    if (e.bap <= kNumBapsV31 || e.bap > kNumBaps) return bad(what + ": not an extension BAP (187..296)");
+    if (mapped[static_cast<std::size_t>(e.bap)]) return bad(what + " given twice");
+    mapped[static_cast<std::size_t>(e.bap)] = true;
+    if (e.joint < 0 || e.joint >= static_cast<int>(body->joints.size())) return bad(what + ": joint index out of range");
+    const float len = std::sqrt(e.axis.x * e.axis.x + e.axis.y * e.axis.y + e.axis.z * e.axis.z);
+    if (!std::isfinite(len) || std::abs(len - 1.0f) > 1e-3f) return bad(what + ": the axis is not a unit vector");
+  }
   if (body->skin.size() != body->meshes.meshes.size()) return bad("skin weights: one set per mesh needed");
   for (std::size_t m = 0; m < body->skin.size(); ++m) {
     const Mesh& mesh = body->meshes.meshes[m];

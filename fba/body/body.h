@@ -42,6 +42,18 @@ struct SkinWeights {
   std::vector<glm::vec4> weights;                                 // >= 0, sum 1
 };
 
+// A meaning the body gives to an extension BAP (187-296, which have none in
+// general: spec §1.1): BAP `bap` turns body joint `joint` about `axis` (unit,
+// the joint's neutral frame = the body frame in the bind pose) by value *
+// the stream's rotation unit, like a standard rotation BAP
+// (fba/body/body_rig.h). Stored in a body .glb as
+// scenes[0].extras.mpeg4.body.extension_baps (player/io/body_gltf.h).
+struct BodyExtensionBap {
+  int bap = 0;            // 187..296
+  int joint = -1;         // index into Body::joints
+  glm::vec3 axis{0.0f};  // unit
+};
+
 struct Body {
   std::string name;
   Face meshes;                      // meshes and roles; feature points optional
@@ -49,6 +61,8 @@ struct Body {
   std::vector<SkinWeights> skin;    // skin[m] for meshes.meshes[m] (one entry per vertex)
   // Where the skeleton came from, informational: source bone -> H-Anim joint.
   std::vector<std::pair<std::string, std::string>> bone_map;
+  // Extension BAPs this body gives a meaning to (at most one entry per BAP).
+  std::vector<BodyExtensionBap> extension_baps;
 
   int find_joint(const std::string& name) const;  // index into joints, or -1
 };
@@ -57,7 +71,9 @@ struct Body {
 // filled in), at most once, parents before children and consistent with the
 // H-Anim hierarchy (a joint's parent is an H-Anim ancestor of it), exactly one
 // root; skin has one entry per mesh and per vertex, joint indices in range,
-// weights finite, >= 0, summing to 1 within 1e-3; positions finite.
+// weights finite, >= 0, summing to 1 within 1e-3; positions finite;
+// extension BAPs numbered 187..296, each once, on a joint of the body, with a
+// unit axis (within 1e-3).
 // Fills the `hanim` fields. Errors: kInvalidMesh with what and where.
 Status check_body(Body* body);
 

@@ -25,7 +25,7 @@ BapValues one(int n, std::int32_t v) {
 
 Status evaluate_body(const Body& body, BapConvention convention, BodyEval* out) {
   BodyRig rig;
-  const BapUnits units = default_bap_units(convention);
+  const BapUnits units = bap_units(BapDialect::kMpeg4, "3.2");
   if (Status s = rig.init(body, convention, units); !s.ok()) return s;
   *out = BodyEval{};
   out->missing = rig.missing_joints();
@@ -36,10 +36,12 @@ Status evaluate_body(const Body& body, BapConvention convention, BodyEval* out) 
     for (int a = static_cast<int>(b); a >= 0; a = body.joints[static_cast<std::size_t>(a)].parent) in_subtree[static_cast<std::size_t>(a)][b] = true;
   BodyPose pose;
   BodyPositions pos;
-  for (int n = 1; n <= kNumBapsV31; ++n) {
-    const BapDof d = bap_dof(n, convention);
-    if (d.kind != BapDofKind::kRotation) continue;
-    const int j = rig.target_joint(d.joint);
+  for (int n = 1; n <= kNumBaps; ++n) {
+    // A standard rotation BAP, or an extension BAP the body gives a meaning to.
+    BapDof d = bap_dof(n, convention);
+    int j = d.kind == BapDofKind::kRotation ? rig.target_joint(d.joint) : -1;
+    for (const BodyExtensionBap& e : body.extension_baps)
+      if (e.bap == n) j = e.joint, d.axis = e.axis;
     if (j < 0) continue;
     const auto uj = static_cast<std::size_t>(j);
     // Rigid points of J's subtree: joint centres, then up to 400 skin vertices.

@@ -40,7 +40,7 @@ struct MirrorEvalRow {
 };
 
 struct BodyEval {
-  std::vector<BapEvalRow> rows;       // every rotation BAP of the convention, + and - value
+  std::vector<BapEvalRow> rows;       // every rotation BAP of the convention and extension BAP of the body, + and - value
   std::vector<MirrorEvalRow> mirror;  // every left rotation BAP with a right twin
   std::vector<int> missing;           // H-Anim joints with BAPs that the body lacks
 };

@@ -2,6 +2,8 @@
 // skinning).
 #include "fba/body/body_rig.h"
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "fba/body/hanim.h"
@@ -36,6 +38,16 @@ Status BodyRig::init(const Body& body, BapConvention convention, const BapUnits&
       terms_[static_cast<std::size_t>(t)].push_back(
           {bap_dof(n, convention).axis, n, static_cast<float>(units.radians_per_unit)});
     }
+  }
+  // Extension BAPs the body defines: after the joint's standard terms, in increasing number.
+  std::vector<BodyExtensionBap> ext = body.extension_baps;
+  std::sort(ext.begin(), ext.end(), [](const BodyExtensionBap& x, const BodyExtensionBap& y) { return x.bap < y.bap; });
+  mapped_.fill(false);
+  for (const BodyExtensionBap& e : ext) {
+    if (e.bap <= kNumBapsV31 || e.bap > kNumBaps || e.joint < 0 || e.joint >= static_cast<int>(body.joints.size()))
+      return Status::error(Errc::kInvalidArgument, "body rig: run check_body first (extension BAP " + std::to_string(e.bap) + ")");
+    terms_[static_cast<std::size_t>(e.joint)].push_back({e.axis, e.bap, static_cast<float>(units.radians_per_unit)});
+    mapped_[static_cast<std::size_t>(e.bap - 1)] = true;
   }
   for (int k = 0; k < 3; ++k) {
     translation_baps_[static_cast<std::size_t>(k)] = 0;
@@ -114,6 +126,13 @@ std::vector<int> BodyRig::missing_joints() const {
   for (const auto& j : body_->joints) present[static_cast<std::size_t>(j.hanim)] = true;
   for (int h = 0; h < kNumHanimJoints; ++h)
     if (!present[static_cast<std::size_t>(h)] && joint_rotation_baps(h, convention_).count > 0) out.push_back(h);
+  return out;
+}
+
+std::vector<int> BodyRig::unmapped_extension_baps(const BapValues& values) const {
+  std::vector<int> out;
+  for (int n = kNumBapsV31 + 1; n <= kNumBaps; ++n)
+    if (values[static_cast<std::size_t>(n - 1)] != 0 && !mapped_[static_cast<std::size_t>(n - 1)]) out.push_back(n);
   return out;
 }
 

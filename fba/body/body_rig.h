@@ -10,6 +10,11 @@
 // the present joint below it, as if the missing joints' centres coincided with
 // it). BAPs of joints above the body's root (none for a body that has
 // HumanoidRoot) are ignored.
+// Extension BAPs (187-296) act only where the body gives them a meaning
+// (Body::extension_baps): about their axis at their joint, composed after the
+// joint's standard BAPs in increasing number (local R = R(standard ...) *
+// R(ext low) * ... * R(ext high)), in the stream's rotation unit. The others
+// are ignored; unmapped_extension_baps() tells which, so the caller can say so.
 // World matrices: W(root) = T(centre + t) * R(root), t = the HumanoidRoot
 // translation (BAPs 181-183, body axes); W(J) = W(parent) * T(centre(J) -
 // centre(parent)) * R(J). Skinning matrix S(J) = W(J) * T(-centre(J)) (the bind
@@ -71,6 +76,9 @@ class BodyRig {
   int target_joint(int hanim) const { return target_[static_cast<std::size_t>(hanim)]; }
   // H-Anim joints that have BAPs but are not in the body (their BAPs act on target_joint).
   std::vector<int> missing_joints() const;
+  // Extension BAPs with a value other than 0 in `values` that the body gives
+  // no meaning to (pose() ignores them), in increasing number.
+  std::vector<int> unmapped_extension_baps(const BapValues& values) const;
 
   const Body& body() const { return *body_; }
   BapConvention convention() const { return convention_; }
@@ -88,6 +96,7 @@ class BodyRig {
   std::array<int, 3> translation_baps_{};  // 181..183 in the order x, y, z of their axis
   std::array<glm::vec3, 3> translation_axes_{};
   float metres_per_unit_ = 1e-3f;
+  std::array<bool, kNumBaps> mapped_{};  // mapped_[n-1]: a body-defined extension BAP
 };
 
 }  // namespace fba

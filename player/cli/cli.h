@@ -15,6 +15,7 @@
 
 namespace fba {
 struct Body;
+struct BapUnits;
 }
 
 namespace fba::player {
@@ -50,8 +51,9 @@ struct BapRange {
   long long min = 0, max = 0, frames = 0;
 };
 // Prints the BAPs used (frames > 0; ranges[n-1] for BAP n) with joint, axis and
-// range in degrees / mm, then the joints used and their DOFs.
-void print_bap_ranges(const std::vector<BapRange>& ranges);
+// range in degrees / mm (at `units`: fba/body/bap_semantics.h), then the joints
+// used and their DOFs, then the extension BAPs (187-296) the stream sets.
+void print_bap_ranges(const std::vector<BapRange>& ranges, const BapUnits& units);
 // `export ... -o X.bvh` and `export ... --body BODY -o X.glb` (player/cli_export_body.cpp).
 int cli_export_body(const Args& args);
 // `eval --body BODY` (player/cli/cli_eval_body.cpp).

@@ -10,6 +10,8 @@
 #include "fba/body/hanim.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
+#include "player/cli/cli_common.h"
 #include "player/io/body_gltf.h"
 #include "player/io/body_makehuman.h"
 #include "player/io/gltf_face.h"
@@ -30,26 +32,16 @@ int cli_body(const Args& args) {
       "  --place: place the head's missing feature points by geometry (stored by --write);\n"
       "  --head HEAD.glb: write the head (skin part, eyes, teeth, tongue, FPs) as a face .glb.\n";
   ParsedArgs a;
-  if (Status s = parse_args(args, {{"write", true}, {"bap-convention", true}, {"place", false}, {"head", true}}, &a); !s.ok()) {
-    std::fputs(kUsage, stderr);
-    return report_error(s);
-  }
-  if (a.has("help")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (a.positional.size() != 1) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
-  if (!convention) return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  if (int code = 0; !parse_command(args, with_body_options({{"write", true}, {"place", false}, {"head", true}}, kOptConvention), kUsage, 1, 1, {}, &a, &code))
+    return code;
+  BodyOptions opt;
+  if (Status s = parse_body_options(a, &opt); !s.ok()) return report_usage_error(s);
   Body body;
   std::vector<std::string> notes;
   if (Status s = load_body(a.positional[0], &body, &notes); !s.ok()) return report_error(s);
   for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
   BodyRig rig;
-  if (Status s = rig.init(body, *convention, default_bap_units(*convention)); !s.ok()) return report_error(s);
+  if (Status s = rig.init(body, opt.convention, BapUnits{}); !s.ok()) return report_error(s);
   std::printf("body %s: %zu joints, %zu meshes\n", body.name.c_str(), body.joints.size(), body.meshes.meshes.size());
   for (const auto& m : body.meshes.meshes)
     std::printf("  mesh %-12s %-12s %6zu vertices %6zu triangles\n", m.name.c_str(), to_string(m.role), m.positions.size(), m.triangles.size());
@@ -57,7 +49,7 @@ int cli_body(const Args& args) {
   for (const auto& j : body.joints)
     std::printf("  %-22s %-22s %8.4f %8.4f %8.4f\n", j.name.c_str(),
                 j.parent >= 0 ? body.joints[static_cast<std::size_t>(j.parent)].name.c_str() : "-", j.centre.x, j.centre.y, j.centre.z);
-  std::printf("H-Anim joints with BAPs the body lacks (-> joint that takes their BAPs, %s):\n", to_string(*convention));
+  std::printf("H-Anim joints with BAPs the body lacks (-> joint that takes their BAPs, %s):\n", to_string(opt.convention));
   for (int h : rig.missing_joints()) {
     const int t = rig.target_joint(h);
     std::printf("  %-22s -> %s\n", hanim_joint(h).name, t >= 0 ? body.joints[static_cast<std::size_t>(t)].name.c_str() : "(ignored)");
@@ -78,6 +70,10 @@ int cli_body(const Args& args) {
     if (Status s = write_gltf_face(head.face, *a.get("head")); !s.ok()) return report_error(s);
     std::printf("wrote %s (head: %zu skin vertices)\n", a.get("head")->c_str(), head.face.meshes[0].positions.size());
   }
+  std::printf("extension BAPs the body defines (%zu):", body.extension_baps.size());
+  for (const auto& e : body.extension_baps)
+    std::printf(" %d -> %s (%.3g %.3g %.3g)", e.bap, body.joints[static_cast<std::size_t>(e.joint)].name.c_str(), e.axis.x, e.axis.y, e.axis.z);
+  std::printf("\n");
   if (a.has("write")) {
     if (Status s = write_gltf_body(body, *a.get("write")); !s.ok()) return report_error(s);
     std::printf("wrote %s\n", a.get("write")->c_str());

@@ -7,6 +7,7 @@
 #include "fba/rig/rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
 #include "player/playback/conform.h"
 #include "player/io/face_io.h"
@@ -26,14 +27,19 @@ constexpr const char* kUsage =
     "  --junit OUT.xml   also write a JUnit report for CI systems\n"
     "  --no-animate      only compare decodes\n"
     "  --body BODY       body for the streams' BAPs (default: the bundled MakeHuman body): every\n"
-    "                    frame skinned, no NaN, no vertex 0.5 m beyond the neutral body's box\n";
+    "                    frame skinned, no NaN, no vertex 0.5 m beyond the neutral body's box\n"
+    "  --bap-convention C  BAP axes and order on the body: visage (default), greta or vreng\n"
+    "                    (the streams are .fba: their BAPs are always in MPEG-4 units)\n";
 
 }  // namespace
 
 int cli_conform(const Args& args) {
   ParsedArgs a;
-  const std::vector<OptionSpec> specs = {{"face", true}, {"fdp", true}, {"junit", true}, {"no-animate", false}, {"body", true}};
-  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
+  const std::vector<OptionSpec> specs = {{"face", true}, {"fdp", true}, {"junit", true}, {"no-animate", false}};
+  if (int code = 0; !parse_command(args, with_body_options(specs, kOptBody | kOptConvention), kUsage, 1, 1, {}, &a, &code))
+    return code;
+  BodyOptions body_options;
+  if (Status s = parse_body_options(a, &body_options); !s.ok()) return report_usage_error(s);
   const std::string dir = a.positional[0];
   std::vector<ConformCase> cases;
   if (Status s = find_conform_cases(dir, &cases); !s.ok()) return report_error(Status::error(Errc::kInvalidArgument, s.message));
@@ -53,11 +59,10 @@ int cli_conform(const Args& args) {
   Body body;
   BodyRig body_rig;
   if (animate) {
-    const std::string body_path = a.get_or("body", default_body_path());
-    std::vector<std::string> notes;
-    if (Status s = load_body(body_path, &body, &notes); !s.ok()) return report_error(s);
-    if (Status s = body_rig.init(body, BapConvention::kVisage, {}); !s.ok()) return report_error(s);
-    std::printf("body: %s\n", body_path.c_str());
+    BapStreamUnits units;  // .fba streams: MPEG-4 units
+    if (Status s = load_body_rig(body_options, nullptr, &body, &body_rig, &units); !s.ok()) return report_error(s);
+    std::printf("body: %s (%s)\n", body_options.body.empty() ? default_body_path().c_str() : body_options.body.c_str(),
+                to_string(body_options.convention));
   }
 
   std::vector<ConformResult> results;

@@ -7,6 +7,7 @@
 #include "codec/fba_encoder.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
 #include "player/cli/cli_outputs.h"
 
@@ -18,6 +19,8 @@ constexpr const char* kUsage =
     "                        [--intra-every N] [--like ORIGINAL.fba] [--skip-existing]\n"
     "  Encodes FAP (and BAP) text frames as a binary MPEG-4 FBA stream (predictive,\n"
     "  arithmetic-coded). IN may also be a .bap alone (body-only stream).\n"
+    "  --bap-dialect D  unit of the .bap values: mpeg4, or vreng (rewritten in MPEG-4 units,\n"
+    "                   rounded); default: recognised from the file (3.2 over 186 flags: vreng)\n"
     "  --quant Q        fap_quant 0..31 (default 1; 0 = lossless)\n"
     "  --bap-quant Q    bap_quant 0..31 (default 1; 0 = lossless)\n"
     "  --intra-every N  an intra frame at least every N frames (default 0: only the\n"
@@ -33,12 +36,15 @@ constexpr const char* kUsage =
 
 int cli_encode(const Args& args) {
   ParsedArgs a;
-  const std::vector<OptionSpec> specs = {{"output", true, "o"}, {"bap", true},         {"quant", true},
+  const std::vector<OptionSpec> specs = {{"output", true, "o"}, {"quant", true},
                                          {"bap-quant", true},   {"intra-every", true}, {"like", true},
                                          skip_existing_option()};
-  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {"output"}, &a, &code)) return code;
+  if (int code = 0; !parse_command(args, with_body_options(specs, kOptBap | kOptDialect), kUsage, 1, 1, {"output"}, &a, &code))
+    return code;
+  BodyOptions body_opt;
+  if (Status s = parse_body_options(a, &body_opt); !s.ok()) return report_usage_error(s);
   const std::string in = a.positional[0];
-  const std::string bap_in = a.get_or("bap", "");
+  const std::string bap_in = body_opt.bap;
   codec::FbaEncoderOptions opt;
   long long v = 0;
   if (a.has("quant")) {
@@ -60,21 +66,36 @@ int cli_encode(const Args& args) {
                                       "--like takes quantisers and the intra pattern from the original; "
                                       "do not combine it with --quant/--bap-quant/--intra-every"));
 
-  // Open once to learn the rate and report warnings; the encoder replays twice.
+  // Open once to learn the rate, the BAP dialect and report warnings; the encoder replays twice.
+  BapStreamUnits units;
   {
     codec::FapSource probe;
     if (Status s = probe.open(in, bap_in); !s.ok()) return report_error(s);
     if (probe.kind() == codec::StreamKind::kFba)
       return report_error(Status::error(Errc::kInvalidArgument, in + ": already a binary stream (input must be .fap/.bap text)"));
     opt.frame_rate = probe.frame_rate();
+    if (probe.has_bap()) units = bap_stream_units(probe.bap_text_layout(), body_opt.dialect);
   }
+  // The bitstream carries MPEG-4 units only: VREng values are rewritten (spec §3.3).
+  for (const std::string& w : units.warnings) report_warning(w);
+  const bool rescale = units.dialect != BapDialect::kMpeg4;
+  if (rescale)
+    report_warning((bap_in.empty() ? in : bap_in) + ": BAP values rewritten from " + describe_bap_units(units.dialect, units.version) +
+                   " to " + describe_bap_units(BapDialect::kMpeg4, "3.2") + ", rounded");
   bool warned = false;
   codec::FrameReplay replay = [&](const codec::FrameVisitor& visit) -> Status {
     codec::FapSource src;
     if (Status s = src.open(in, bap_in); !s.ok()) return s;
     codec::StreamFrame f;
-    while (src.next(&f))
+    while (src.next(&f)) {
+      if (rescale && f.has_bap) {
+        BapFrame b;
+        if (Status s = to_mpeg4_units(f.bap, units.units, &b); !s.ok())
+          return Status::error(s.code, "frame " + std::to_string(f.frame_number) + ": " + s.message);
+        f.bap = b;
+      }
       if (Status s = visit(f); !s.ok()) return s;
+    }
     if (!warned) {
       for (const std::string& w : src.warnings()) report_warning(w);
       warned = true;

@@ -10,6 +10,7 @@
 #include "fba/body/hanim.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
 
 namespace fba::player {
@@ -22,21 +23,21 @@ int cli_eval_body(const Args& args) {
       "  the H-Anim joints the body lacks (their BAPs act on the nearest present ancestor).\n"
       "  Exit code 0 when every row is ok, 1 otherwise.\n";
   ParsedArgs a;
-  if (int code = 0; !parse_command(args, {{"body", true}, {"bap-convention", true}, {"json", false}}, kUsage, 0, 0, {"body"}, &a, &code))
+  if (int code = 0; !parse_command(args, with_body_options({{"json", false}}, kOptBody | kOptConvention), kUsage, 0, 0, {"body"}, &a, &code))
     return code;
-  const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
-  if (!convention) return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  BodyOptions opt;
+  if (Status s = parse_body_options(a, &opt); !s.ok()) return report_usage_error(s);
   Body body;
   std::vector<std::string> notes;
-  if (Status s = load_body(*a.get("body"), &body, &notes); !s.ok()) return report_error(s);
+  if (Status s = load_body(opt.body, &body, &notes); !s.ok()) return report_error(s);
   BodyEval ev;
-  if (Status s = evaluate_body(body, *convention, &ev); !s.ok()) return report_error(s);
+  if (Status s = evaluate_body(body, opt.convention, &ev); !s.ok()) return report_error(s);
   int failed = 0;
   for (const auto& r : ev.rows) failed += !r.ok;
   for (const auto& m : ev.mirror) failed += !m.ok;
   const double deg = 180.0 / 3.14159265358979323846;
   if (a.has("json")) {
-    std::printf("{\"convention\":\"%s\",\"rows\":[\n", to_string(*convention));
+    std::printf("{\"convention\":\"%s\",\"rows\":[\n", to_string(opt.convention));
     for (std::size_t i = 0; i < ev.rows.size(); ++i) {
       const auto& r = ev.rows[i];
       std::printf("{\"bap\":%d,\"name\":\"%s\",\"joint\":\"%s\",\"value\":%d,\"expected\":[%.6g,%.6g,%.6g],\"measured\":[%.6g,%.6g,%.6g],\"ok\":%s}%s\n",
@@ -53,7 +54,7 @@ int cli_eval_body(const Args& args) {
     std::printf("]}\n");
     return failed ? 1 : 0;
   }
-  std::printf("body %s, convention %s: %zu BAP rows, %zu mirror pairs\n", body.name.c_str(), to_string(*convention), ev.rows.size(), ev.mirror.size());
+  std::printf("body %s, convention %s: %zu BAP rows, %zu mirror pairs\n", body.name.c_str(), to_string(opt.convention), ev.rows.size(), ev.mirror.size());
   std::printf("%4s  %-28s %-20s %8s  %-24s %-24s %s\n", "BAP", "name", "acts on", "deg", "expected axis*deg", "measured axis*deg", "ok");
   for (const auto& r : ev.rows) {
     char e[64], m[64];

@@ -52,13 +52,14 @@ constexpr const char* kUsage =
 }  // namespace
 
 int cli_export(const Args& args) {
-  // -o X.bvh or --body: the body motion as BVH or a skinned glTF (player/cli_export_body.cpp).
+  // -o X.bvh, --body or a BAP option (--bap, --bap-convention, --bap-dialect): the body
+  // motion as BVH or a skinned glTF (player/cli_export_body.cpp).
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& s = args[i];
     const std::string v = (s == "-o" || s == "--output") && i + 1 < args.size() ? args[i + 1]
                           : s.rfind("--output=", 0) == 0                         ? s.substr(9)
                                                                                   : "";
-    if (s == "--body" || s.rfind("--body=", 0) == 0 || (v.size() > 4 && v.compare(v.size() - 4, 4, ".bvh") == 0))
+    if (s == "--body" || s.rfind("--body=", 0) == 0 || s.rfind("--bap", 0) == 0 || (v.size() > 4 && v.compare(v.size() - 4, 4, ".bvh") == 0))
       return cli_export_body(args);
   }
   ParsedArgs a;

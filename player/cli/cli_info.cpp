@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -15,25 +16,30 @@
 #include "codec/fap_text.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
 
 namespace fba::player {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: fbaplayer info FILE\n"
-    "       fbaplayer info --json FILE...\n"
+    "usage: fbaplayer info FILE [--bap-dialect mpeg4|vreng]\n"
+    "       fbaplayer info --json FILE... [--bap-dialect mpeg4|vreng]\n"
     "  Prints version, name, frame rate, frame count, duration, the FAP groups and\n"
     "  FAPs used (or BAPs) and each one's value range. FILE: .fap, .bap or .fba.\n"
+    "  For BAPs: the dialect (mpeg4, or vreng: recognised from a 3.2 header over 186-flag\n"
+    "  mask lines, or given with --bap-dialect), ranges in degrees / mm in its units, and the\n"
+    "  extension BAPs (187-296) the stream sets.\n"
     "  --json: one line per FILE, read through to its end:\n"
     "    {\"file\":F,\"ok\":true,\"kind\":\"fap\"|\"bap\"|\"fba\",\"frames\":N,\"last_frame\":L,\n"
     "     \"frame_rate\":R,\"duration\":S,\"fap\":B,\"bap\":B,\"fap_frames\":N,\"bap_frames\":N,\n"
-    "     \"faps_used\":[..],\"baps_used\":[..],\"warnings\":[..],\"error\":null}\n"
+    "     \"faps_used\":[..],\"baps_used\":[..],\"bap_dialect\":\"mpeg4\"|\"vreng\"|null,\n"
+    "     \"bap_mask_flags\":186|296|null,\"extension_baps_set\":[..],\"warnings\":[..],\"error\":null}\n"
     "    (\"ok\":false and \"error\":\"file:line: ...\" for a rejected file; exit 1 if any is).\n"
     "    frames counts frames (planes); duration in seconds; fap/bap: some frame carries them.\n";
 
 // info --json for one file (any kind, through FapSource). Returns false when rejected.
-bool info_json(const std::string& path) {
+bool info_json(const std::string& path, std::optional<BapDialect> forced) {
   nlohmann::json j;
   j["file"] = path;
   codec::FapSource src;
@@ -41,7 +47,7 @@ bool info_json(const std::string& path) {
   long long frames = 0, last = -1, fap_frames = 0, bap_frames = 0;
   double last_ms = 0.0;
   std::array<bool, kNumFaps> fap_used{};
-  std::vector<bool> bap_used(kNumBaps, false);
+  std::vector<bool> bap_used(kNumBaps, false), bap_set(kNumBaps, false);
   if (s.ok()) {
     codec::StreamFrame f;
     while (src.next(&f)) {
@@ -54,7 +60,10 @@ bool info_json(const std::string& path) {
       }
       if (f.has_bap) {
         ++bap_frames;
-        for (int i = 0; i < kNumBaps; ++i) bap_used[i] = bap_used[i] || f.bap.mask[i];
+        for (int i = 0; i < kNumBaps; ++i) {
+          bap_used[i] = bap_used[i] || f.bap.mask[i];
+          bap_set[i] = bap_set[i] || f.bap.value[i] != 0;
+        }
       }
     }
     s = src.status();
@@ -82,7 +91,21 @@ bool info_json(const std::string& path) {
     if (bap_used[i]) baps.push_back(i + 1);
   j["faps_used"] = faps;
   j["baps_used"] = baps;
-  j["warnings"] = src.warnings();
+  std::vector<std::string> warnings = src.warnings();
+  j["bap_dialect"] = nullptr;
+  j["bap_mask_flags"] = nullptr;
+  if (s.ok() && src.has_bap()) {
+    const codec::BapTextLayout* layout = src.bap_text_layout();
+    const BapStreamUnits units = bap_stream_units(layout, forced);
+    j["bap_dialect"] = to_string(units.dialect);
+    j["bap_mask_flags"] = layout ? layout->mask_flags : kNumBaps;
+    warnings.insert(warnings.end(), units.warnings.begin(), units.warnings.end());
+  }
+  nlohmann::json ext = nlohmann::json::array();
+  for (int i = kNumBapsV31; i < kNumBaps; ++i)
+    if (bap_set[i]) ext.push_back(i + 1);
+  j["extension_baps_set"] = ext;
+  j["warnings"] = warnings;
   j["error"] = s.ok() ? nlohmann::json(nullptr) : nlohmann::json(s.message);
   std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   return s.ok();
@@ -160,9 +183,10 @@ int info_fap(const std::string& path) {
   return 0;
 }
 
-int info_bap(const std::string& path) {
+int info_bap(const std::string& path, std::optional<BapDialect> forced) {
   codec::BapTextReader reader;
   if (Status s = reader.open(path); !s.ok()) return report_error(s);
+  const BapStreamUnits units = bap_stream_units(&reader.layout(), forced);
   std::vector<Range> ranges(kNumBaps);
   BapFrame frame;
   long long frames = 0, last = -1;
@@ -174,13 +198,17 @@ int info_bap(const std::string& path) {
   }
   for (const std::string& w : reader.warnings()) report_warning(w);
   if (!reader.status().ok()) return report_error(reader.status());
+  for (const std::string& w : units.warnings) report_warning(w);
   print_header(reader.header(), frames, last, "BAP");
+  std::printf("mask lines:  %d flags\n", reader.layout().mask_flags);
+  std::printf("BAP dialect: %s, %s\n", describe_bap_units(units.dialect, units.version).c_str(),
+              units.recognised ? "recognised from the file" : "given by --bap-dialect");
   int used = 0;
   for (const Range& r : ranges) used += r.frames > 0;
   std::printf("BAPs used:   %d of %d\n", used, reader.bap_count());
   std::vector<BapRange> table;
   for (const Range& r : ranges) table.push_back({r.min, r.max, r.frames});
-  print_bap_ranges(table);
+  print_bap_ranges(table, units.units);
   return 0;
 }
 
@@ -188,10 +216,13 @@ int info_bap(const std::string& path) {
 
 int cli_info(const Args& args) {
   ParsedArgs a;
-  if (int code = 0; !parse_command(args, {{"json", false}}, kUsage, 1, SIZE_MAX, {}, &a, &code)) return code;
+  if (int code = 0; !parse_command(args, with_body_options({{"json", false}}, kOptDialect), kUsage, 1, SIZE_MAX, {}, &a, &code))
+    return code;
+  BodyOptions opt;
+  if (Status s = parse_body_options(a, &opt); !s.ok()) return report_usage_error(s);
   if (a.has("json")) {
     bool all_ok = true;
-    for (const std::string& p : a.positional) all_ok = info_json(p) && all_ok;
+    for (const std::string& p : a.positional) all_ok = info_json(p, opt.dialect) && all_ok;
     return all_ok ? 0 : 1;
   }
   if (a.positional.size() != 1) {
@@ -203,7 +234,7 @@ int cli_info(const Args& args) {
   if (Status s = codec::sniff_stream_kind(path, &kind); !s.ok()) return report_error(s);
   switch (kind) {
     case codec::StreamKind::kFapText: return info_fap(path);
-    case codec::StreamKind::kBapText: return info_bap(path);
+    case codec::StreamKind::kBapText: return info_bap(path, opt.dialect);
     case codec::StreamKind::kFba:
       return cli_info_fba(path);
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "codec/fba_decoder.h"
+#include "fba/body/bap_semantics.h"
 #include "player/cli/cli.h"
 
 namespace fba::player {
@@ -126,7 +127,8 @@ int cli_info_fba(const std::string& path) {
     std::printf("\nBAPs used:   %d of %d\n", used, kNumBaps);
     std::vector<BapRange> table;
     for (const Range& r : bap_ranges) table.push_back({r.min, r.max, r.frames});
-    print_bap_ranges(table);
+    std::printf("BAP dialect: %s\n", describe_bap_units(BapDialect::kMpeg4, "3.2").c_str());
+    print_bap_ranges(table, bap_units(BapDialect::kMpeg4, "3.2"));
   }
   return 0;
 }

@@ -36,6 +36,7 @@
 #include "fba/body/body_rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
 #include "player/cli/cli_outputs.h"
 #include "player/render/contact_sheet.h"
@@ -65,6 +66,8 @@ constexpr const char* kUsage =
     "  --bap X.bap          a .bap played together with a .fap IN\n"
     "  --view V             body camera: body (default), upper or face\n"
     "  --bap-convention C   BAP axes and order: visage (default), greta or vreng\n"
+    "  --bap-dialect D      unit of the .bap values: mpeg4 (1e-5 rad, 1 mm) or vreng (VREng's own\n"
+    "                       files); default: recognised from the file, else mpeg4\n"
     "  --fdp FILE           sidecar feature points for FACE (.json or Xface .fdp)\n"
     "  -o, --output DIR     frame folder; may be omitted with --sheet/--video. It appears complete or\n"
     "                       not at all (filled as DIR.tmp-PID, renamed at the end; an existing DIR is\n"
@@ -166,9 +169,10 @@ int cli_render(const Args& args) {
       {"face", true},   {"fdp", true},     {"output", true, "o"}, {"size", true},
       {"frames", true}, {"threads", true}, {"sheet", true},       {"video", true},
       {"audio", true},  {"yaw", true},     {"pitch", true},       {"background", true},
-      {"quiet", false},  {"body", true},     {"bap", true},         {"view", true},
-      {"bap-convention", true}, skip_existing_option()};
-  if (int code = 0; !parse_command(args, specs, kUsage, 1, 1, {}, &a, &code)) return code;
+      {"quiet", false},  {"view", true},     skip_existing_option()};
+  if (int code = 0; !parse_command(args, with_body_options(specs, kOptBody | kOptBap | kOptConvention | kOptDialect), kUsage, 1, 1,
+                                   {}, &a, &code))
+    return code;
   const std::string in = a.positional[0];
   const std::string out_dir = a.get_or("output", "");
   const std::string sheet_path = a.get_or("sheet", "");
@@ -199,10 +203,9 @@ int cli_render(const Args& args) {
   if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_usage_error(s);
 
   // Pass 1: validate the whole stream and find its length before writing anything.
-  const std::string bap_path = a.get_or("bap", "");
-  const auto convention = parse_bap_convention(a.get_or("bap-convention", "visage"));
-  if (!convention)
-    return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap-convention must be visage, greta or vreng"));
+  BodyOptions body_options;
+  if (Status s = parse_body_options(a, &body_options); !s) return report_usage_error(s);
+  const std::string bap_path = body_options.bap;
   const auto view = parse_body_view(a.get_or("view", "body"));
   if (!view) return report_usage_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
   if (a.has("body") && a.has("face"))
@@ -211,11 +214,13 @@ int cli_render(const Args& args) {
   if (Status s = probe.open(in, bap_path); !s) return report_error(s);
   std::int64_t max_frame = -1;
   bool bap_frames = false;  // the stream carries a body part (not only a header that allows one)
+  ExtensionBapUse extension_baps;
   {
     codec::StreamFrame f;
     while (probe.next(&f)) {
       max_frame = std::max(max_frame, f.frame_number);
       bap_frames |= f.has_bap;
+      if (f.has_bap) note_extension_baps(f.bap.value, f.frame_number, &extension_baps);
     }
     if (!probe.status().ok()) return report_error(probe.status());
   }
@@ -253,12 +258,15 @@ int cli_render(const Args& args) {
   std::string body_path = a.get_or("body", "");
   if (body_mode) {
     if (body_path.empty()) body_path = default_body_path();
-    std::vector<std::string> notes;
-    if (Status s = load_body(body_path, &body, &notes); !s) return report_error(s);
-    if (Status s = body_rig.init(body, *convention, default_bap_units(*convention)); !s) return report_error(s);
+    BapStreamUnits units;
+    if (Status s = load_body_rig(body_options, probe.bap_text_layout(), &body, &body_rig, &units); !s) return report_error(s);
+    if (!quiet) {
+      for (const std::string& w : units.warnings) report_warning(w);
+      if (const std::string w = unmapped_extension_warning(extension_baps, body_rig, in); !w.empty()) report_warning(w);
+    }
     if (Status s = frame_body_view(body, *view, &ro.camera); !s) return report_error(s);
     if (probe.has_fap()) {
-      if (Status s = body_face.init(body, *convention, default_bap_units(*convention)); s.ok())
+      if (Status s = body_face.init(body, body_options.convention, units.units); s.ok())
         face_on_body = true;
       else if (s.code == Errc::kMissingFeaturePoint) {
         if (!quiet) report_warning(body_path + ": " + s.message + "; the face part (FAPs) is not played, only the BAPs");

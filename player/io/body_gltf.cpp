@@ -9,9 +9,11 @@
 #include <sstream>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <tiny_gltf.h>
 
 #include "codec/atomic_file.h"
+#include "fba/standard/fap_frame.h"
 #include "player/gltf/gltf_writer.h"
 #include "player/io/gltf_model.h"
 
@@ -58,6 +60,37 @@ Status read_accessor(const tg::Model& model, int index, int comps, std::vector<f
       }
       (*out)[i * static_cast<std::size_t>(comps) + static_cast<std::size_t>(c)] = value;
     }
+  return Status::success();
+}
+
+// scenes[0].extras.mpeg4.body.extension_baps: [{"bap": N, "joint": NAME, "axis": [x, y, z]}, ...].
+Status read_extension_baps(const tg::Value& list, const std::string& path, Body* out) {
+  const std::string where = path + ": extras.mpeg4.body.extension_baps";
+  if (!list.IsArray()) return Status::error(Errc::kSyntax, where + " is not an array");
+  for (std::size_t i = 0; i < list.ArrayLen(); ++i) {
+    const tg::Value& e = list.Get(static_cast<int>(i));
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (!e.IsObject() || !e.Has("bap") || !e.Get("bap").IsNumber() || !e.Has("joint") || !e.Get("joint").IsString() ||
+        !e.Has("axis") || !e.Get("axis").IsArray() || e.Get("axis").ArrayLen() != 3)
+      return Status::error(Errc::kSyntax, at + ": needs {\"bap\": 187..296, \"joint\": H-Anim joint name, \"axis\": [x, y, z]}");
+    BodyExtensionBap b;
+    const double n = e.Get("bap").GetNumberAsDouble();
+    b.bap = static_cast<int>(n);
+    if (n != b.bap || b.bap <= kNumBapsV31 || b.bap > kNumBaps)
+      return Status::error(Errc::kSyntax, at + ": bap " + std::to_string(n) + " is not an extension BAP (187..296)");
+    const std::string joint = e.Get("joint").Get<std::string>();
+    b.joint = out->find_joint(joint);
+    if (b.joint < 0) return Status::error(Errc::kSyntax, at + ": joint '" + joint + "' is not a joint of the body");
+    for (int k = 0; k < 3; ++k) {
+      const tg::Value& c = e.Get("axis").Get(k);
+      if (!c.IsNumber()) return Status::error(Errc::kSyntax, at + ": axis must be 3 numbers");
+      b.axis[k] = static_cast<float>(c.GetNumberAsDouble());
+    }
+    const float len = glm::length(b.axis);
+    if (!(len > 1e-6f) || !std::isfinite(len)) return Status::error(Errc::kSyntax, at + ": axis is zero or not finite");
+    b.axis /= len;
+    out->extension_baps.push_back(b);
+  }
   return Status::success();
 }
 
@@ -259,6 +292,18 @@ Status write_gltf_body(const Body& body_in, const std::string& path, const BodyA
   for (const auto& [bone, joint] : body.bone_map) map[bone] = tg::Value(joint);
   tg::Value::Object bx;
   bx["bone_map"] = tg::Value(map);
+  if (!body.extension_baps.empty()) {
+    tg::Value::Array ext;
+    for (const BodyExtensionBap& e : body.extension_baps) {
+      tg::Value::Object o;
+      o["bap"] = tg::Value(e.bap);
+      o["joint"] = tg::Value(body.joints[static_cast<std::size_t>(e.joint)].name);
+      o["axis"] = tg::Value(tg::Value::Array{tg::Value(static_cast<double>(e.axis.x)), tg::Value(static_cast<double>(e.axis.y)),
+                                             tg::Value(static_cast<double>(e.axis.z))});
+      ext.push_back(tg::Value(o));
+    }
+    bx["extension_baps"] = tg::Value(ext);
+  }
   tg::Value::Object sx;
   sx["version"] = tg::Value(1);
   sx["body"] = tg::Value(bx);
@@ -425,6 +470,8 @@ Status read_gltf_body(const std::string& path, Body* body, std::vector<std::stri
       for (const auto& key : map.Keys())
         if (map.Get(key).IsString()) out.bone_map.emplace_back(key, map.Get(key).Get<std::string>());
     }
+    if (ex.IsObject() && ex.Has("mpeg4") && ex.Get("mpeg4").Has("body") && ex.Get("mpeg4").Get("body").Has("extension_baps"))
+      if (Status s = read_extension_baps(ex.Get("mpeg4").Get("body").Get("extension_baps"), path, &out); !s.ok()) return s;
     if (ex.IsObject() && ex.Has("mpeg4") && ex.Get("mpeg4").Has("feature_points")) {  // points on no vertex
       const tg::Value& fps = ex.Get("mpeg4").Get("feature_points");
       for (const auto& key : fps.Keys()) {

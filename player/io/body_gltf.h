@@ -11,8 +11,12 @@
 //     NORMAL, JOINTS_0 (unsigned short), WEIGHTS_0 (float), uint32 indices,
 //     meshes[m].extras.mpeg4.role and .feature_points (FP -> vertex) as in
 //     player/io/gltf_face.h (the head's FPs, fba/body/body_head.h);
-//   - scenes[0].extras.mpeg4 = {"version": 1, "body": {"bone_map": {bone: joint}},
-//     "feature_points": {"7.1": {"position": [x, y, z]}}} (FPs on no vertex).
+//   - scenes[0].extras.mpeg4 = {"version": 1, "body": {"bone_map": {bone: joint},
+//     "extension_baps": [{"bap": 187..296, "joint": H-Anim name, "axis": [x, y, z]}]},
+//     "feature_points": {"7.1": {"position": [x, y, z]}}} (FPs on no vertex);
+//     extension_baps (optional) gives extension BAPs a meaning on this body
+//     (Body::extension_baps): the joint must be one of the body's, the axis
+//     (body frame, any length but 0) is normalised on reading.
 // The reader takes the first skin: its joint nodes must carry H-Anim names
 // (face joints, extras.mpeg4.face_joint, are skipped: their weights go to
 // their parent joint) and no rotation/scale (else kUnsupported: bodies with

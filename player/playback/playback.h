@@ -49,6 +49,9 @@ class Playback {
   // The stream can carry BAPs (a .bap, an .fba with a body part, .fap + .bap).
   bool has_bap() const { return source_.has_bap(); }
   bool has_fap() const { return source_.has_fap(); }
+  // The .bap text file's layout (what decides its dialect: player/playback/bap_stream.h),
+  // nullptr for BAPs from an .fba stream or none.
+  const codec::BapTextLayout* bap_text_layout() const { return source_.bap_text_layout(); }
   // Complete BAP values of the last output frame: a BAP the stream has not
   // carried since keeps its last value (0 before the first).
   const BapValues& bap_values() const { return bap_; }

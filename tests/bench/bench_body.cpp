@@ -66,7 +66,7 @@ const FaceBodyFrames& face_body_frames() {
 const BodyFaceRig* face_rig(benchmark::State& state) {
   static BodyFaceRig rig;
   static const Status built = fixture().loaded.ok()
-                                  ? rig.init(fixture().body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage))
+                                  ? rig.init(fixture().body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2"))
                                   : fixture().loaded;
   if (built.ok()) return &rig;
   state.SkipWithError("cannot build the face on samples/bodies/makehuman.glb");
