@@ -24,6 +24,7 @@
 #include "fba/body/hanim.h"
 #include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
+#include "tests/support/hanim_test_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -74,32 +75,9 @@ glm::dvec3 rotate(glm::dvec3 v, glm::dvec3 a, double t) {
   return v * std::cos(t) + glm::cross(a, v) * std::sin(t) + a * glm::dot(a, v) * (1.0 - std::cos(t));
 }
 
-// The full H-Anim skeleton with one tiny mesh: two marker vertices per joint,
-// weight 1 to it, at fixed offsets from its centre.
-const glm::vec3 kMarkA(0.010f, 0.020f, 0.030f), kMarkB(-0.020f, 0.010f, 0.015f);
-Body hanim_body() {
-  Body b;
-  b.name = "hanim";
-  Mesh m;
-  m.name = "markers";
-  SkinWeights sw;
-  for (int h = 0; h < kNumHanimJoints; ++h) {
-    BodyJoint j;
-    j.name = hanim_joint(h).name;
-    j.parent = hanim_joint(h).parent;
-    j.centre = hanim_joint(h).centre;
-    b.joints.push_back(j);
-    for (const glm::vec3& off : {kMarkA, kMarkB}) {
-      m.positions.push_back(j.centre + off);
-      sw.joints.push_back({static_cast<std::uint16_t>(h), 0, 0, 0});
-      sw.weights.emplace_back(1.0f, 0.0f, 0.0f, 0.0f);
-    }
-  }
-  m.triangles.emplace_back(0, 1, 2);
-  b.meshes.meshes.push_back(m);
-  b.skin.push_back(sw);
-  return b;
-}
+using test::hanim_body;
+using test::kMarkA;
+using test::kMarkB;
 
 BapValues one(int n, std::int32_t v) {
   BapValues values{};
