@@ -318,12 +318,20 @@ TEST(BapText, ReadsVersion31With186Flags) {
   EXPECT_FALSE(r.next_frame(&f));
   EXPECT_TRUE(r.status().ok());
 
+  // 186 flags under a 3.2 header: VREng's files (the dialect is decided in
+  // fba/body/bap_semantics.h; tests/test_bap_dialect.cpp); 187 flags: an error.
+  BapTextReader vreng;
+  const std::string vreng_text = "3.2 body 30 1\n" + m + "\n0 1 2\n";  // must outlive the reader
+  ASSERT_TRUE(vreng.open_memory(vreng_text, "v.bap").ok()) << vreng.status().message;
+  EXPECT_EQ(vreng.layout().mask_flags, 186);
+  ASSERT_TRUE(vreng.next_frame(&f));
+  EXPECT_EQ(f.get(186), 2);
   BapTextReader bad;
-  const std::string wrong_count = "3.2 body 30 1\n" + m + "\n0 1 2\n";  // must outlive the reader
-  ASSERT_TRUE(bad.open_memory(wrong_count, "b.bap").ok());
-  EXPECT_FALSE(bad.next_frame(&f));
-  EXPECT_NE(bad.status().message.find("b.bap:2: mask line has 186 flags, expected 296"), std::string::npos)
-      << bad.status().message.substr(0, 200);
+  const std::string wrong_count = "3.2 body 30 1\n" + m + " 0\n0 1 2\n";
+  const Status bs = bad.open_memory(wrong_count, "b.bap");
+  EXPECT_FALSE(bs.ok());
+  EXPECT_NE(bs.message.find("b.bap:2: mask line has 187 flags, expected 296 (BAP 3.2) or 186 (VREng's 3.2)"), std::string::npos)
+      << bs.message.substr(0, 200);
   BapTextReader fap_as_bap;
   EXPECT_EQ(fap_as_bap.open_memory("2.1 x 25 1\n", "b.bap").code, Errc::kUnsupported);
 }
