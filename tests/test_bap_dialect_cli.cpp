@@ -29,6 +29,14 @@ std::string data(const char* name) { return quote(test::source_dir() / "tests/da
 
 bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
+// Runs fbaplayer with `args`: exit code 0, every `want` in its output (stdout + stderr), no `absent`.
+void expect_output(const std::string& args, std::initializer_list<std::string> want, std::initializer_list<std::string> absent = {}) {
+  const test::CliRun r = run_fbaplayer(args);
+  EXPECT_EQ(r.code, 0) << args << "\n" << r.out;
+  for (const std::string& w : want) EXPECT_TRUE(has(r.out, w)) << "missing '" << w << "' in: " << args << "\n" << r.out;
+  for (const std::string& w : absent) EXPECT_FALSE(has(r.out, w)) << "unexpected '" << w << "' in: " << args << "\n" << r.out;
+}
+
 class BapDialectCli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -86,22 +94,15 @@ TEST_F(BapDialectCli, RenderAndExportWarn) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(has(r.out, "read as VREng 3.2 (value/555 deg")) << r.out;
   EXPECT_TRUE(fs::is_regular_file(dir_ / "sit/frame_00018.png"));
-  r = run_fbaplayer("export " + data("vreng_sit.bap") + " -o " + quote(dir_ / "sit.bvh"));
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(has(r.out, "read as VREng 3.2 (value/555 deg")) << r.out;
-  EXPECT_TRUE(has(r.out, "(visage, vreng)")) << r.out;
-  r = run_fbaplayer("export " + data("vreng_sit.bap") + " --bap-dialect mpeg4 -o " + quote(dir_ / "sit2.bvh"));
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_FALSE(has(r.out, "warning")) << r.out;
-  EXPECT_TRUE(has(r.out, "(visage, mpeg4)")) << r.out;
+  expect_output("export " + data("vreng_sit.bap") + " -o " + quote(dir_ / "sit.bvh"),
+                {"read as VREng 3.2 (value/555 deg", "(visage, vreng)"});
+  expect_output("export " + data("vreng_sit.bap") + " --bap-dialect mpeg4 -o " + quote(dir_ / "sit2.bvh"), {"(visage, mpeg4)"},
+                {"warning"});
   // Extension BAPs set on the bundled body (no mapping): one warning naming them.
-  r = run_fbaplayer("render " + data("extension.bap") + " --size 48x64 -o " + quote(dir_ / "ext"));
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(has(r.out, "extension BAPs 190 (frame 1), 250 (frame 1) are set but body")) << r.out;
-  EXPECT_TRUE(has(r.out, "defines no meaning for them (extras.mpeg4.body.extension_baps); they are ignored")) << r.out;
-  r = run_fbaplayer("export " + data("extension.bap") + " -o " + quote(dir_ / "ext.bvh"));
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(has(r.out, "extension BAPs 190 (frame 1), 250 (frame 1) are set")) << r.out;
+  expect_output("render " + data("extension.bap") + " --size 48x64 -o " + quote(dir_ / "ext"),
+                {"extension BAPs 190 (frame 1), 250 (frame 1) are set but body",
+                 "defines no meaning for them (extras.mpeg4.body.extension_baps); they are ignored"});
+  expect_output("export " + data("extension.bap") + " -o " + quote(dir_ / "ext.bvh"), {"extension BAPs 190 (frame 1), 250 (frame 1) are set"});
   // A body that maps 190: only 250 is left.
   Body body;
   std::vector<std::string> w;
@@ -109,12 +110,9 @@ TEST_F(BapDialectCli, RenderAndExportWarn) {
   body.extension_baps.push_back({190, body.find_joint("l_elbow"), glm::vec3(1, 0, 0)});
   const fs::path mapped = dir_ / "mapped.glb";
   ASSERT_TRUE(player::write_gltf_body(body, mapped.string()).ok());
-  r = run_fbaplayer("render " + data("extension.bap") + " --body " + quote(mapped) + " --size 48x64 -o " + quote(dir_ / "ext2"));
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(has(r.out, "extension BAP 250 (frame 1) is set")) << r.out;
-  EXPECT_FALSE(has(r.out, "190 (frame")) << r.out;
-  r = run_fbaplayer("body " + quote(mapped));
-  EXPECT_TRUE(has(r.out, "extension BAPs the body defines (1): 190 -> l_elbow (1 0 0)")) << r.out;
+  expect_output("render " + data("extension.bap") + " --body " + quote(mapped) + " --size 48x64 -o " + quote(dir_ / "ext2"),
+                {"extension BAP 250 (frame 1) is set"}, {"190 (frame"});
+  expect_output("body " + quote(mapped), {"extension BAPs the body defines (1): 190 -> l_elbow (1 0 0)"});
 }
 
 TEST_F(BapDialectCli, ConvertAndEncodeRewriteInMpeg4Units) {
