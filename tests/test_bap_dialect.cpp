@@ -157,6 +157,24 @@ TEST(BapDialect, RecognisedOnlyFromA32HeaderOver186Flags) {
   EXPECT_EQ(player::bap_stream_units(nullptr, std::nullopt).dialect, BapDialect::kMpeg4);
 }
 
+// Every real .bap the project has (the reference decodes of the EMMA streams,
+// 296 flags under 3.2: spec §4.2) stays MPEG-4, with no warning.
+TEST(BapDialect, ReferenceDecodesAreMpeg4) {
+  FBA_REQUIRE_SHARED();
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(test::shared_dir() / "conformance/fba/expected")) {
+    if (e.path().extension() != ".bap") continue;
+    codec::BapTextReader r;
+    ASSERT_TRUE(r.open(e.path().string()).ok()) << e.path() << ": " << r.status().message;
+    EXPECT_EQ(r.layout().mask_flags, 296) << e.path();
+    const player::BapStreamUnits u = player::bap_stream_units(&r.layout(), std::nullopt);
+    EXPECT_EQ(u.dialect, BapDialect::kMpeg4) << e.path();
+    EXPECT_TRUE(u.warnings.empty()) << e.path();
+    ++files;
+  }
+  EXPECT_EQ(files, 5);
+}
+
 // sit.bap in VREng's unit with Greta's leg senses (spec §5): thighs horizontal
 // forward, shanks as in the neutral posture, the root lowered 90/300 m and
 // shifted 90/300 m along +X (182 lateral). In MPEG-4 units only 28.6 degrees.

@@ -236,6 +236,7 @@ int cli_info(const Args& args) {
     case codec::StreamKind::kFapText: return info_fap(path);
     case codec::StreamKind::kBapText: return info_bap(path, opt.dialect);
     case codec::StreamKind::kFba:
+      if (opt.dialect) report_warning(path + ": --bap-dialect is not applied to a binary stream here (its ranges are shown in MPEG-4 units)");
       return cli_info_fba(path);
   }
   return 1;

@@ -53,7 +53,8 @@ std::string unmapped_extension_warning(const ExtensionBapUse& use, const BodyRig
   }
   return stream + ": extension BAP" + (unmapped.size() > 1 ? "s " : " ") + list + (unmapped.size() > 1 ? " are" : " is") +
          " set but body '" + rig.body().name +
-         "' defines no meaning for them (extras.mpeg4.body.extension_baps); they are ignored";
+         "' defines no meaning for " + (unmapped.size() > 1 ? "them" : "it") +
+         " (extras.mpeg4.body.extension_baps); " + (unmapped.size() > 1 ? "they are" : "it is") + " ignored";
 }
 
 }  // namespace fba::player

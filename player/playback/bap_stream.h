@@ -6,7 +6,8 @@
 // Recognition (fba/body/bap_semantics.h bap_dialect_of_layout): a "3.2" .bap
 // over 186-flag mask lines is VREng's, read in its units, with a warning that
 // says so; everything else (296-flag 3.2, 3.1, every .fba) is mpeg4. A forced
-// dialect is used as given (a warning when the file's layout says otherwise).
+// dialect is used as given, silently, except vreng on what VREng never writes
+// (a 296-flag 3.2 file, an .fba stream): then with a warning.
 //
 // Based on: shared/spec/mpeg4-bap.md §1.1, §3.3, §3.4, §4.1.
 #pragma once
