@@ -24,6 +24,7 @@
 #include "fba/body/hanim.h"
 #include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
+#include "tests/support/hanim_test_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -74,32 +75,9 @@ glm::dvec3 rotate(glm::dvec3 v, glm::dvec3 a, double t) {
   return v * std::cos(t) + glm::cross(a, v) * std::sin(t) + a * glm::dot(a, v) * (1.0 - std::cos(t));
 }
 
-// The full H-Anim skeleton with one tiny mesh: two marker vertices per joint,
-// weight 1 to it, at fixed offsets from its centre.
-const glm::vec3 kMarkA(0.010f, 0.020f, 0.030f), kMarkB(-0.020f, 0.010f, 0.015f);
-Body hanim_body() {
-  Body b;
-  b.name = "hanim";
-  Mesh m;
-  m.name = "markers";
-  SkinWeights sw;
-  for (int h = 0; h < kNumHanimJoints; ++h) {
-    BodyJoint j;
-    j.name = hanim_joint(h).name;
-    j.parent = hanim_joint(h).parent;
-    j.centre = hanim_joint(h).centre;
-    b.joints.push_back(j);
-    for (const glm::vec3& off : {kMarkA, kMarkB}) {
-      m.positions.push_back(j.centre + off);
-      sw.joints.push_back({static_cast<std::uint16_t>(h), 0, 0, 0});
-      sw.weights.emplace_back(1.0f, 0.0f, 0.0f, 0.0f);
-    }
-  }
-  m.triangles.emplace_back(0, 1, 2);
-  b.meshes.meshes.push_back(m);
-  b.skin.push_back(sw);
-  return b;
-}
+using test::hanim_body;
+using test::kMarkA;
+using test::kMarkB;
 
 BapValues one(int n, std::int32_t v) {
   BapValues values{};
@@ -119,7 +97,7 @@ TEST_P(BodyConventions, QuarterTurnRotatesMarkersAboutTheSpecAxis) {
   Body body = hanim_body();
   ASSERT_TRUE(check_body(&body).ok());
   BodyRig rig;
-  ASSERT_TRUE(rig.init(body, c, default_bap_units(c)).ok());
+  ASSERT_TRUE(rig.init(body, c, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   BodyPose pose;
   BodyPositions pos;
   int checked = 0;
@@ -181,7 +159,7 @@ TEST_P(BodyConventions, MirrorTwinsGiveMirrorPoses) {
     }
   ASSERT_TRUE(check_body(&body).ok());
   BodyRig rig;
-  ASSERT_TRUE(rig.init(body, c, default_bap_units(c)).ok());
+  ASSERT_TRUE(rig.init(body, c, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   BodyPose pose;
   BodyPositions left, right;
   int pairs = 0;
@@ -258,7 +236,7 @@ TEST(Body, RootTranslationInMillimetres) {
   Body body = hanim_body();
   ASSERT_TRUE(check_body(&body).ok());
   BodyRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, default_bap_units(BapConvention::kVisage)).ok());
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   BapValues v{};
   v[180] = 30;   // 181 vertical: +30 mm
   v[181] = -20;  // 182 lateral (X)
