@@ -113,10 +113,13 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 
 // Muscle-driven rows whose correctors (the deformers of the drive) move the FP
 // by more than 20% of the on-axis target (issue 15: a corrector contributes at
-// most 20%). A ratchet: today's counts (of Song 19, MediaPipe 33, cgal-head 20
+// most 20%). A ratchet: today's counts (of Song 25, MediaPipe 39, cgal-head 26
 // muscle-driven rows) as the bounds; lower them as drives need less correction.
+// Song's went 16 -> 18 when lift_cheek 41/42 + became muscle-driven (its
+// correctors 0.40/0.43); cgal-head's 11 -> 9 when the lids closed by
+// eyelid_closure.
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 16}, {"mediapipe", 23}, {"cgal-head", 11}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 9}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 
