@@ -320,8 +320,8 @@ TEST(GltfThreejs, RendersTheFaceAsOurRenderer) {
   std::string times;
   for (int f : frames) times += (times.empty() ? "" : ",") + std::to_string(f / 25.0);
 
-  // Serve the page and the files on localhost.
-  const int port = 20000 + static_cast<int>(::getpid() % 20000);
+  // Serve the page and the files on localhost, on a port the system picks (a
+  // fixed or pid-derived one can be taken by another test's connection).
   Server server;
   std::fflush(stdout);  // the child must not print our buffered lines again
   server.pid = fork();
@@ -329,13 +329,22 @@ TEST(GltfThreejs, RendersTheFaceAsOurRenderer) {
   if (server.pid == 0) {
     const std::string log = (dir / "server.log").string();
     if (!std::freopen(log.c_str(), "w", stdout) || !std::freopen(log.c_str(), "a", stderr)) _exit(127);
-    execlp("node", "node", (threejs / "serve.js").c_str(), std::to_string(port).c_str(), dir.c_str(),
+    execlp("node", "node", (threejs / "serve.js").c_str(), "0", dir.c_str(),
            static_cast<char*>(nullptr));
     _exit(127);
   }
-  for (int i = 0; i < 100 && slurp(dir / "server.log").find("listening") == std::string::npos; ++i)
+  auto ready = [&] {  // the whole "listening PORT" line is written
+    const std::string log = slurp(dir / "server.log");
+    const size_t at = log.find("listening ");
+    return at != std::string::npos && log.find('\n', at) != std::string::npos;
+  };
+  for (int i = 0; i < 100 && !ready(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_NE(slurp(dir / "server.log").find("listening"), std::string::npos) << slurp(dir / "server.log");
+  const std::string server_log = slurp(dir / "server.log");
+  const size_t listening = server_log.find("listening ");
+  ASSERT_NE(listening, std::string::npos) << server_log;
+  const int port = std::atoi(server_log.c_str() + listening + 10);
+  ASSERT_GT(port, 0) << server_log;
 
   const std::string url = "http://127.0.0.1:" + std::to_string(port) +
                           "/silhouette.html?files=/data/anim.glb,/data/broken.glb&w=" + std::to_string(kSize) +

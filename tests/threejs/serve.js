@@ -1,7 +1,8 @@
 #!/usr/bin/env node
 // A tiny static file server for the three.js check: serves this folder (the
 // page and node_modules/three) at / and DATA_DIR at /data/, on 127.0.0.1 only.
-// usage: node serve.js PORT DATA_DIR   (prints "listening PORT" when ready)
+// usage: node serve.js PORT DATA_DIR   (PORT 0: a free port; prints "listening PORT"
+// with the port it listens on when ready)
 'use strict';
 const http = require('http');
 const fs = require('fs');
@@ -13,7 +14,7 @@ const here = __dirname;
 const types = {'.html': 'text/html', '.js': 'text/javascript', '.glb': 'model/gltf-binary',
                '.gltf': 'model/gltf+json', '.json': 'application/json', '.png': 'image/png'};
 
-http.createServer((req, res) => {
+const server = http.createServer((req, res) => {
   const url = decodeURIComponent(req.url.split('?')[0]);
   const [root, rel] = url.startsWith('/data/') ? [dataDir, url.slice(6)] : [here, url.slice(1)];
   const file = path.resolve(root, rel || 'silhouette.html');
@@ -29,4 +30,5 @@ http.createServer((req, res) => {
     res.writeHead(200, {'Content-Type': types[path.extname(file)] || 'application/octet-stream'});
     res.end(data);
   });
-}).listen(port, '127.0.0.1', () => console.log(`listening ${port}`));
+});
+server.listen(port, '127.0.0.1', () => console.log(`listening ${server.address().port}`));
