@@ -17,8 +17,6 @@
 namespace fba {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Fold-free amplitudes, as shares of the FAP's default I range (quantized units
 // read as FAPU counts): a muscle drive is kept when the skin's edge stretch stays
 // below kMaxStretch up to kMuscleFoldFreeShare of the range and no triangle folds

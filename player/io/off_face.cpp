@@ -2,6 +2,7 @@
 // "x y z", nf lines "n i0 .. i(n-1)"; '#' comments).
 #include "player/io/off_face.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -52,7 +53,9 @@ Status read_off_face(const std::string& path, Face* face, std::vector<std::strin
     return fail(Errc::kSyntax, "bad vertex/face counts");
   Mesh mesh;
   mesh.name = std::filesystem::path(path).stem().string();
-  mesh.positions.reserve(static_cast<size_t>(nv));
+  // The header's count is untrusted: reserve a bounded amount and let a real
+  // mesh grow (a forged count of 50 million reserved 600 MB per file).
+  mesh.positions.reserve(static_cast<size_t>(std::min<long long>(nv, 4096)));
   for (long long i = 0; i < nv; ++i) {
     if (!next_line(in, &lineno, &ls))
       return fail(Errc::kTruncated, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices");
