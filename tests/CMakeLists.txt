@@ -13,6 +13,7 @@ add_library(fba_test_support STATIC
   support/interior_check.cpp
   support/eval_faces.cpp
   support/muscle_recognition.cpp
+  support/muscle_share.cpp
 )
 target_link_libraries(fba_test_support PUBLIC fba_player fba_codec fba_core PRIVATE fba_warnings)
 target_include_directories(fba_test_support PUBLIC ${PROJECT_SOURCE_DIR})
@@ -41,6 +42,7 @@ fba_add_test(test_face_variants test_face_variants.cpp)
 fba_add_test(test_muscle_recognition test_muscle_recognition.cpp)
 fba_add_test(test_fap_fidelity test_fap_fidelity.cpp)
 fba_add_test(test_muscle_drive test_muscle_drive.cpp)
+fba_add_test(test_variant_drive test_variant_drive.cpp)
 fba_add_test(test_real_streams test_real_streams.cpp)
 fba_add_test(test_interior test_interior.cpp)
 fba_add_test(test_png test_png.cpp)

@@ -2,17 +2,17 @@
 // muscle (the paper's Table 1 and the rule table) gets its FP's on-axis motion
 // from muscle fields, on every sample face.
 //
-// The verdict is computed here from the rig's drives and fields (gain x the
-// field's delta at the FP, projected on the FAP's axis, summed by field kind),
-// not by fap_drive_shares; the eval rows' muscle_share must agree with it.
+// The verdict is computed by the tests (tests/support/muscle_share.h: gain x
+// the field's delta at the FP, projected on the FAP's axis, summed by field
+// kind), not by fap_drive_shares; the eval rows' muscle_share must agree with it.
 // Not every row is muscle-driven yet: the count is a ratchet (today's figure as
 // the bound) and DISABLED_EveryAnatomicalDriveIsMuscleDriven is the goal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <glm/geometric.hpp>
 #include <map>
 #include <string>
@@ -24,76 +24,17 @@
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/rig.h"
 #include "tests/support/eval_faces.h"
+#include "tests/support/muscle_share.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {
 
-// The issue's list: 4−, 5−, 6±, 7±, 8−, 9−, 10−, 11−, 12±, 13±, 19+..22+, 31±,
-// 32±, 33+..38+, 39+, 40+, 41+, 42+, 51−, 52−, 53±, 54±, 55−..58−, 59±, 60±,
-// 61−, 62−, 63+.
-std::vector<std::pair<int, int>> anatomical_drives() {
-  std::vector<std::pair<int, int>> l = {{4, -1}, {5, -1}, {6, 1},  {6, -1}, {7, 1},   {7, -1},  {8, -1},
-                                        {9, -1}, {10, -1}, {11, -1}, {12, 1}, {12, -1}, {13, 1}, {13, -1}};
-  for (int n = 19; n <= 22; ++n) l.push_back({n, 1});
-  for (int n : {31, 32}) {
-    l.push_back({n, 1});
-    l.push_back({n, -1});
-  }
-  for (int n = 33; n <= 42; ++n) l.push_back({n, 1});
-  l.push_back({51, -1});
-  l.push_back({52, -1});
-  for (int n : {53, 54}) {
-    l.push_back({n, 1});
-    l.push_back({n, -1});
-  }
-  for (int n = 55; n <= 58; ++n) l.push_back({n, -1});
-  for (int n : {59, 60}) {
-    l.push_back({n, 1});
-    l.push_back({n, -1});
-  }
-  l.push_back({61, -1});
-  l.push_back({62, -1});
-  l.push_back({63, 1});
-  return l;
-}
+using test::anatomical_drives;
 
-glm::dvec3 delta_at(const DisplacementField& f, int mesh, int vertex) {
-  for (const FieldPart& p : f.parts) {
-    if (p.mesh != mesh) continue;
-    for (size_t k = 0; k < p.vertices.size(); ++k)
-      if (p.vertices[k] == static_cast<std::uint32_t>(vertex)) return glm::dvec3(p.deltas[k]);
-  }
-  return glm::dvec3(0.0);
-}
-
-struct Share {
-  double muscle = 0.0;     // share of the on-axis target from muscle fields
-  double corrector = 0.0;  // |deformer motion at the FP| / |on-axis target|, for muscle drives
-};
-
-// On the neutral mesh the drive is linear: the FP moves by Σ gain·|v|·D_f(FP).
+using Share = test::MuscleShare;
 Share measure(const Face& face, const Rig& rig, int n, int sign) {
-  const FapInfo& info = fap_info(n);
-  const FeaturePoint& fp = *face.fps[fp_dense_index(info.fp)];
-  glm::dvec3 e(0.0);
-  e[info.axis == Axis::kX ? 0 : info.axis == Axis::kY ? 1 : 2] = static_cast<double>(info.sign * sign);
-  const double v = fap_test_value(n);  // |v|
-  const double target = v * rig.fapu.unit(info.unit);
-  const FapDrive& d = rig.drives[n - 1];
-  Share s;
-  glm::dvec3 deformer(0.0);
-  for (const FapTerm& t : sign > 0 ? d.positive : d.negative) {
-    const DisplacementField& f = rig.fields[t.field];
-    const glm::dvec3 m = static_cast<double>(t.gain) * v * delta_at(f, fp.mesh, fp.vertex);
-    if (f.kind == FieldKind::kMuscle) {
-      s.muscle += glm::dot(m, e) / target;
-    } else {
-      deformer += m;
-    }
-  }
-  s.corrector = glm::length(deformer) / target;
-  return s;
+  return test::measure_muscle_share(face, rig, n, sign);
 }
 
 // Muscle-driven (FAP, sign) rows per face after issue 15's first step (the lip
@@ -119,7 +60,8 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // correctors 0.40/0.43); cgal-head's 11 -> 9 when the lids closed by
 // eyelid_closure.
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 9}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {
+    {"song", 18}, {"mediapipe", 23}, {"cgal-head", 9}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 
@@ -146,8 +88,8 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
       ++driven;
       // A muscle drive's deformers are small correctors (issue: <= 20% of the
       // on-axis motion, measured; the worst is printed).
-      std::printf("%s FAP %d%c muscle %.2f corrector %.2f\n", GetParam().c_str(), n, sign > 0 ? '+' : '-', s.muscle,
-                  s.corrector);
+      std::printf("%s FAP %d%c muscle %.2f corrector %.2f\n", GetParam().c_str(), n, sign > 0 ? '+' : '-',
+                  s.muscle, s.corrector);
       if (s.corrector > kCorrectorLimit) {
         ++over;
         char buf[48];
@@ -160,7 +102,8 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
       low += buf;
     }
   }
-  std::printf("%s: %d/%d (FAP, sign) muscle-driven; not yet:%s\n", GetParam().c_str(), driven, total, low.c_str());
+  std::printf("%s: %d/%d (FAP, sign) muscle-driven; not yet:%s\n", GetParam().c_str(), driven, total,
+              low.c_str());
   EXPECT_EQ(total, 49);
   EXPECT_GE(driven, kMuscleDrivenFloor.at(GetParam())) << "not muscle-driven:" << low;
   std::printf("%s: %d muscle-driven rows with correctors > %.0f%%:%s\n", GetParam().c_str(), over,
@@ -179,7 +122,8 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
 // the blink showed the eyeball's white along the opening); after the blink at
 // most 10% may be (measured: 3 and 2 of 51, on the line where the margins meet).
 // Faces without eyeball meshes (MediaPipe, cgal-head) check the limiter only.
-int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm::vec3>>& pos, int eye, int* facing) {
+int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm::vec3>>& pos, int eye,
+                               int* facing) {
   const std::vector<glm::vec3>& e = pos[eye];
   const std::vector<glm::vec3>& sk = pos[rig.skin_mesh];
   glm::vec3 lo(1e30f), hi(-1e30f);
@@ -219,7 +163,8 @@ int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm
     }
     if (!covered) {
       ++uncovered;
-      if (std::getenv("FBA_BLINK_DEBUG")) std::printf("  uncovered eyeball vertex (%.2f %.2f %.2f)\n", q.x, q.y, q.z);
+      if (std::getenv("FBA_BLINK_DEBUG"))
+        std::printf("  uncovered eyeball vertex (%.2f %.2f %.2f)\n", q.x, q.y, q.z);
     }
   }
   return uncovered;
@@ -239,7 +184,8 @@ TEST_P(MuscleDrive, BlinkCoversTheEyeballs) {
   for (const MeshRole role : {MeshRole::kEyeLeft, MeshRole::kEyeRight}) {
     const int eye = face.find_mesh(role);
     if (eye < 0) {
-      std::printf("%s: no eyeball mesh (role %d), coverage not measured\n", GetParam().c_str(), static_cast<int>(role));
+      std::printf("%s: no eyeball mesh (role %d), coverage not measured\n", GetParam().c_str(),
+                  static_cast<int>(role));
       continue;
     }
     int facing0 = 0, facing = 0;
@@ -293,7 +239,8 @@ TEST_P(MuscleDrive, TwinsAreMirrored) {
       bool same = ma.size() == mb.size();
       for (const auto& [name, gain] : ma) {
         auto it = mb.find(name);
-        if (it == mb.end() || std::abs(it->second - gain) > 0.05 * std::max(std::abs(gain), std::abs(it->second)))
+        if (it == mb.end() ||
+            std::abs(it->second - gain) > 0.05 * std::max(std::abs(gain), std::abs(it->second)))
           same = false;
       }
       if (!same) {
@@ -302,8 +249,8 @@ TEST_P(MuscleDrive, TwinsAreMirrored) {
       }
     }
   }
-  std::printf("%s: %d twin pairs with muscle drives, %d not mirrored:%s\n", GetParam().c_str(), pairs, mismatched,
-              bad.c_str());
+  std::printf("%s: %d twin pairs with muscle drives, %d not mirrored:%s\n", GetParam().c_str(), pairs,
+              mismatched, bad.c_str());
   EXPECT_GT(pairs, 0);
   EXPECT_LE(mismatched, kUnmirroredTwinsBound.at(GetParam())) << bad;
 }
