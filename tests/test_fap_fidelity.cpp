@@ -252,9 +252,11 @@ TEST(FapFidelityCli, JsonHasTheIssueFormat) {
   ASSERT_EQ(j.size(), rows.size());
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& o = j[i];
-    ASSERT_EQ(o.size(), rows[i].reason.empty() ? 10u : 11u) << o.dump();
-    for (const char* key : {"fap", "name", "fp", "value", "target", "moved", "cosine", "ok", "muscle_share", "drive"})
+    ASSERT_EQ(o.size(), rows[i].reason.empty() ? 11u : 12u) << o.dump();
+    for (const char* key :
+         {"fap", "name", "fp", "value", "target", "moved", "cosine", "ok", "muscle_share", "drive", "drive_note"})
       EXPECT_TRUE(o.contains(key)) << key;
+    EXPECT_EQ(o["drive_note"].get<std::string>(), rows[i].drive_note);
     EXPECT_EQ(o["fap"].get<int>(), rows[i].fap);
     EXPECT_EQ(o["name"].get<std::string>(), fap_info(rows[i].fap).name);
     EXPECT_EQ(o["fp"].get<std::string>(), to_string(rows[i].fp));

@@ -9,10 +9,10 @@
 // the bound) and DISABLED_EveryAnatomicalDriveIsMuscleDriven is the goal.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <glm/geometric.hpp>
 #include <map>
 #include <string>
@@ -33,9 +33,7 @@ namespace {
 using test::anatomical_drives;
 
 using Share = test::MuscleShare;
-Share measure(const Face& face, const Rig& rig, int n, int sign) {
-  return test::measure_muscle_share(face, rig, n, sign);
-}
+Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::measure_muscle_share(face, rig, n, sign); }
 
 // Muscle-driven (FAP, sign) rows per face after issue 15's first step (the lip
 // corners: smile 12/13/59/60 +, frown 12/13/59/60 -, by zygomaticus major and
@@ -60,8 +58,7 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // correctors 0.40/0.43); cgal-head's 11 -> 9 when the lids closed by
 // eyelid_closure.
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {
-    {"song", 18}, {"mediapipe", 23}, {"cgal-head", 9}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 9}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 
@@ -88,8 +85,8 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
       ++driven;
       // A muscle drive's deformers are small correctors (issue: <= 20% of the
       // on-axis motion, measured; the worst is printed).
-      std::printf("%s FAP %d%c muscle %.2f corrector %.2f\n", GetParam().c_str(), n, sign > 0 ? '+' : '-',
-                  s.muscle, s.corrector);
+      std::printf("%s FAP %d%c muscle %.2f corrector %.2f\n", GetParam().c_str(), n, sign > 0 ? '+' : '-', s.muscle,
+                  s.corrector);
       if (s.corrector > kCorrectorLimit) {
         ++over;
         char buf[48];
@@ -102,8 +99,7 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
       low += buf;
     }
   }
-  std::printf("%s: %d/%d (FAP, sign) muscle-driven; not yet:%s\n", GetParam().c_str(), driven, total,
-              low.c_str());
+  std::printf("%s: %d/%d (FAP, sign) muscle-driven; not yet:%s\n", GetParam().c_str(), driven, total, low.c_str());
   EXPECT_EQ(total, 49);
   EXPECT_GE(driven, kMuscleDrivenFloor.at(GetParam())) << "not muscle-driven:" << low;
   std::printf("%s: %d muscle-driven rows with correctors > %.0f%%:%s\n", GetParam().c_str(), over,
@@ -122,8 +118,7 @@ TEST_P(MuscleDrive, AnatomicalDrivesAreMuscleDriven) {
 // the blink showed the eyeball's white along the opening); after the blink at
 // most 10% may be (measured: 3 and 2 of 51, on the line where the margins meet).
 // Faces without eyeball meshes (MediaPipe, cgal-head) check the limiter only.
-int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm::vec3>>& pos, int eye,
-                               int* facing) {
+int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm::vec3>>& pos, int eye, int* facing) {
   const std::vector<glm::vec3>& e = pos[eye];
   const std::vector<glm::vec3>& sk = pos[rig.skin_mesh];
   glm::vec3 lo(1e30f), hi(-1e30f);
@@ -163,8 +158,7 @@ int uncovered_eyeball_vertices(const Rig& rig, const std::vector<std::vector<glm
     }
     if (!covered) {
       ++uncovered;
-      if (std::getenv("FBA_BLINK_DEBUG"))
-        std::printf("  uncovered eyeball vertex (%.2f %.2f %.2f)\n", q.x, q.y, q.z);
+      if (std::getenv("FBA_BLINK_DEBUG")) std::printf("  uncovered eyeball vertex (%.2f %.2f %.2f)\n", q.x, q.y, q.z);
     }
   }
   return uncovered;
@@ -184,8 +178,7 @@ TEST_P(MuscleDrive, BlinkCoversTheEyeballs) {
   for (const MeshRole role : {MeshRole::kEyeLeft, MeshRole::kEyeRight}) {
     const int eye = face.find_mesh(role);
     if (eye < 0) {
-      std::printf("%s: no eyeball mesh (role %d), coverage not measured\n", GetParam().c_str(),
-                  static_cast<int>(role));
+      std::printf("%s: no eyeball mesh (role %d), coverage not measured\n", GetParam().c_str(), static_cast<int>(role));
       continue;
     }
     int facing0 = 0, facing = 0;
@@ -239,8 +232,7 @@ TEST_P(MuscleDrive, TwinsAreMirrored) {
       bool same = ma.size() == mb.size();
       for (const auto& [name, gain] : ma) {
         auto it = mb.find(name);
-        if (it == mb.end() ||
-            std::abs(it->second - gain) > 0.05 * std::max(std::abs(gain), std::abs(it->second)))
+        if (it == mb.end() || std::abs(it->second - gain) > 0.05 * std::max(std::abs(gain), std::abs(it->second)))
           same = false;
       }
       if (!same) {
@@ -249,8 +241,8 @@ TEST_P(MuscleDrive, TwinsAreMirrored) {
       }
     }
   }
-  std::printf("%s: %d twin pairs with muscle drives, %d not mirrored:%s\n", GetParam().c_str(), pairs,
-              mismatched, bad.c_str());
+  std::printf("%s: %d twin pairs with muscle drives, %d not mirrored:%s\n", GetParam().c_str(), pairs, mismatched,
+              bad.c_str());
   EXPECT_GT(pairs, 0);
   EXPECT_LE(mismatched, kUnmirroredTwinsBound.at(GetParam())) << bad;
 }

@@ -62,7 +62,7 @@ DriveCount count_drives(const Face& face, const Rig& rig) {
     c.low += " " + row;
     // A reason names what could not act: "[risorius_l folds a triangle ...]",
     // "[nasalis_l unusable here (...)]", or the FP/muscle the face lacks.
-    const std::string note = test::drive_note_for_sign(rig, n, sign);
+    const std::string note = fap_drive_note(rig, n, sign);
     if (note.find('[') == std::string::npos && note.find("no ") == std::string::npos)
       c.unexplained += " " + row + " (\"" + note + "\")";
   }
@@ -92,9 +92,10 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
     const bool ok = std::abs(r.moved - r.target) <= tolerance * std::abs(r.target) && r.cosine >= 0.95;
     if (!ok) {
       ++f.failed;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, " %s(%.3g/%.3g cos %.2f)",
-                    test::row_name(r.fap, r.value > 0 ? 1 : -1).c_str(), r.moved, r.target, r.cosine);
+      char buf[128];
+      std::snprintf(buf, sizeof buf, " %s(%.3g/%.3g cos %.2f, %d folded)",
+                    test::row_name(r.fap, r.value > 0 ? 1 : -1).c_str(), r.moved, r.target, r.cosine,
+                    r.folded);
       f.bad += buf;
     }
   }

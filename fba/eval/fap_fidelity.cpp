@@ -103,6 +103,16 @@ double fap_drive_shares(const Rig& rig, int n, double v, int mesh, int vertex, s
   return muscle;
 }
 
+std::string fap_drive_note(const Rig& rig, int n, int sign) {
+  const std::string& note = rig.drives[n - 1].note;
+  const std::string tag = sign > 0 ? "+: " : "-: ";
+  const size_t at = note.rfind(tag, 0) == 0 ? 0 : note.find("; " + tag);
+  if (at == std::string::npos) return note;
+  const size_t from = at == 0 ? tag.size() : at + 2 + tag.size();
+  const size_t end = note.find(sign > 0 ? "; -: " : "; +: ", from);
+  return note.substr(from, end == std::string::npos ? std::string::npos : end - from);
+}
+
 Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFidelityRow>* rows, bool limit_folds) {
   if (Status s = check_rig_matches(face, rig); !s) return s;
   RigFrame frame = make_frame(rig);
@@ -116,6 +126,7 @@ Status evaluate_fap_fidelity(const Face& face, const Rig& rig, std::vector<FapFi
       FapFidelityRow row;
       row.fap = n;
       row.value = sgn * fap_test_value(n);
+      row.drive_note = fap_drive_note(rig, n, sgn);
       int mesh = -1, vertex = -1;
       const bool have_fp = measured_fp(face, rig, n, &row.fp, &mesh, &vertex);
       if (drive.action == FapAction::kNone) {

@@ -73,7 +73,16 @@ struct FapFidelityRow {
   // the muscle fields' shares (NaN for joint drives and rows not shown).
   std::vector<DriveShare> drive;
   double muscle_share = std::numeric_limits<double>::quiet_NaN();
+  // What the rig says of this sign's drive (fap_drive_note): the fields, and in
+  // brackets why a muscle was not used ("deform_2.4_x_w2 [risorius_l folds a
+  // triangle at 26% of the range]").
+  std::string drive_note;
 };
+
+// The part of FAP n's drive note (FapDrive::note: "+: ...; -: ...") for the
+// sign of v (> 0: "+", < 0: "-"); the whole note when it has no sign parts
+// (joint drives, unidirectional notes).
+std::string fap_drive_note(const Rig& rig, int n, int sign);
 
 // The fields FAP n moves at value v (FAPU counts, v != 0) and their shares of
 // the motion of FP `fp` (mesh, vertex) along the FAP's axis, on the neutral

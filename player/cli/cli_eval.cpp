@@ -24,7 +24,9 @@ constexpr const char* kUsage =
     "  ok: within 10% (rotations 5%) and cosine >= 0.95.\n"
     "  --json      one object per FAP and sign: {\"fap\":N,\"name\":..,\"fp\":\"x.y\",\"value\":v,\n"
     "              \"target\":t,\"moved\":m,\"cosine\":c,\"ok\":true,\"muscle_share\":s,\n"
-    "              \"drive\":[{\"field\":..,\"muscle\":b,\"share\":s,\"off_axis\":o}]}, as a JSON array;\n"
+    "              \"drive\":[{\"field\":..,\"muscle\":b,\"share\":s,\"off_axis\":o}],\"drive_note\":..},\n"
+    "              as a JSON array; drive_note: the fields and, in brackets, why a muscle\n"
+    "              was not used (\"deform_2.4_x_w2 [risorius_l folds a triangle ...]\");\n"
     "              rows the face cannot show: \"ok\":null and a \"reason\"; muscle_share null\n"
     "              when the FAP is not driven by fields (share: of the FP's on-axis target motion)\n"
     "  --variant   muscle key points: corrected (default) or paper (Tables 1-2 as printed)\n"
@@ -80,9 +82,10 @@ int cli_eval(const Args& args) {
         drive += std::string(drive.empty() ? "" : ",") + "{\"field\":\"" + escaped(d.field) + "\",\"muscle\":" +
                  (d.muscle ? "true" : "false") + ",\"share\":" + number(d.share) + ",\"off_axis\":" + number(d.off_axis) + "}";
       std::printf("{\"fap\":%d,\"name\":\"%s\",\"fp\":\"%s\",\"value\":%.6g,\"target\":%.6g,\"moved\":%.6g,"
-                  "\"cosine\":%.6g,\"ok\":%s,\"muscle_share\":%s,\"drive\":[%s]%s}%s\n",
+                  "\"cosine\":%.6g,\"ok\":%s,\"muscle_share\":%s,\"drive\":[%s],\"drive_note\":\"%s\"%s}%s\n",
                   r.fap, fap_info(r.fap).name, to_string(r.fp).c_str(), r.value, r.target, r.moved, r.cosine,
                   !r.shown ? "null" : r.ok ? "true" : "false", number(r.muscle_share).c_str(), drive.c_str(),
+                  escaped(r.drive_note).c_str(),
                   r.reason.empty() ? "" : (",\"reason\":\"" + escaped(r.reason) + "\"").c_str(),
                   i + 1 < rows.size() ? "," : "");
     }
@@ -103,8 +106,16 @@ int cli_eval(const Args& args) {
     }
     ++shown;
     ok += r.ok;
+    // The note: why the row is off, else why its drive uses no muscle (the
+    // bracketed parts of the drive note).
+    std::string note = r.reason;
+    if (note.empty())
+      for (size_t at = r.drive_note.find('['); at != std::string::npos; at = r.drive_note.find('[', at + 1)) {
+        const size_t end = r.drive_note.find(']', at);
+        note += (note.empty() ? "" : " ") + r.drive_note.substr(at, end == std::string::npos ? end : end - at + 1);
+      }
     std::printf("%3d %-22s %-5s %8.0f %10.4g %10.4g %7.3f %-3s %s\n", r.fap, fap_info(r.fap).name,
-                to_string(r.fp).c_str(), r.value, r.target, r.moved, r.cosine, r.ok ? "yes" : "NO", r.reason.c_str());
+                to_string(r.fp).c_str(), r.value, r.target, r.moved, r.cosine, r.ok ? "yes" : "NO", note.c_str());
   }
   std::printf("%d of %d measured rows ok (%zu rows in all)\n", ok, shown, rows.size());
   if (!cannot.empty()) std::printf("FAPs this face cannot show:\n%s", cannot.c_str());

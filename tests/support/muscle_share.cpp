@@ -69,16 +69,6 @@ MuscleShare measure_muscle_share(const Face& face, const Rig& rig, int n, int si
   return s;
 }
 
-std::string drive_note_for_sign(const Rig& rig, int n, int sign) {
-  const std::string& note = rig.drives[n - 1].note;
-  const std::string tag = sign > 0 ? "+: " : "-: ";
-  const size_t at = note.rfind(tag, 0) == 0 ? 0 : note.find("; " + tag);
-  if (at == std::string::npos) return note;
-  const size_t from = at == 0 ? tag.size() : at + 2 + tag.size();
-  const size_t end = note.find(sign > 0 ? "; -: " : "; +: ", from);
-  return note.substr(from, end == std::string::npos ? std::string::npos : end - from);
-}
-
 std::string row_name(int n, int sign) {
   return std::to_string(n) + (sign > 0 ? "+" : "-");
 }

@@ -32,11 +32,6 @@ constexpr double kMuscleDrivenShare = 0.8;
 // The face must have the FAP's FP.
 MuscleShare measure_muscle_share(const Face& face, const Rig& rig, int n, int sign);
 
-// The part of the rig's drive note for one sign ("+: ...", "-: ...": the text
-// after the sign up to the next "; " sign part), or the whole note when it has
-// no sign parts.
-std::string drive_note_for_sign(const Rig& rig, int n, int sign);
-
 // "12+" / "12-".
 std::string row_name(int n, int sign);
 
