@@ -109,9 +109,13 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
 // 10-/11- on the decimated ones; MediaPipe's subdivided variants lose the brows
 // 33-36+ (frontalis folds the finer skin), 53-/54-, 63+, 6/7+, 8/9-; cgal-head's
 // decimated variants lose the midlip rows 4-/5-/51- and 10-/11-/56-. Fidelity:
-// shift_jaw (15) is limited to 40-80% of its target on the subdivided variants
-// of every face (the fold limiter scales the jaw field back), Song's decimated
-// variants also 10+ (raise_b_lip_lm), 64- (bend_nose) and 68- (pull_r_ear).
+// shift_jaw (15) is limited to 30-80% of its target on the subdivided variants
+// of MediaPipe and cgal-head (the fold limiter scales the jaw back: 1-5 small
+// triangles at the lip corner the jaw moves towards fold) and on Song's
+// decimated ones; Song's subdivided ones folded too until the jaw's weight
+// smoothing took its step count from the geometry (fba/rig/jaw.cpp). Song's
+// decimated variants also fail 10+ (raise_b_lip_lm), 64- (bend_nose) and 68-
+// (pull_r_ear): one folded triangle each.
 const std::map<std::string, int> kVariantRowsLostBound = {{"song", 4}, {"mediapipe", 11}, {"cgal-head", 6}};
 const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};

@@ -12,6 +12,10 @@ namespace fba {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Width (σ, in MW0) the jaw/head transition spans at least, whatever the mesh's
+// resolution: 0.2 MW0 is what 8 Jacobi steps gave Song (the finest sample
+// face), so the sample faces keep their weights and finer meshes get more steps.
+constexpr double kJawBlendWidth = 0.2;
 
 
 std::uint32_t nearest_on_loop(const Mesh& mesh, const BoundaryLoop& loop, const glm::dvec3& p) {
@@ -47,6 +51,48 @@ std::vector<std::uint32_t> lower_path(const Mesh& mesh, const BoundaryLoop& loop
     }
   }
   return best;
+}
+
+// Mean squared length of the skin edges with an end of non-zero weight (model
+// units²): the mesh's resolution where the jaw's weights change.
+double mean_squared_edge(const Mesh& mesh, const MeshTopology& topo, const std::vector<float>& wc) {
+  double sum = 0.0;
+  int count = 0;
+  for (const TopoEdge& e : topo.edges) {
+    if (!(wc[e.a] > 0.0f || wc[e.b] > 0.0f)) continue;
+    const glm::dvec3 d = glm::dvec3(mesh.positions[e.a]) - glm::dvec3(mesh.positions[e.b]);
+    sum += glm::dot(d, d);
+    ++count;
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
+// Jacobi steps w <- (w + mean of the neighbours' w) / 2 on the canonical
+// vertices that are not held. Each step spreads a step of w over a further
+// σ² ≈ ⟨e²⟩/4 (⟨e²⟩: mean squared edge length), so a transition of width σ
+// (model units) takes 4σ²/⟨e²⟩ steps: the count comes from the geometry, not
+// the mesh's resolution (a subdivided face gets the same weights, not a
+// sharper transition).
+int jacobi_steps_for(double sigma, double mean_edge2, int at_least) {
+  if (!(mean_edge2 > 0.0) || !(sigma > 0.0)) return at_least;
+  const double steps = std::ceil(4.0 * sigma * sigma / mean_edge2);
+  return static_cast<int>(std::clamp(steps, static_cast<double>(at_least), 400.0));
+}
+
+void smooth_weights(const MeshTopology& topo, const std::vector<char>& held, int steps, std::vector<float>* wc) {
+  std::vector<float> next(wc->size(), 0.0f);
+  for (int iter = 0; iter < steps; ++iter) {
+    for (std::uint32_t c = 0; c < topo.num_vertices; ++c) {
+      next[c] = (*wc)[c];
+      if (held[c] || topo.canon(c) != c) continue;
+      const std::uint32_t deg = topo.degree(c);
+      if (deg == 0) continue;
+      float sum = 0.0f;
+      for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it) sum += (*wc)[*it];
+      next[c] = 0.5f * (*wc)[c] + 0.5f * sum / static_cast<float>(deg);
+    }
+    wc->swap(next);
+  }
 }
 
 }  // namespace
@@ -170,37 +216,26 @@ Status detect_jaw(const Face& face, int skin, const MeshTopology& topo, const Fa
     notes += "mouth closed in the mesh: inner lower lip from the FP mouth line; ";
   }
 
-  // Smooth the sector's edges over the mesh: a few Jacobi steps of averaging
-  // over neighbours, with the lips held (upper 0, lower 1), so the jaw/head
-  // transition spans several rings of vertices instead of one.
-  {
-    const std::uint32_t nc = topo.num_vertices;
-    std::vector<float> wc(nc, 0.0f), next(nc, 0.0f);
-    std::vector<char> held(nc, 0);
-    for (size_t v = 0; v < n; ++v) {
-      const std::uint32_t c = topo.canon(static_cast<std::uint32_t>(v));
-      wc[c] = std::max(wc[c], j.weight[v]);
-      if (regions.label[v] == Region::kUpperLip) {
-        held[c] = 1;
-        wc[c] = 0.0f;
-      } else if (regions.label[v] == Region::kLowerLip) {
-        held[c] = 1;
-      }
+  // Smooth the sector's edges over the mesh, with the lips held (upper 0,
+  // lower 1), so the jaw/head transition spans several rings of vertices
+  // instead of one: at least 8 Jacobi steps, more on a fine mesh, so it spans
+  // at least kJawBlendWidth · MW0.
+  const std::uint32_t nc = topo.num_vertices;
+  std::vector<float> wc(nc, 0.0f);
+  std::vector<char> held(nc, 0);
+  for (size_t v = 0; v < n; ++v) {
+    const std::uint32_t c = topo.canon(static_cast<std::uint32_t>(v));
+    wc[c] = std::max(wc[c], j.weight[v]);
+    if (regions.label[v] == Region::kUpperLip) {
+      held[c] = 1;
+      wc[c] = 0.0f;
+    } else if (regions.label[v] == Region::kLowerLip) {
+      held[c] = 1;
     }
-    for (int iter = 0; iter < 8; ++iter) {
-      for (std::uint32_t c = 0; c < nc; ++c) {
-        next[c] = wc[c];
-        if (held[c] || topo.canon(c) != c) continue;
-        const std::uint32_t deg = topo.degree(c);
-        if (deg == 0) continue;
-        float sum = 0.0f;
-        for (const std::uint32_t* it = topo.neighbours_begin(c); it != topo.neighbours_end(c); ++it) sum += wc[*it];
-        next[c] = 0.5f * wc[c] + 0.5f * sum / static_cast<float>(deg);
-      }
-      wc.swap(next);
-    }
-    for (size_t v = 0; v < n; ++v) j.weight[v] = wc[topo.canon(static_cast<std::uint32_t>(v))];
   }
+  const double edge2 = mean_squared_edge(mesh, topo, wc);
+  smooth_weights(topo, held, jacobi_steps_for(kJawBlendWidth * fapu.mw0, edge2, 8), &wc);
+  for (size_t v = 0; v < n; ++v) j.weight[v] = wc[topo.canon(static_cast<std::uint32_t>(v))];
 
   // Corner fade: every vertex near a lip corner moves halfway, so the corners
   // stretch instead of tearing.

@@ -17,7 +17,9 @@
 // the pivot) and below the mouth line; weights fade smoothly (raised cosine) over
 // the last 15% of the sector angle and towards the lip corners (within 0.3·MW0
 // of 8.3/8.4, down to 0.5 at the corner), so corners do not tear when the jaw
-// opens.
+// opens; the jaw/head transition is smoothed over the mesh to a width of at
+// least 0.2·MW0 whatever the mesh's resolution (a subdivided face gets the
+// same weights, not a sharper step that folds when the jaw shifts).
 // Rotation: about the line through 10.8 parallel to X; positive angle opens (the
 // chin moves down). jaw_open_angle() is the closed form for "2.1 drops by d".
 #pragma once
