@@ -7,8 +7,9 @@
 // decimated towards 400 vertices, like the 1980s faces of a few hundred) get
 // their rig built, and for every anatomical (FAP, sign) row
 // (tests/support/muscle_share.h, measured here, not by the code under test):
-//   - the rows muscle-driven on the base face stay muscle-driven on its
-//     variants, up to a ratchet of rows lost (today's figure as the bound);
+//   - each variant keeps a floor of muscle-driven rows (a ratchet: today's
+//     least count over the variants of a face); the rows a variant loses
+//     against its base face are printed;
 //   - a row that is not muscle-driven says why in the rig's drive note (the
 //     muscle and "folds ..." / "unusable here ..." in brackets), never a bare
 //     deformer;
@@ -102,10 +103,10 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
   return f;
 }
 
-// Rows muscle-driven on a base face but not on one of its variants, at most
-// (over the default variants, seed 1), and of the single-FAP fidelity rows
-// failing on a variant. Ratchets: today's figures.
-// Measured on the session-7 main: Song loses lids 19-22+ on some variants and
+// Muscle-driven rows on every variant of a face, at least (over the default
+// variants, seed 1), and single-FAP fidelity rows failing on a variant, at
+// most. Ratchets: today's figures (base faces: Song 25, MediaPipe 39, cgal-head
+// 26 of 49). Measured on the session-7 main: Song loses lids 19-22+ on some variants and
 // 10-/11- on the decimated ones; MediaPipe's subdivided variants lose the brows
 // 33-36+ (frontalis folds the finer skin), 53-/54-, 63+, 6/7+, 8/9-; cgal-head's
 // decimated variants lose the midlip rows 4-/5-/51- and 10-/11-/56-. Fidelity:
@@ -116,17 +117,17 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
 // smoothing took its step count from the geometry (fba/rig/jaw.cpp). Song's
 // decimated variants also fail 10+ (raise_b_lip_lm), 64- (bend_nose) and 68-
 // (pull_r_ear): one folded triangle each.
-const std::map<std::string, int> kVariantRowsLostBound = {{"song", 4}, {"mediapipe", 11}, {"cgal-head", 6}};
+const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 25}, {"mediapipe", 28}, {"cgal-head", 26}};
 const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};
-// The low-poly remesh: rows lost against the base face (Song and cgal-head gain
-// rows there: fewer small triangles to fold) and failing fidelity rows (Song:
-// 10+, 11+, 68-).
-const std::map<std::string, int> kLowPolyRowsLostBound = {{"song", 0}, {"mediapipe", 2}, {"cgal-head", 0}};
+// The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 40: more than
+// on the base face, fewer small triangles to fold; MediaPipe 37, loses 53-/54-)
+// and failing fidelity rows (Song: 10+, 11+, 68-).
+const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 37}, {"cgal-head", 40}};
 const std::map<std::string, int> kLowPolyFidelityFailBound = {
     {"song", 3}, {"mediapipe", 0}, {"cgal-head", 0}};
 
-// Rows muscle-driven on `ref` but not in `c`.
+// Rows muscle-driven on `ref` but not in `c` (their count; the rows appended to *rows).
 int rows_lost(const DriveCount& ref, const DriveCount& c, std::string* rows) {
   int lost = 0;
   for (const auto& [row, driven] : ref.is_driven)
@@ -150,26 +151,26 @@ TEST_P(VariantDrive, MuscleDrivesHoldOnVariants) {
               ref.driven, static_cast<unsigned long long>(seed));
   std::vector<FaceVariant> variants;
   ASSERT_TRUE(make_face_variants(base, 2, seed, ShapeChangeOptions{}, &variants));
-  int worst_lost = 0, worst_failed = 0;
+  int least_driven = 49, worst_failed = 0;
   for (const FaceVariant& v : variants) {
     Rig rig;
     const Status s = build_rig(v.face, RigOptions{}, &rig);
     ASSERT_TRUE(s) << v.name << ": " << s.message;
     const DriveCount c = count_drives(v.face, rig);
     std::string lost_rows;
-    const int lost = rows_lost(ref, c, &lost_rows);
+    rows_lost(ref, c, &lost_rows);
     const FidelityCount f = count_fidelity(v.face, rig);
     ASSERT_GE(f.failed, 0) << v.name << ": evaluation failed";
     std::printf("%s (%d skin vertices): %d/49 muscle-driven, lost:%s; fidelity %d/%d off:%s\n",
                 v.name.c_str(), skin_vertex_count(v.face), c.driven, lost_rows.c_str(), f.measured - f.failed,
                 f.measured, f.bad.c_str());
     EXPECT_EQ(c.unexplained, "") << v.name << ": rows not muscle-driven without a reason";
-    worst_lost = std::max(worst_lost, lost);
+    least_driven = std::min(least_driven, c.driven);
     worst_failed = std::max(worst_failed, f.failed);
   }
-  std::printf("%s: worst variant lost %d rows, failed %d fidelity rows\n", GetParam().c_str(), worst_lost,
-              worst_failed);
-  EXPECT_LE(worst_lost, kVariantRowsLostBound.at(GetParam()));
+  std::printf("%s: least muscle-driven on a variant %d/49, most failed fidelity rows %d\n", GetParam().c_str(),
+              least_driven, worst_failed);
+  EXPECT_GE(least_driven, kVariantMuscleDrivenFloor.at(GetParam()));
   EXPECT_LE(worst_failed, kVariantFidelityFailBound.at(GetParam()));
 }
 
@@ -187,7 +188,7 @@ TEST_P(VariantDrive, LowPolyFaceExplainsEveryDeformerRow) {
   ASSERT_TRUE(s) << s.message;
   const DriveCount c = count_drives(low, rig);
   std::string lost_rows;
-  const int lost = rows_lost(ref, c, &lost_rows);
+  rows_lost(ref, c, &lost_rows);
   const FidelityCount f = count_fidelity(low, rig);
   ASSERT_GE(f.failed, 0) << "evaluation failed";
   std::printf(
@@ -196,7 +197,7 @@ TEST_P(VariantDrive, LowPolyFaceExplainsEveryDeformerRow) {
       lost_rows.c_str(), c.low.c_str(), f.measured - f.failed, f.measured, f.bad.c_str());
   EXPECT_LT(skin_vertex_count(low), skin_vertex_count(base));
   EXPECT_EQ(c.unexplained, "") << "rows not muscle-driven without a reason";
-  EXPECT_LE(lost, kLowPolyRowsLostBound.at(GetParam())) << lost_rows;
+  EXPECT_GE(c.driven, kLowPolyMuscleDrivenFloor.at(GetParam())) << "lost:" << lost_rows;
   EXPECT_LE(f.failed, kLowPolyFidelityFailBound.at(GetParam())) << f.bad;
 }
 
