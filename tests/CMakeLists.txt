@@ -6,12 +6,13 @@ include(GoogleTest)
 
 set(FBA_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared reference data folder")
 
-# Test and benchmark support (face variants, interior check, evaluation faces,
+# Test and benchmark support (face variants, interior check, evaluation faces, sample body,
 # recognition harness, shared-data and CLI helpers): not installed.
 add_library(fba_test_support STATIC
   support/face_variants.cpp
   support/interior_check.cpp
   support/eval_faces.cpp
+  support/sample_body.cpp
   support/muscle_recognition.cpp
   support/muscle_share.cpp
 )

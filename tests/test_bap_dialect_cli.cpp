@@ -16,6 +16,7 @@
 #include "fba/body/body.h"
 #include "player/io/body_gltf.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -105,8 +106,8 @@ TEST_F(BapDialectCli, RenderAndExportWarn) {
   expect_output("export " + data("extension.bap") + " -o " + quote(dir_ / "ext.bvh"), {"extension BAPs 190 (frame 1), 250 (frame 1) are set"});
   // A body that maps 190: only 250 is left.
   Body body;
-  std::vector<std::string> w;
-  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
+  const Status ls = test::load_sample_body(&body);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   body.extension_baps.push_back({190, body.find_joint("l_elbow"), glm::vec3(1, 0, 0)});
   const fs::path mapped = dir_ / "mapped.glb";
   ASSERT_TRUE(player::write_gltf_body(body, mapped.string()).ok());

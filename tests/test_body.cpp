@@ -22,9 +22,9 @@
 #include "fba/body/bap_semantics.h"
 #include "fba/body/body_rig.h"
 #include "fba/body/hanim.h"
-#include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
 #include "tests/support/hanim_test_body.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -255,14 +255,6 @@ TEST(Body, RootTranslationInMillimetres) {
 
 // ---- The sample body.
 
-Body sample_body() {
-  Body body;
-  std::vector<std::string> w;
-  const Status s = player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w);
-  EXPECT_TRUE(s.ok()) << s.message;
-  return body;
-}
-
 glm::dvec3 centre(const Body& b, const char* name) {
   const int j = b.find_joint(name);
   EXPECT_GE(j, 0) << name;
@@ -273,7 +265,9 @@ glm::dvec3 centre(const Body& b, const char* name) {
 // near the thighs, palms facing them (finger joints in a front-to-back row at
 // nearly constant x, thumb in front).
 TEST(SampleBody, NeutralPostureFromJoints) {
-  const Body b = sample_body();
+  Body b;
+  const Status ls = test::load_sample_body(&b);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   ASSERT_FALSE(b.joints.empty());
   for (const char* s : {"l_", "r_"}) {
     const std::string p = s;
@@ -315,7 +309,9 @@ TEST(SampleBody, NeutralPostureFromJoints) {
 TEST(SampleBody, QuarterTurnsAndLevelsOfArticulation) {
   FBA_REQUIRE_SHARED();
   const auto rows = spec_rows();
-  Body b = sample_body();
+  Body b;
+  const Status ls = test::load_sample_body(&b);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   ASSERT_FALSE(b.joints.empty());
   BodyRig rig;
   ASSERT_TRUE(rig.init(b, BapConvention::kVisage, {}).ok());
@@ -345,7 +341,9 @@ TEST(SampleBody, QuarterTurnsAndLevelsOfArticulation) {
 
 // All-zero BAPs show the bind pose exactly; the skin weights are normalised.
 TEST(SampleBody, ZeroFrameIsTheBindPoseAndWeightsSumToOne) {
-  Body b = sample_body();
+  Body b;
+  const Status ls = test::load_sample_body(&b);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   ASSERT_FALSE(b.meshes.meshes.empty());
   EXPECT_TRUE(check_body(&b).ok());
   std::size_t vertices = 0;

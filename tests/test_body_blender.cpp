@@ -20,9 +20,8 @@
 
 #include "fba/body/body_face_rig.h"
 #include "fba/body/body_rig.h"
-#include "player/io/body_gltf.h"
-#include "player/playback/playback.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -46,7 +45,7 @@ TEST_P(BodyBlender, BlenderReadsTheExportWithTheSameJointPositions) {
   FBA_REQUIRE_SHARED();
   const std::string stream = (test::shared_dir() / "conformance/fba/streams/perfumist_basicMotion.FBA").string();
   const std::string bvh = (std::filesystem::temp_directory_path() / ("fba_test_body_blender_" + std::to_string(::getpid()) + GetParam())).string();
-  const auto ex = test::run_fbaplayer("export '" + stream + "' --body '" + (test::source_dir() / "samples/bodies/makehuman.glb").string() +
+  const auto ex = test::run_fbaplayer("export '" + stream + "' --body '" + test::sample_body_path().string() +
                                       "' -o '" + bvh + "'");
   ASSERT_EQ(ex.code, 0) << ex.out;
   const std::vector<int> frames = {0, 120, 195, 261};
@@ -61,13 +60,10 @@ TEST_P(BodyBlender, BlenderReadsTheExportWithTheSameJointPositions) {
   ASSERT_NE(at, std::string::npos) << out;
   const auto json = nlohmann::json::parse(out.substr(at + 4, out.find('\n', at) - at - 4));
 
-  Body body;
-  std::vector<std::string> w;
-  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
-  BodyRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, {}).ok());
-  player::Playback pb;
-  ASSERT_TRUE(pb.open(stream).ok());
+  test::SampleBodyPlay<BodyRig> play;
+  const Status ps = test::open_sample_body_play(stream, BapConvention::kVisage, {}, &play);
+  ASSERT_TRUE(ps.ok()) << ps.message;
+  auto& [body, rig, pb] = play;
   BodyPose pose;
   FapValues fv;
   std::int64_t n = 0;
@@ -128,7 +124,7 @@ TEST(BodyFaceBlender, FaceMorphsAndBonesPlayTogether) {
   const std::string stream = (test::shared_dir() / "conformance/fba/streams/angry_0.fba").string();
   const std::string base = (std::filesystem::temp_directory_path() / ("fba_test_body_face_blender_" + std::to_string(::getpid()))).string();
   const std::string glb = base + ".glb", txt = base + ".txt";
-  const auto ex = test::run_fbaplayer("export '" + stream + "' --body '" + (test::source_dir() / "samples/bodies/makehuman.glb").string() +
+  const auto ex = test::run_fbaplayer("export '" + stream + "' --body '" + test::sample_body_path().string() +
                                       "' -o '" + glb + "'");
   ASSERT_EQ(ex.code, 0) << ex.out;
   ASSERT_NE(ex.out.find("morph targets"), std::string::npos) << ex.out;
@@ -142,13 +138,10 @@ TEST(BodyFaceBlender, FaceMorphsAndBonesPlayTogether) {
   std::filesystem::remove(glb);
   std::filesystem::remove(txt);
 
-  Body body;
-  std::vector<std::string> w;
-  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
-  BodyFaceRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
-  player::Playback pb;
-  ASSERT_TRUE(pb.open(stream).ok());
+  test::SampleBodyPlay<BodyFaceRig> play;
+  const Status ps = test::open_sample_body_play(stream, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2"), &play);
+  ASSERT_TRUE(ps.ok()) << ps.message;
+  auto& [body, rig, pb] = play;
   BodyFaceFrame f = rig.make_frame();
   FapValues fv;
   std::int64_t n = 0;

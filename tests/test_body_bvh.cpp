@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "fba/body/body_rig.h"
-#include "player/io/body_gltf.h"
 #include "player/io/bvh.h"
 #include "player/playback/playback.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -20,13 +20,11 @@ namespace {
 
 TEST(BodyBvh, RoundTripKeepsJointRotations) {
   FBA_REQUIRE_SHARED();
-  Body body;
-  std::vector<std::string> w;
-  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
-  BodyRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, {}).ok());
-  player::Playback pb;
-  ASSERT_TRUE(pb.open((test::shared_dir() / "conformance/fba/streams/perfumist_basicMotion.FBA").string()).ok());
+  test::SampleBodyPlay<BodyRig> play;
+  const Status ps = test::open_sample_body_play((test::shared_dir() / "conformance/fba/streams/perfumist_basicMotion.FBA").string(),
+                                                BapConvention::kVisage, {}, &play);
+  ASSERT_TRUE(ps.ok()) << ps.message;
+  auto& [body, rig, pb] = play;
   player::BvhMotion motion = player::bvh_skeleton(body, pb.frame_rate());
   std::vector<std::vector<glm::quat>> truth;
   std::vector<glm::vec3> root;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/cli_run.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -33,7 +34,7 @@ TEST(BodyCli, RenderInfoExport) {
   EXPECT_TRUE(fs::is_regular_file(dir / "yes.png"));
   // .fap + --bap on a body given explicitly.
   r = test::run_fbaplayer("render '" + conf + "/expected/yes_0.fap' --bap '" + conf + "/expected/yes_0.bap' --body '" +
-                          (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --frames 0:0 -o '" +
+                          test::sample_body_path().string() + "' --frames 0:0 -o '" +
                           (dir / "fb").string() + "' --size 64x64 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   // A stream with face and body parts plays both on the bundled body by default;
@@ -45,7 +46,7 @@ TEST(BodyCli, RenderInfoExport) {
   EXPECT_NE(r.out.find("makehuman.glb"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("not played"), std::string::npos) << r.out;
   EXPECT_EQ(test::run_fbaplayer("render '" + conf + "/expected/headmotion_long.fap' --body '" +
-                                (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --frames 0:0 -o '" +
+                                test::sample_body_path().string() + "' --frames 0:0 -o '" +
                                 (dir / "hm").string() + "' --size 64x64 --quiet")
                 .code,
             0);
@@ -70,7 +71,7 @@ TEST(BodyCli, RenderInfoExport) {
   EXPECT_EQ(with_body, 5u) << r.out;
   // eval --body: every rotation BAP measured on the posed sample body, both conventions.
   for (const char* c : {"visage", "greta"}) {
-    r = test::run_fbaplayer("eval --body '" + (test::source_dir() / "samples/bodies/makehuman.glb").string() + "' --bap-convention " + c);
+    r = test::run_fbaplayer("eval --body '" + test::sample_body_path().string() + "' --bap-convention " + c);
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("366 BAP rows, 51 mirror pairs"), std::string::npos) << r.out;  // 183 rotation BAPs, +-
     EXPECT_NE(r.out.find("joints the body lacks (20): l_subtalar"), std::string::npos) << r.out;

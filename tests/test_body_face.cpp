@@ -15,20 +15,12 @@
 #include "fba/body/body_head.h"
 #include "fba/body/hanim.h"
 #include "fba/mapping/animate.h"
-#include "player/io/body_gltf.h"
 #include "player/io/body_makehuman.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {
-
-Body load_sample() {
-  Body body;
-  std::vector<std::string> notes;
-  const Status s = player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &notes);
-  EXPECT_TRUE(s.ok()) << s.message;
-  return body;
-}
 
 glm::vec3 fp(const Body& b, int g, int i) {
   const FpId id{static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(i)};
@@ -37,7 +29,9 @@ glm::vec3 fp(const Body& b, int g, int i) {
 }
 
 TEST(BodyFace, FeaturePointsOnTheHead) {
-  const Body body = load_sample();
+  Body body;
+  const Status ls = test::load_sample_body(&body);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   // Every FP the muscle rig needs is on the body.
   for (const FpId id : required_sample_fps()) EXPECT_TRUE(body.meshes.has_fp(id)) << to_string(id);
   // Mirror pairs: symmetric about x = 0 (the body's midline) within 1 mm, same height within 1 mm.
@@ -88,7 +82,9 @@ TEST(BodyFace, SampleEqualsAFreshPlacement) {
   ASSERT_TRUE(player::import_makehuman((test::shared_dir() / "data/bodies/makehuman").string(), &fresh, &notes).ok());
   PlacementReport report;
   ASSERT_TRUE(place_body_fps(&fresh, &report).ok());
-  const Body sample = load_sample();
+  Body sample;
+  const Status ls = test::load_sample_body(&sample);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   ASSERT_EQ(fresh.meshes.meshes[0].positions.size(), sample.meshes.meshes[0].positions.size());
   ASSERT_EQ(fresh.meshes.meshes[0].triangles.size(), sample.meshes.meshes[0].triangles.size());
   int n = 0;
@@ -112,7 +108,9 @@ glm::vec3 skinned_fp(const BodyFaceRig& rig, const BodyFaceFrame& f, FpId id) {
 }
 
 TEST(BodyFace, FapsMoveTheLipsOfAPosedBody) {
-  const Body body = load_sample();
+  Body body;
+  const Status ls = test::load_sample_body(&body);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   BodyFaceRig rig;
   const Status s = rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2"));
   ASSERT_TRUE(s.ok()) << s.message;
@@ -166,7 +164,9 @@ double nose_yaw(const BodyFaceRig& rig, const BodyFaceFrame& f) {
 }
 
 TEST(BodyFace, HeadRotationDoesNotDoubleUp) {
-  const Body body = load_sample();
+  Body body;
+  const Status ls = test::load_sample_body(&body);
+  ASSERT_TRUE(ls.ok()) << ls.message;
   BodyFaceRig rig;
   ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
   constexpr std::int32_t kAngle = 20000;  // 0.2 rad in both FAP (AU = 1e-5 rad) and BAP units

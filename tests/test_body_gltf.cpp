@@ -21,6 +21,7 @@
 #include "player/gltf/body_face_export.h"
 #include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -37,9 +38,12 @@ TEST(BodyGltf, RoundTripAndAnimation) {
   FBA_REQUIRE_SHARED();
   const fs::path dir = fs::temp_directory_path() / ("fba_test_body_gltf_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  Body body;
+  test::SampleBodyPlay<BodyRig> play;
+  const Status ps = test::open_sample_body_play((test::shared_dir() / "conformance/fba/streams/perfumist_basicMotion.FBA").string(),
+                                                BapConvention::kVisage, {}, &play);
+  ASSERT_TRUE(ps.ok()) << ps.message;
+  auto& [body, rig, pb] = play;
   std::vector<std::string> w;
-  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
   // Static round trip.
   const std::string still = (dir / "still.glb").string();
   ASSERT_TRUE(player::write_gltf_body(body, still).ok());
@@ -60,10 +64,6 @@ TEST(BodyGltf, RoundTripAndAnimation) {
   EXPECT_EQ(back.bone_map.size(), body.bone_map.size());
 
   // Animation round trip.
-  BodyRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, {}).ok());
-  player::Playback pb;
-  ASSERT_TRUE(pb.open((test::shared_dir() / "conformance/fba/streams/perfumist_basicMotion.FBA").string()).ok());
   player::BodyAnimation anim;
   anim.frame_rate = pb.frame_rate();
   BodyPose pose;
@@ -107,13 +107,12 @@ TEST(BodyGltf, FaceOnTheBodyRoundTrip) {
   FBA_REQUIRE_SHARED();
   const fs::path dir = fs::temp_directory_path() / ("fba_test_body_gltf_face_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  Body body;
+  test::SampleBodyPlay<BodyFaceRig> play;
+  const Status ps = test::open_sample_body_play((test::shared_dir() / "conformance/fba/streams/angry_0.fba").string(),
+                                                BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2"), &play);
+  ASSERT_TRUE(ps.ok()) << ps.message;
+  auto& [body, rig, pb] = play;
   std::vector<std::string> w;
-  ASSERT_TRUE(player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w).ok());
-  BodyFaceRig rig;
-  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
-  player::Playback pb;
-  ASSERT_TRUE(pb.open((test::shared_dir() / "conformance/fba/streams/angry_0.fba").string()).ok());
   player::BodyAnimation anim;
   anim.frame_rate = pb.frame_rate();
   player::ExportAnimation keys;

@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "fba/body/body_rig.h"
-#include "player/io/body_gltf.h"
 #include "player/playback/playback.h"
+#include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
@@ -23,8 +23,7 @@ namespace fs = std::filesystem;
 TEST(BodyStreams, EveryBodyStreamPlaysOnTheSampleBody) {
   FBA_REQUIRE_SHARED();
   Body body;
-  std::vector<std::string> w;
-  const Status ls = player::read_gltf_body((test::source_dir() / "samples/bodies/makehuman.glb").string(), &body, &w);
+  const Status ls = test::load_sample_body(&body);
   ASSERT_TRUE(ls.ok()) << ls.message;
   for (const auto& sw : body.skin)
     for (const auto& wt : sw.weights) ASSERT_NEAR(wt.x + wt.y + wt.z + wt.w, 1.0f, 1e-5f);
