@@ -69,14 +69,7 @@ pid_t spawn(const std::vector<std::string>& args) {
       ::dup2(::fileno(devnull), 1);
       ::dup2(::fileno(devnull), 2);
     }
-    std::vector<char*> argv;
-    std::string exe = FBAPLAYER_PATH;
-    argv.push_back(exe.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    ::_exit(127);
+    fba::test::exec_fbaplayer(args);
   }
   return pid;
 }

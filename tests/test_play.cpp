@@ -41,6 +41,7 @@
 
 #include "codec/fba_decoder.h"
 #include "player/io/image_file.h"
+#include "tests/support/cli_run.h"
 
 namespace {
 
@@ -109,14 +110,7 @@ struct Child {
       if (::chdir(dir.c_str()) != 0) ::_exit(126);  // `s` saves into the test's folder
       if (no_display) ::unsetenv("DISPLAY");
       ::unsetenv("WAYLAND_DISPLAY");
-      std::vector<char*> argv;
-      std::string exe = FBAPLAYER_PATH;
-      argv.push_back(exe.data());
-      std::vector<std::string> copy = args;
-      for (std::string& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(exe.c_str(), argv.data());
-      ::_exit(127);
+      fba::test::exec_fbaplayer(args);
     }
     if (pipe_stdin) {
       ::close(p[0]);

@@ -4,13 +4,18 @@
 //
 //   const CliRun r = run_fbaplayer("face " + quote(path));
 //   EXPECT_EQ(r.code, 0) << r.out;
+//
+// Tests that start the player in the background (kill it, feed its stdin) fork
+// and, in the child, call exec_fbaplayer(args) after setting up its files.
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace fba::test {
 
@@ -42,5 +47,18 @@ inline CliRun run_command(const std::string& command) {
 
 // `args` is appended to the fbaplayer path as shell text.
 inline CliRun run_fbaplayer(const std::string& args) { return run_command(std::string(FBAPLAYER_PATH) + " " + args); }
+
+// In a forked child: becomes the fbaplayer built beside the tests with `args`
+// (no shell). Does not return; exit code 127 when the exec fails.
+[[noreturn]] inline void exec_fbaplayer(const std::vector<std::string>& args) {
+  std::string exe = FBAPLAYER_PATH;
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  argv.push_back(exe.data());
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(exe.c_str(), argv.data());
+  ::_exit(127);
+}
 
 }  // namespace fba::test
