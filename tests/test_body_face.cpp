@@ -5,6 +5,7 @@
 // (no double head rotation). Angles and displacements are measured on the
 // skinned vertices, not read back from the rig.
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "fba/body/hanim.h"
 #include "fba/mapping/animate.h"
 #include "player/io/body_makehuman.h"
+#include "player/playback/playback.h"
 #include "tests/support/sample_body.h"
 #include "tests/support/shared_data.h"
 
@@ -202,6 +204,50 @@ TEST(BodyFace, HeadRotationDoesNotDoubleUp) {
   const glm::mat4 to_head = glm::inverse(f.skinning[static_cast<std::size_t>(rig.skullbase())]);
   const glm::vec3 tip = glm::vec3(to_head * glm::vec4(skinned_fp(rig, f, {9, 3}), 1.0f));
   EXPECT_LT(glm::length(tip - body.meshes.fp_position({9, 3})), 1e-4f);
+}
+
+// The face rig is evaluated once per frame on the body (morph, then the face
+// rig's own skin of it for the fold limiter): it gives bit for bit what the
+// reference way gives, fba::animate (evaluate with the joints, fold limiting)
+// and then a second evaluate of the limited weights with every joint at rest.
+// Frames the limiter scales back take the second-morph branch: some must.
+TEST(BodyFace, OneEvaluationPerFrameEqualsTheTwoEvaluationReference) {
+  FBA_REQUIRE_SHARED();
+  Body body;
+  const Status ls = test::load_sample_body(&body);
+  ASSERT_TRUE(ls.ok()) << ls.message;
+  BodyFaceRig rig;
+  ASSERT_TRUE(rig.init(body, BapConvention::kVisage, bap_units(BapDialect::kMpeg4, "3.2")).ok());
+  const Rig& face = rig.face_rig();
+  BodyFaceFrame f = rig.make_frame();
+  RigFrame ref = make_frame(face);
+  Pose at_rest = make_pose(face);
+  MeshPositions ref_morph = make_positions(face);
+  int frames = 0, limited = 0;
+  const std::string streams = (test::shared_dir() / "conformance/fba/streams").string();
+  for (const std::string& stream : {streams + "/angry_0.fba", streams + "/thinking_0.fba", streams + "/yes_0.fba",
+                                    streams + "/partial_0.fba", test::source_dir().string() + "/samples/streams/joy.fap",
+                                    test::source_dir().string() + "/samples/streams/7_basic_emotion.fap"}) {
+    player::Playback pb;
+    const Status os = pb.open(stream);
+    ASSERT_TRUE(os.ok()) << os.message;
+    FapValues fv;
+    std::int64_t n = 0;
+    while (pb.next(&fv, &n)) {
+      rig.animate(fv, pb.bap_values(), &f);
+      animate(face, fv, &ref);
+      at_rest.weights = ref.pose.weights;
+      evaluate(face, at_rest, &ref_morph);
+      ASSERT_EQ(f.face.pose.weights, ref.pose.weights) << stream << " frame " << n;
+      ASSERT_EQ(f.face.positions, ref.positions) << stream << " frame " << n;
+      ASSERT_EQ(f.head_morphed, ref_morph) << stream << " frame " << n;
+      ++frames;
+      limited += ref.fold.fields_limited > 0;
+    }
+  }
+  std::printf("%d frames, %d with fold-limited weights\n", frames, limited);
+  EXPECT_GT(frames, 500);
+  EXPECT_GT(limited, 0) << "no frame exercised the second morph";
 }
 
 }  // namespace

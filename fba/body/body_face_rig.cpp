@@ -12,14 +12,26 @@
 
 namespace fba {
 
-bool baps_turn_head(const BapValues& values, BapConvention convention) {
-  for (const char* name : {"skullbase", "vc1", "vc2", "vc3", "vc4", "vc5", "vc6", "vc7"}) {
-    const JointBaps jb = joint_rotation_baps(find_hanim_joint(name), convention);
-    for (int i = 0; i < jb.count; ++i)
-      if (values[static_cast<std::size_t>(jb.baps[static_cast<std::size_t>(i)] - 1)] != 0) return true;
-  }
+namespace {
+
+bool any_set(const BapValues& values, const std::vector<int>& baps) {
+  for (const int b : baps)
+    if (values[static_cast<std::size_t>(b - 1)] != 0) return true;
   return false;
 }
+
+}  // namespace
+
+std::vector<int> head_baps(BapConvention convention) {
+  std::vector<int> out;
+  for (const char* name : {"skullbase", "vc1", "vc2", "vc3", "vc4", "vc5", "vc6", "vc7"}) {
+    const JointBaps jb = joint_rotation_baps(find_hanim_joint(name), convention);
+    for (int i = 0; i < jb.count; ++i) out.push_back(jb.baps[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+bool baps_turn_head(const BapValues& values, BapConvention convention) { return any_set(values, head_baps(convention)); }
 
 Status BodyFaceRig::init(const Body& body, BapConvention convention, const BapUnits& units, const RigOptions& options) {
   if (Status s = body_rig_.init(body, convention, units); !s.ok()) return s;
@@ -28,6 +40,7 @@ Status BodyFaceRig::init(const Body& body, BapConvention convention, const BapUn
   if (Status s = build_rig(head_.face, options, &rig_); !s.ok())
     return Status::error(s.code, "body '" + body.name + "': head: " + s.message);
   skullbase_ = body.find_joint("skullbase");
+  head_baps_ = head_baps(convention);
   const std::size_t nj = body.joints.size();
   // The face joints as merged joints.
   face_joints_.clear();
@@ -114,7 +127,6 @@ Status BodyFaceRig::init(const Body& body, BapConvention convention, const BapUn
 BodyFaceFrame BodyFaceRig::make_frame() const {
   BodyFaceFrame f;
   f.face = fba::make_frame(rig_);
-  f.morph = make_pose(rig_);
   f.head_morphed = make_positions(rig_);
   f.morphed.resize(body_->meshes.meshes.size());
   for (std::size_t m = 0; m < f.morphed.size(); ++m) f.morphed[m] = body_->meshes.meshes[m].positions;
@@ -124,10 +136,20 @@ BodyFaceFrame BodyFaceRig::make_frame() const {
 }
 
 void BodyFaceRig::animate(const FapValues& faps, const BapValues& baps, BodyFaceFrame* f) const {
-  fba::animate(rig_, faps, &f->face);
-  // Morph only: the limited weights, every face joint at rest.
-  std::copy(f->face.pose.weights.begin(), f->face.pose.weights.end(), f->morph.weights.begin());
-  evaluate(rig_, f->morph, &f->head_morphed);
+  // fba::animate (fap_to_pose, evaluate, limit_folds), with evaluate split in
+  // its halves so that the morph the body needs is computed once: the morph,
+  // then the face rig's own skin on a copy of it for the fold limiter (which
+  // judges the skin as the face rig poses it, jaw open). Only a frame whose
+  // weights the limiter scaled back is morphed again (the same sums as before,
+  // so the output is bit for bit what evaluating twice gave).
+  RigFrame& face = f->face;
+  fap_to_pose(rig_, faps, &face.pose, &face.solve);
+  morph(rig_, face.pose, &f->head_morphed);
+  for (std::size_t m = 0; m < face.positions.size(); ++m)
+    std::copy(f->head_morphed[m].begin(), f->head_morphed[m].end(), face.positions[m].begin());
+  skin_morphed(rig_, face.pose, &face.positions);
+  face.fold = face.limit_folds ? limit_folds(rig_, &face.limiter, &face.pose, &face.positions) : FoldReport{};
+  if (face.fold.fields_limited > 0) morph(rig_, face.pose, &f->head_morphed);
   for (std::size_t fm = 0; fm < head_.body_mesh.size(); ++fm) {
     auto& dst = f->morphed[static_cast<std::size_t>(head_.body_mesh[fm])];
     const auto& src = f->head_morphed[fm];
@@ -135,7 +157,7 @@ void BodyFaceRig::animate(const FapValues& faps, const BapValues& baps, BodyFace
     for (std::size_t v = 0; v < map.size(); ++v) dst[map[v]] = src[v];
   }
   // Skeleton, with the FAP head rotation on skullbase unless the BAPs turn the head.
-  f->head_from_faps = skullbase_ >= 0 && !baps_turn_head(baps, body_rig_.convention());
+  f->head_from_faps = skullbase_ >= 0 && !any_set(baps, head_baps_);
   f->fap_head = f->head_from_faps ? f->face.pose.joints[kJointHead].rotation : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
   body_rig_.pose(baps, &f->body, f->head_from_faps ? skullbase_ : -1, f->fap_head);
   const std::size_t nj = body_->joints.size();

@@ -5,9 +5,12 @@
 // Per frame (animate):
 //  1. The face rig is posed from the FAPs (fba/mapping/animate.h: drives,
 //     joint solve, fold limiting) in the head's neutral frame.
-//  2. Its morph (p0 + sum k_i D_i: muscles, deformers, the mouth bag) is
-//     evaluated with every face joint at rest and written onto the body's
-//     head vertices; the rest of the body keeps its neutral positions.
+//  2. Its morph (p0 + sum k_i D_i: muscles, deformers, the mouth bag; every
+//     face joint at rest) is written onto the body's head vertices; the rest
+//     of the body keeps its neutral positions. The morph is computed once
+//     (fba/rig/rig.h morph) and the fold limiter judges the face rig's own
+//     skin of it (skin_morphed); only a frame whose weights the limiter scaled
+//     back is morphed again, so the face rig is evaluated once per frame.
 //  3. The skeleton is posed from the BAPs. The face's jaw and eye joints
 //     become three more joints of the skin: `jaw` a child of skullbase,
 //     `eye_l` / `eye_r` children of l_/r_eyeball_joint (skullbase when the
@@ -57,6 +60,8 @@
 
 namespace fba {
 
+// The rotation BAPs (numbers 1..186) of skullbase and vc1..vc7 under a convention.
+std::vector<int> head_baps(BapConvention convention);
 // True when a BAP of skullbase or vc1..vc7 is non-zero (the BAPs own the head).
 bool baps_turn_head(const BapValues& values, BapConvention convention);
 
@@ -69,9 +74,8 @@ struct BodyFaceJoint {
 };
 
 struct BodyFaceFrame {
-  RigFrame face;                 // the face rig's pose (after fold limiting)
-  Pose morph;                    // the same weights, joints at rest
-  MeshPositions head_morphed;    // per head mesh
+  RigFrame face;                 // the face rig's pose (after fold limiting) and its own skinned positions
+  MeshPositions head_morphed;    // per head mesh: the morph of those weights, face joints at rest
   BodyPositions morphed;         // per body mesh: head vertices morphed, the rest neutral
   BodyPose body;                 // the skeleton's pose (skullbase with the FAP head rotation when used)
   std::vector<glm::mat4> skinning;  // body joints, then the face joints
@@ -117,6 +121,7 @@ class BodyFaceRig {
   std::size_t truncated_ = 0;
   float max_dropped_ = 0.0f;
   int skullbase_ = -1;
+  std::vector<int> head_baps_;  // head_baps(convention), looked up once
 };
 
 }  // namespace fba

@@ -73,29 +73,12 @@ std::array<glm::mat4, kNumJoints> joint_matrices(const Rig& rig, const Pose& pos
   return m;
 }
 
-// Based on: DESIGN.md "The face rig": morph (sparse fields) then linear-blend
-// skinning, i.e. glTF's vertex pipeline.
-void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
+namespace {
+
+// Adds the weighted fields of a pose onto out (which holds p0 or more).
+void add_fields(const Rig& rig, const Pose& pose, MeshPositions* out) {
   MeshPositions& o = *out;
-  assert(o.size() == rig.neutral.size());
-  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
-  std::array<bool, kNumJoints> identity{};
-  for (int j = 0; j < kNumJoints; ++j) identity[j] = mats[j] == glm::mat4(1.0f);
   const size_t nf = std::min(rig.fields.size(), pose.weights.size());
-  // A rigid mesh (one joint) that no weighted field touches is written in one
-  // pass, neutral -> skinned, without the copy (eyes, teeth, hair). Meshes past
-  // the first 64 always take the copy path.
-  std::uint64_t touched = 0;
-  for (size_t i = 0; i < nf; ++i)
-    if (pose.weights[i] != 0.0f)
-      for (const FieldPart& part : rig.fields[i].parts)
-        if (part.mesh < 64) touched |= std::uint64_t{1} << part.mesh;
-  auto direct = [&](size_t m) {
-    const MeshSkin& sk = rig.skins[m];
-    return m < 64 && !(touched >> m & 1) && sk.single_joint >= 0 && !identity[sk.single_joint];
-  };
-  for (size_t m = 0; m < rig.neutral.size(); ++m)
-    if (!direct(m)) std::copy(rig.neutral[m].begin(), rig.neutral[m].end(), o[m].begin());
   for (size_t i = 0; i < nf; ++i) {
     const float w = pose.weights[i];
     if (w == 0.0f) continue;
@@ -107,6 +90,16 @@ void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
       for (size_t k = 0; k < n; ++k) dst[idx[k]] += w * delta[k];
     }
   }
+}
+
+// Linear-blend skinning of the morphed positions in out, in place, with the
+// joint matrices `mats`. Mesh m < 64 with bit m of `from_neutral` set is read
+// from rig.neutral instead (a rigid mesh evaluate did not copy).
+void skin_in_place(const Rig& rig, const std::array<glm::mat4, kNumJoints>& mats, std::uint64_t from_neutral,
+                   MeshPositions* out) {
+  MeshPositions& o = *out;
+  std::array<bool, kNumJoints> identity{};
+  for (int j = 0; j < kNumJoints; ++j) identity[j] = mats[j] == glm::mat4(1.0f);
   // M·(p, 1) on the xyz rows only, summed in glm's order for mat4·vec4
   // ((c0·x + c1·y) + (c2·z + c3·1)), so results match it bit for bit.
   struct Affine {
@@ -123,7 +116,7 @@ void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
     if (sk.single_joint >= 0) {
       if (identity[sk.single_joint]) continue;
       const Affine a = aff[sk.single_joint];
-      const glm::vec3* src = direct(m) ? rig.neutral[m].data() : pos;
+      const glm::vec3* src = m < 64 && (from_neutral >> m & 1) ? rig.neutral[m].data() : pos;
       for (size_t v = 0; v < nv; ++v) pos[v] = a(src[v]);
       continue;
     }
@@ -144,6 +137,47 @@ void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
       pos[v] = acc;
     }
   }
+}
+
+}  // namespace
+
+// Based on: DESIGN.md "The face rig": morph (sparse fields) then linear-blend
+// skinning, i.e. glTF's vertex pipeline.
+void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out) {
+  MeshPositions& o = *out;
+  assert(o.size() == rig.neutral.size());
+  const std::array<glm::mat4, kNumJoints> mats = joint_matrices(rig, pose);
+  const size_t nf = std::min(rig.fields.size(), pose.weights.size());
+  // A rigid mesh (one joint) that no weighted field touches is written in one
+  // pass, neutral -> skinned, without the copy (eyes, teeth, hair). Meshes past
+  // the first 64 always take the copy path.
+  std::uint64_t touched = 0;
+  for (size_t i = 0; i < nf; ++i)
+    if (pose.weights[i] != 0.0f)
+      for (const FieldPart& part : rig.fields[i].parts)
+        if (part.mesh < 64) touched |= std::uint64_t{1} << part.mesh;
+  std::uint64_t direct = 0;
+  for (size_t m = 0; m < rig.neutral.size() && m < 64; ++m) {
+    const MeshSkin& sk = rig.skins[m];
+    if (!(touched >> m & 1) && sk.single_joint >= 0 && mats[sk.single_joint] != glm::mat4(1.0f))
+      direct |= std::uint64_t{1} << m;
+  }
+  for (size_t m = 0; m < rig.neutral.size(); ++m)
+    if (!(m < 64 && (direct >> m & 1))) std::copy(rig.neutral[m].begin(), rig.neutral[m].end(), o[m].begin());
+  add_fields(rig, pose, out);
+  skin_in_place(rig, mats, direct, out);
+}
+
+void morph(const Rig& rig, const Pose& pose, MeshPositions* out) {
+  MeshPositions& o = *out;
+  assert(o.size() == rig.neutral.size());
+  for (size_t m = 0; m < rig.neutral.size(); ++m) std::copy(rig.neutral[m].begin(), rig.neutral[m].end(), o[m].begin());
+  add_fields(rig, pose, out);
+}
+
+void skin_morphed(const Rig& rig, const Pose& pose, MeshPositions* positions) {
+  assert(positions->size() == rig.neutral.size());
+  skin_in_place(rig, joint_matrices(rig, pose), 0, positions);
 }
 
 }  // namespace fba

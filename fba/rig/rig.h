@@ -222,4 +222,13 @@ std::array<glm::mat4, kNumJoints> joint_matrices(const Rig& rig, const Pose& pos
 // by assert only). No allocation. Cost: O(total vertices + influenced vertices).
 void evaluate(const Rig& rig, const Pose& pose, MeshPositions* out);
 
+// The two halves of evaluate, for a caller that needs the morphed positions
+// too (the face on a body, fba/body/body_face_rig.h): morph() writes
+// p0 + Σ k_i D_i (the pose's weights; its joints are not read) into out (from
+// make_positions); skin_morphed() then applies the pose's joints to such
+// positions in place. morph + skin_morphed equals evaluate bit for bit.
+// No allocation.
+void morph(const Rig& rig, const Pose& pose, MeshPositions* out);
+void skin_morphed(const Rig& rig, const Pose& pose, MeshPositions* positions);
+
 }  // namespace fba
