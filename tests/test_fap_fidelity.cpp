@@ -178,7 +178,12 @@ struct CombinedRatchet {
   int max_bad;  // rows off by > 10%, all expressions and visemes together
   int min_rows; // rows measured (so the ratchet cannot pass by measuring nothing)
 };
-constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 17, 340}, {"cgal-head", 28, 340}};
+// MediaPipe 17 -> 18 (lowerlip, FAPs 8/9 - levator labii superioris +
+// zygomaticus minor): fear's lower lip (2.3, 2.8, 2.9, 8.2, 8.7, 8.8, driven
+// by mentalis and the joint solve) has 6 rows off instead of 5, the largest
+// still 2.3 at 74% (was 77%); no upper-lip row is off. For the lead to weigh
+// against the upper lip's correctors (MediaPipe 0.47 -> 0.28, Song 0.56 -> 0.32).
+constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 18, 340}, {"cgal-head", 28, 340}};
 
 TEST_P(FapFidelity, CombinedFapsRatchet) {
   Face face;

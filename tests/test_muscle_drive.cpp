@@ -42,8 +42,10 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // raiser (fba/muscles/muscle_table.cpp); the orbicularis oris reaching the
 // corners: MediaPipe 53/54 -; risorius at the corner's height: MediaPipe 6/7 +,
 // cgal-head 6/7/53/54 +. Before issue 15: Song 11, MediaPipe 25, cgal-head 12 of
-// 49 (muscle_share.py). A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 25}, {"mediapipe", 39}, {"cgal-head", 26}};
+// 49 (muscle_share.py). cgal-head 26 -> 28 when FAPs 8/9 - became levator labii
+// superioris + zygomaticus minor (lowerlip). A ratchet: raise these as rows
+// become muscle-driven.
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 25}, {"mediapipe", 39}, {"cgal-head", 28}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the
@@ -56,9 +58,11 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // muscle-driven rows) as the bounds; lower them as drives need less correction.
 // Song's went 16 -> 18 when lift_cheek 41/42 + became muscle-driven (its
 // correctors 0.40/0.43); cgal-head's 11 -> 9 when the lids closed by
-// eyelid_closure.
+// eyelid_closure; cgal-head's 9 -> 11 when 8/9 - became muscle-driven (levator
+// labii superioris + zygomaticus minor: correctors 0.26/0.23; they were
+// deformer-driven and not counted).
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 9}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 11}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 

@@ -50,8 +50,13 @@ const std::array<FapRule, kNumFaps> kFapRules = {{
   {5,  "deformer", "mentalis_l+mentalis_r"},                   // raise_b_midlip; the paper's mentalis pulls the lower lip down
   {6,  "risorius_l", "orbicularis_oris"},                      // stretch_l_cornerlip; < 0: the sphincter draws the corner in
   {7,  "risorius_r", "orbicularis_oris"},
-  {8,  "deformer", "levator_labii_superioris_l"},              // lower_t_lip_lm
-  {9,  "deformer", "levator_labii_superioris_r"},
+  // lower_t_lip_lm; < 0 raises the upper lip: the lip's elevators together. Levator
+  // labii superioris (from 3.9, below the pupil) pulls 2.6 up and outwards (cos 0.87 on
+  // Song, 0.77 on cgal-head, where it fell back to the deformer); the paper's
+  // zygomaticus minor (from the nose wing 9.1) pulls it up and inwards: together
+  // nearly vertical (correctors Song 0.56 -> 0.32, MediaPipe 0.47 -> 0.28).
+  {8,  "deformer", "levator_labii_superioris_l+zygomaticus_minor_l"},
+  {9,  "deformer", "levator_labii_superioris_r+zygomaticus_minor_r"},
   {10, "deformer", "mentalis_l"},                              // raise_b_lip_lm
   {11, "deformer", "mentalis_r"},
   {12, "zygomaticus_major_l", "depressor_anguli_oris_l"},      // raise_l_cornerlip
