@@ -18,6 +18,10 @@ constexpr FpCombination kKInfL = P(5, 1) + (P(5, 1) - P(8, 2));
 constexpr FpCombination kKInfR = P(5, 2) + (P(5, 2) - P(8, 2));
 constexpr FpCombination kKSupL = P(5, 1) + (P(5, 1) - P(8, 3));
 constexpr FpCombination kKSupR = P(5, 2) + (P(5, 2) - P(8, 4));
+// Corrected attachment of Cheek Inf / Cheek Center (puff_cheek, FAPs 39/40 along
+// X): lateral of the cheek FP by half the span between the two cheek FPs.
+constexpr FpCombination kKPuffL = P(5, 1) + (P(5, 1) - P(5, 2)) / 2;
+constexpr FpCombination kKPuffR = P(5, 2) + (P(5, 2) - P(5, 1)) / 2;
 
 // clang-format off
 // Tables 1 and 2 of the paper, exactly as printed: per row name, paper label,
@@ -98,10 +102,21 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // mouth), insertion on the cheek (Inf/Center at 5.1, Sup halfway 5.1 -> 5.3),
   // the printed attachment anchors (2.11, 2.13, 5.3) as reference points: the
   // cheek bulges outwards, as the paper's Fig. 9 shows.
-  row("cheek_inf_r").key = {kKInfR, P(5, 2), P(2, 12)};
-  row("cheek_inf_l").key = {kKInfL, P(5, 1), P(2, 11)};
-  row("cheek_center_r").key = {kKInfR, P(5, 2), P(2, 14)};
-  row("cheek_center_l").key = {kKInfL, P(5, 1), P(2, 13)};
+  // The attachment of Inf/Center is lateral of the cheek FP (kKPuff: 5.1 +
+  // ½(5.1 − 5.2)), not at K: K lies on the line 8.2 -> 5.1, so the muscles
+  // pulled 5.1 up and back as much as out (cosine with the puff's X axis 0.83
+  // on MediaPipe, 0.89 on Song; correctors 0.67 and 0.50 of the on-axis
+  // motion; on cgal-head the pair stretched the skin 0.77-0.87 and fell back
+  // to deformers). Pulled straight out, cosine 1.00 on the three faces
+  // (correctors 0.00-0.07). Cheek Center's reference point is halfway to 2.13:
+  // 2.13 (behind the eye corners, near the ear) lies so far from the lateral
+  // attachment that Rf = 1.1·|RP − AP| spanned cgal-head's whole face, the
+  // zone crossed the midline and reached the brows, and the joint solve's lip
+  // and brow groups merged into one of 42 FAPs (too large: calibrated alone).
+  row("cheek_inf_r").key = {kKPuffR, P(5, 2), P(2, 12)};
+  row("cheek_inf_l").key = {kKPuffL, P(5, 1), P(2, 11)};
+  row("cheek_center_r").key = {kKPuffR, P(5, 2), (P(5, 2) + P(2, 14)) / 2};
+  row("cheek_center_l").key = {kKPuffL, P(5, 1), (P(5, 1) + P(2, 13)) / 2};
   // Cheek Sup serves lift_cheek (FAPs 41/42: the cheekbone FP 5.3/5.4 rises).
   // With its attachment at K (beside 5.1, below 5.3) it pulled 5.3 down
   // (cosine -0.91 on Song). Corrected as the cheek raiser (the orbital
