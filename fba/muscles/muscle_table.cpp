@@ -19,9 +19,10 @@ constexpr FpCombination kKInfR = P(5, 2) + (P(5, 2) - P(8, 2));
 constexpr FpCombination kKSupL = P(5, 1) + (P(5, 1) - P(8, 3));
 constexpr FpCombination kKSupR = P(5, 2) + (P(5, 2) - P(8, 4));
 // Corrected attachment of Cheek Inf / Cheek Center (puff_cheek, FAPs 39/40 along
-// X): lateral of the cheek FP by half the span between the two cheek FPs.
-constexpr FpCombination kKPuffL = P(5, 1) + (P(5, 1) - P(5, 2)) / 2;
-constexpr FpCombination kKPuffR = P(5, 2) + (P(5, 2) - P(5, 1)) / 2;
+// X): lateral of the cheek FP by 3/4 of the span between the two cheek FPs
+// (make_corrected says why and what other distances gave).
+constexpr FpCombination kKPuffL = P(5, 1) + 3 * (P(5, 1) - P(5, 2)) / 4;
+constexpr FpCombination kKPuffR = P(5, 2) + 3 * (P(5, 2) - P(5, 1)) / 4;
 
 // clang-format off
 // Tables 1 and 2 of the paper, exactly as printed: per row name, paper label,
@@ -103,7 +104,7 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // the printed attachment anchors (2.11, 2.13, 5.3) as reference points: the
   // cheek bulges outwards, as the paper's Fig. 9 shows.
   // The attachment of Inf/Center is lateral of the cheek FP (kKPuff: 5.1 +
-  // ½(5.1 − 5.2)), not at K: K lies on the line 8.2 -> 5.1, so the muscles
+  // ¾(5.1 − 5.2)), not at K: K lies on the line 8.2 -> 5.1, so the muscles
   // pulled 5.1 up and back as much as out (cosine with the puff's X axis 0.83
   // on MediaPipe, 0.89 on Song; correctors 0.67 and 0.50 of the on-axis
   // motion; on cgal-head the pair stretched the skin 0.77-0.87 and fell back
@@ -113,6 +114,12 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // attachment that Rf = 1.1·|RP − AP| spanned cgal-head's whole face, the
   // zone crossed the midline and reached the brows, and the joint solve's lip
   // and brow groups merged into one of 42 FAPs (too large: calibrated alone).
+  // Measured (attachment distance in cheek spans): 2/5 loses rows on Song's
+  // decimated variants (test_variant_drive); 1/2 folds a triangle of Song's
+  // low-poly remesh at 24% of the range (40 +); 1 stretches cgal-head's skin
+  // 0.68/0.76 (39/40 + back to deformers); 3/4 keeps all of them. A Waters
+  // muscle draws the skin towards its attachment: at 2/3 of the range the
+  // cheek comes out as a point at 5.1's height (docs/session7/lowerlip_*).
   row("cheek_inf_r").key = {kKPuffR, P(5, 2), P(2, 12)};
   row("cheek_inf_l").key = {kKPuffL, P(5, 1), P(2, 11)};
   row("cheek_center_r").key = {kKPuffR, P(5, 2), (P(5, 2) + P(2, 14)) / 2};
