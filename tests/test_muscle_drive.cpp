@@ -41,12 +41,14 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // fba/muscles/eyelid_closure.h; lift_cheek 41/42 + by Cheek Sup as the cheek
 // raiser (fba/muscles/muscle_table.cpp); the orbicularis oris reaching the
 // corners: MediaPipe 53/54 -; risorius at the corner's height: MediaPipe 6/7 +,
-// cgal-head 6/7/53/54 +. Before issue 15: Song 11, MediaPipe 25, cgal-head 12 of
+// cgal-head 6/7/53/54 +; the nostril compressed (61/62 -) by the nasalis as
+// its transverse part, on every face (MediaPipe's raise_nose 63+, driven by the
+// printed nasalis with a 1.04 corrector, went back to its deformer). Before issue 15: Song 11, MediaPipe 25, cgal-head 12 of
 // 49 (muscle_share.py). cgal-head 26 -> 28 when FAPs 8/9 - became levator labii
 // superioris + zygomaticus minor, 28 -> 30 when puff_cheek 39/40 + pulled 5.1/5.2
 // straight out (Cheek Inf/Center attached lateral of the cheek FP; lowerlip).
 // A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 25}, {"mediapipe", 39}, {"cgal-head", 30}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 27}, {"mediapipe", 40}, {"cgal-head", 32}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the
@@ -62,9 +64,10 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // eyelid_closure; cgal-head's 9 -> 11 when 8/9 - became muscle-driven (levator
 // labii superioris + zygomaticus minor: correctors 0.26/0.23; they were
 // deformer-driven and not counted); Song 18 -> 17 and MediaPipe 23 -> 21 when
-// puff_cheek pulled straight out (40+ 0.50 -> 0.07; 39/40+ 0.67 -> 0.00).
+// puff_cheek pulled straight out (40+ 0.50 -> 0.07; 39/40+ 0.67 -> 0.00);
+// MediaPipe's 21 -> 20 when 63+ (corrector 1.04) left the nasalis.
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 17}, {"mediapipe", 21}, {"cgal-head", 11}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 17}, {"mediapipe", 20}, {"cgal-head", 11}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 

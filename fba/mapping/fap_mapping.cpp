@@ -99,9 +99,9 @@ const std::array<FapRule, kNumFaps> kFapRules = {{
   {58, "deformer", "depressor_anguli_oris_r"},
   {59, "zygomaticus_major_l", "depressor_anguli_oris_l"},      // raise_l_cornerlip_o
   {60, "zygomaticus_major_r", "depressor_anguli_oris_r"},
-  {61, "deformer", "nasalis_l"},                               // stretch_l_nose; < 0: nasalis compresses
+  {61, "deformer", "nasalis_l"},                               // stretch_l_nose; < 0: nasalis (transverse part) compresses
   {62, "deformer", "nasalis_r"},
-  {63, "nasalis_l+nasalis_r", "deformer"},                     // raise_nose
+  {63, "nasalis_l+nasalis_r", "deformer"},                     // raise_nose: the compressor pulls 9.3 back, not up: deformer (note)
   {64, "deformer", "deformer"},                                // bend_nose
   {65, "deformer", "deformer"}, {66, "deformer", "deformer"},  // raise ears
   {67, "deformer", "deformer"}, {68, "deformer", "deformer"},  // pull ears

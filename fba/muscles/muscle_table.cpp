@@ -167,6 +167,16 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // tests/data/limiter_attenuation.inc).
   row("risorius_r").key[0] = P(2, 5) + 2 * (P(2, 5) - P(2, 4)) / 5;
   row("risorius_l").key[0] = P(2, 4) + 2 * (P(2, 4) - P(2, 5)) / 5;
+  // Nasalis: as printed (9.7 -> 9.1) it pulls the nostril border up along the
+  // nose (cosine 0.1-0.2 with FAP 61/62's X axis on the sample faces), so the
+  // nostril could not be compressed (61-/62-: 9.1/9.2 towards the midline).
+  // Corrected as its transverse part, the compressor naris: the two sides meet
+  // in an aponeurosis on the midline, and contracting they draw the alae
+  // towards it. Attachment on the midline between the nostril borders,
+  // ½(9.1 + 9.2), insertion at the nostril border, reference at the bottom
+  // edge of the nose on its side (9.5/9.4: the moved part is the ala).
+  row("nasalis_r").key = {(P(9, 1) + P(9, 2)) / 2, P(9, 2), P(9, 4)};
+  row("nasalis_l").key = {(P(9, 1) + P(9, 2)) / 2, P(9, 1), P(9, 5)};
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
   return t;

@@ -1,0 +1,130 @@
+// The calibration's fallback ladder (issue 15): when a (FAP, sign)'s muscle
+// cannot serve and its plain region deformer stretches or folds the skin,
+// calibrate_side (fba/mapping/fap_mapping.cpp) tries variants: widened (_w1,
+// _w2), joined across the opening beside the FP (_j, _j2) and fold-relaxed
+// (_f, _fn). This test measures which rung every drive term uses, on the three
+// sample faces and their generated variants (tests/support/face_variants.h),
+// prints the table (rung: the rows using it), and holds the number of
+// (face, FAP, sign) rows per rung on the sample faces as a ratchet: a rung's
+// count may only go down, and a rung no face uses any more is removed from the
+// code (then its count here is 0 and stays 0).
+//
+// The rung is read from the field name (Builder::deformer / relaxed_deformer
+// name them), so the verdict does not call the calibration's own choice logic.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fba/mapping/build_rig.h"
+#include "fba/rig/rig.h"
+#include "fba/standard/fap_table.h"
+#include "tests/support/eval_faces.h"
+#include "tests/support/face_variants.h"
+#include "tests/support/random_seed.h"
+#include "tests/support/shared_data.h"
+
+namespace fba {
+namespace {
+
+// The rung of a field: "" for a muscle, "plain" for a plain deformer, else the
+// suffixes after the axis ("w1", "w2_j", "w1_j2", "w1_j_f", ...).
+std::string rung_of(const DisplacementField& f) {
+  if (f.kind == FieldKind::kMuscle) return "";
+  const std::string& n = f.name;
+  if (n.rfind("deform_", 0) != 0) return "";  // pupils, tongue: not the ladder
+  // deform_<group>.<index>_<axis>[_suffix...]
+  const size_t fp_end = n.find('_', 7);
+  if (fp_end == std::string::npos) return "plain";
+  const size_t axis_end = n.find('_', fp_end + 1);
+  if (axis_end == std::string::npos) return "plain";
+  return n.substr(axis_end + 1);
+}
+
+// (rung -> rows "face FAP±[c]"), c marking a term that corrects a muscle drive.
+using RungTable = std::map<std::string, std::set<std::string>>;
+
+void add_rows(const std::string& face, const Rig& rig, RungTable* table) {
+  for (int n = 3; n <= kNumFaps; ++n) {
+    const FapDrive& d = rig.drives[n - 1];
+    for (int s = 0; s < 2; ++s) {
+      const auto& terms = s == 0 ? d.positive : d.negative;
+      bool muscle = false;
+      for (const FapTerm& t : terms) muscle |= rig.fields[t.field].kind == FieldKind::kMuscle;
+      for (const FapTerm& t : terms) {
+        const std::string r = rung_of(rig.fields[t.field]);
+        if (r.empty() || r == "plain") continue;
+        (*table)[r].insert(face + " " + std::to_string(n) + (s == 0 ? "+" : "-") + (muscle ? "c" : ""));
+      }
+    }
+  }
+  for (const FapGroup& g : rig.fap_groups)
+    for (int c : g.corrector)
+      if (c >= 0) {
+        const std::string r = rung_of(rig.fields[c]);
+        if (!r.empty() && r != "plain") (*table)[r].insert(face + " group corrector " + rig.fields[c].name);
+      }
+}
+
+void print(const char* title, const RungTable& t) {
+  std::printf("%s\n", title);
+  for (const auto& [rung, rows] : t) {
+    std::printf("  _%s (%zu):", rung.c_str(), rows.size());
+    for (const std::string& r : rows) std::printf(" %s", r.c_str());
+    std::printf("\n");
+  }
+}
+
+// Rows per rung on the three sample faces, measured (ratchet bounds; a rung not
+// listed must not be used). "w1": widened once; "w2": widened twice (last
+// resort); "j"/"j2": joined across the opening (a lip corner, the cheek beside
+// it, a brow over the upper lid / both lids); "f"/"fn": fold-relaxed.
+const std::map<std::string, int> kSampleRowsPerRungBound = {
+    {"w1", 42}, {"w2", 8}, {"w1_j", 8}, {"w2_j", 6}, {"w1_j2", 0}, {"w1_j_f", 0}, {"w1_j_fn", 0}};
+
+TEST(DeformerLadder, SampleFacesUseOnlyTheRungsMeasured) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  RungTable table;
+  for (const std::string& name : eval::sample_face_names()) {
+    Face face;
+    ASSERT_TRUE(eval::load_sample_face(FBA_SOURCE_DIR, name, &face));
+    Rig rig;
+    ASSERT_TRUE(build_rig(face, RigOptions{}, &rig));
+    add_rows(name, rig, &table);
+  }
+  print("deformer ladder on the sample faces (c: corrector of a muscle drive):", table);
+  for (const auto& [rung, rows] : table) {
+    const auto it = kSampleRowsPerRungBound.find(rung);
+    ASSERT_NE(it, kSampleRowsPerRungBound.end()) << "rung _" << rung << " is used but not expected";
+    EXPECT_LE(static_cast<int>(rows.size()), it->second) << "rung _" << rung;
+  }
+}
+
+// The variants (2 per vertex class and face, as the recognition test) print
+// their table; they may use any rung the code has (a remeshed face is not
+// tuned for), and the test fails only when a rig cannot be built.
+TEST(DeformerLadder, VariantsTable) {
+  FBA_REQUIRE_SAMPLE_FACES();
+  const std::uint64_t seed = test::test_seed();
+  std::printf("variant seed %llu (rerun with FBA_SEED=%llu)\n", static_cast<unsigned long long>(seed),
+              static_cast<unsigned long long>(seed));
+  std::vector<eval::NamedFace> faces;
+  ASSERT_TRUE(eval::load_sample_faces(FBA_SOURCE_DIR, &faces));
+  RungTable table;
+  for (const eval::NamedFace& f : faces) {
+    std::vector<FaceVariant> variants;
+    ASSERT_TRUE(make_face_variants(f.face, 2, seed, ShapeChangeOptions{}, &variants));
+    for (const FaceVariant& v : variants) {
+      Rig rig;
+      ASSERT_TRUE(build_rig(v.face, RigOptions{}, &rig)) << v.name;
+      add_rows(v.name, rig, &table);
+    }
+  }
+  print("deformer ladder on the face variants:", table);
+}
+
+}  // namespace
+}  // namespace fba
