@@ -82,8 +82,11 @@ void print(const char* title, const RungTable& t) {
 // listed must not be used). "w1": widened once; "w2": widened twice (last
 // resort); "j"/"j2": joined across the opening (a lip corner, the cheek beside
 // it, a brow over the upper lid / both lids); "f"/"fn": fold-relaxed.
+// Measured after the nasalis became the compressor (Song's 61-/62- left _w2_j):
+// the relaxed rungs (_f, _fn) and _w2_j2 serve only face variants.
 const std::map<std::string, int> kSampleRowsPerRungBound = {
-    {"w1", 42}, {"w2", 8}, {"w1_j", 8}, {"w2_j", 6}, {"w1_j2", 0}, {"w1_j_f", 0}, {"w1_j_fn", 0}};
+    {"w1", 100}, {"w2", 12}, {"w1_j", 7}, {"w2_j", 1}, {"w1_j2", 1}, {"w2_j2", 0},
+    {"w1_f", 0}, {"w1_fn", 0}, {"w1_j_f", 0}, {"w1_j_fn", 0}};
 
 TEST(DeformerLadder, SampleFacesUseOnlyTheRungsMeasured) {
   FBA_REQUIRE_SAMPLE_FACES();
@@ -123,7 +126,19 @@ TEST(DeformerLadder, VariantsTable) {
       add_rows(v.name, rig, &table);
     }
   }
-  print("deformer ladder on the face variants:", table);
+  // Compact: per rung, "<base face> FAP±" and how many variants use it.
+  std::printf("deformer ladder on the face variants (row xN: N of the 6 variants of that face):\n");
+  for (const auto& [rung, rows] : table) {
+    std::map<std::string, int> per;
+    for (const std::string& r : rows) {
+      const size_t slash = r.find('/'), space = r.rfind(' ');
+      if (slash == std::string::npos || space == std::string::npos) continue;
+      ++per[r.substr(0, slash) + " " + r.substr(space + 1)];
+    }
+    std::printf("  _%s (%zu):", rung.c_str(), rows.size());
+    for (const auto& [row, k] : per) std::printf(" %s x%d", row.c_str(), k);
+    std::printf("\n");
+  }
 }
 
 }  // namespace
