@@ -65,9 +65,11 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // labii superioris + zygomaticus minor: correctors 0.26/0.23; they were
 // deformer-driven and not counted); Song 18 -> 17 and MediaPipe 23 -> 21 when
 // puff_cheek pulled straight out (40+ 0.50 -> 0.07; 39/40+ 0.67 -> 0.00);
-// MediaPipe's 21 -> 20 when 63+ (corrector 1.04) left the nasalis.
+// MediaPipe's 21 -> 20 when 63+ (corrector 1.04) left the nasalis; Song's
+// 17 -> 15 and cgal-head's 11 -> 9 when Cheek Sup pulled 5.3/5.4 straight up
+// (MuscleDef::vertical_pull: 41+/42+ correctors 0.40/0.43 and 0.30 -> 0.00).
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 17}, {"mediapipe", 20}, {"cgal-head", 11}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 20}, {"cgal-head", 9}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 

@@ -126,16 +126,11 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
   constexpr double kMinApproach = 0.25;
   for (int mi = 0; mi < kNumMuscles; ++mi) {
     const MuscleDef& def = table[mi];
-    glm::dvec3 k[3];
-    bool ok = true;
-    for (int i = 0; i < 3 && ok; ++i) {
-      const Status s = evaluate(def.key[i], lookup, &k[i]);
-      if (!s) {
-        rig.notes.push_back(std::string(def.name) + ": left out, " + s.message);
-        ok = false;
-      }
+    std::array<glm::dvec3, 3> k;
+    if (const Status s = placed_key_points(def, lookup, &k); !s) {
+      rig.notes.push_back(std::string(def.name) + ": left out, " + s.message);
+      continue;
     }
-    if (!ok) continue;
     if (def.kind == MuscleKind::kLinear) {
       MuscleInstance inst;
       inst.def = mi;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <glm/geometric.hpp>
+
 namespace fba {
 namespace {
 
@@ -132,6 +134,12 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // at 5.3, reference halfway down to 5.1 (the moved cheek).
   row("cheek_sup_r").key = {P(5, 4) + (P(5, 4) - P(5, 2)), P(5, 4), P(5, 4) + (P(5, 2) - P(5, 4)) / 2};
   row("cheek_sup_l").key = {P(5, 3) + (P(5, 3) - P(5, 1)), P(5, 3), P(5, 3) + (P(5, 1) - P(5, 3)) / 2};
+  // Along the cheek line 5.1 -> 5.3 the raiser pulled 5.3 sideways and
+  // forwards as well as up (off the axis: Song 0.40, cgal-head 0.30 of the
+  // on-axis motion, left to correctors); the cheek rises straight towards the
+  // lower lid: the attachment straight above 5.3, at the cheek line's length.
+  row("cheek_sup_r").vertical_pull = true;
+  row("cheek_sup_l").vertical_pull = true;
   // Orbicularis oculi: the printed epicentre, midway between the eye corners,
   // lies deep in the socket on faces whose corners are the eye loop's x
   // extremes (Song: 9 mm behind the lid margins), so the lids were pulled into
@@ -200,6 +208,16 @@ Status evaluate(const FpCombination& c, const FpLookup& lookup, glm::dvec3* out)
   if (!missing.empty())
     return Status::error(Errc::kMissingFeaturePoint, "needs feature points " + missing);
   *out = sum;
+  return Status::success();
+}
+
+Status placed_key_points(const MuscleDef& def, const FpLookup& lookup, std::array<glm::dvec3, 3>* out) {
+  for (int i = 0; i < 3; ++i)
+    if (Status s = evaluate(def.key[i], lookup, &(*out)[i]); !s) return s;
+  if (def.vertical_pull && def.kind == MuscleKind::kLinear) {
+    const double length = glm::length((*out)[0] - (*out)[1]);
+    (*out)[0] = (*out)[1] + glm::dvec3(0.0, length, 0.0);
+  }
   return Status::success();
 }
 

@@ -116,6 +116,11 @@ struct MuscleDef {
   // (make_sphincter_muscle). 1 and 0 for the others.
   double reach = 1.0;
   double corner_power = 0.0;
+  // Linear: when true, the attachment is placed straight above the insertion
+  // (the face's +Y, MPEG-4's up), at the distance of key[0] from key[1]: the
+  // muscle pulls its insertion vertically whatever the face's curvature
+  // (placed_key_points). False for the others.
+  bool vertical_pull = false;
 };
 
 constexpr int kNumMuscles = 31;
@@ -123,6 +128,11 @@ constexpr int kNumMuscles = 31;
 // The 31 muscles: 22 paired linear (11 pairs, right then left as in Table 1),
 // 6 cheek (3 per side), 3 sphincters (oculi right, oculi left, oris).
 const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant);
+
+// The muscle's key points on a face: key[0..2] evaluated (evaluate below), then
+// the row's placement rules applied (vertical_pull). Errors: evaluate's (a
+// missing FP). The one computation the rig and the recognition harness share.
+Status placed_key_points(const MuscleDef& def, const FpLookup& lookup, std::array<glm::dvec3, 3>* out);
 
 // True when the key point is one of the lip corners (8.3, 8.4, 2.4, 2.5) alone:
 // the insertion of a corner muscle (zygomaticus major and depressor anguli oris

@@ -154,12 +154,6 @@ std::array<bool, kNumRegions> forbidden(const MuscleDef& def, const std::string&
   return no;
 }
 
-std::optional<glm::dvec3> key_point(const Face& face, const FpCombination& c) {
-  glm::dvec3 p;
-  if (!evaluate(c, face.fp_lookup(), &p)) return std::nullopt;
-  return p;
-}
-
 int nearest(const std::vector<glm::vec3>& pts, const glm::dvec3& p) {
   int best = -1;
   double bd = 1e300;
@@ -196,8 +190,10 @@ void check_field(const Face& face, const Rig& rig, const MuscleDef& def, int fie
   const double eps = 1e-6 * es0;
 
   // Geometric zone of the paper.
-  const auto k0 = key_point(face, def.key[0]), k1 = key_point(face, def.key[1]), k2 = key_point(face, def.key[2]);
-  if (!k0 || !k1 || !k2) {
+  // The key points as the rig places them (placed_key_points: a vertical_pull row's attachment).
+  std::array<glm::dvec3, 3> keys;
+  const glm::dvec3 *k0 = &keys[0], *k1 = &keys[1], *k2 = &keys[2];
+  if (!placed_key_points(def, face.fp_lookup(), &keys)) {
     r->direction = r->zone = false;
     append(&r->detail, field.name + ": key points missing");
     return;
