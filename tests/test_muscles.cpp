@@ -3,6 +3,8 @@
 // no flipped triangle at full contraction).
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -88,7 +90,8 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
   const std::set<std::string> changed = {"zygomaticus_major_r", "zygomaticus_major_l", "depressor_anguli_oris_r",
                                          "depressor_anguli_oris_l", "mentalis_r", "mentalis_l", "cheek_inf_r",
                                          "cheek_inf_l", "cheek_center_r", "cheek_center_l", "cheek_sup_r", "cheek_sup_l",
-                                         "orbicularis_oculi_r", "orbicularis_oculi_l", "risorius_r", "risorius_l"};
+                                         "orbicularis_oculi_r", "orbicularis_oculi_l", "risorius_r", "risorius_l",
+                                         "nasalis_r", "nasalis_l"};
   for (int i = 0; i < kNumMuscles; ++i) {
     const MuscleDef& p = muscle_table(MuscleVariant::kPaper)[i];
     const MuscleDef& c = muscle_table(MuscleVariant::kCorrected)[i];
@@ -100,6 +103,40 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
   const MuscleDef& me = muscle_table(MuscleVariant::kCorrected)[find_muscle("mentalis_r")];
   EXPECT_NEAR(coef_of(me.key[0], {2, 12}), 0.5, 1e-12);
   EXPECT_EQ(muscle_table(MuscleVariant::kCorrected)[find_muscle("zygomaticus_major_l")].key[1].fp[0], (FpId{8, 3}));
+}
+
+// placed_key_points: the printed formulas, then the placement rules. Cheek Sup
+// (vertical_pull) attaches straight above 5.3 at |5.3 - 5.1|, whatever the
+// cheek line's slant; the nasalis (compressor) attaches midway between the
+// nostril borders, so it pulls 9.1 along -X. A row without a rule keeps its
+// evaluated points; a missing FP is an error.
+TEST(MuscleTable, PlacedKeyPoints) {
+  const std::map<std::pair<int, int>, glm::dvec3> fps = {
+      {{5, 1}, {3.0, -2.0, 1.0}}, {{5, 3}, {4.0, 1.0, 2.0}}, {{9, 1}, {1.0, 0.0, 2.0}},
+      {{9, 2}, {-1.0, 0.0, 2.0}}, {{9, 5}, {0.6, -0.5, 2.2}}};
+  const FpLookup lookup = [&](FpId id) -> std::optional<glm::dvec3> {
+    const auto it = fps.find({id.group, id.index});
+    if (it == fps.end()) return std::nullopt;
+    return it->second;
+  };
+  const MuscleDef& sup = muscle_table(MuscleVariant::kCorrected)[find_muscle("cheek_sup_l")];
+  ASSERT_TRUE(sup.vertical_pull);
+  std::array<glm::dvec3, 3> k;
+  ASSERT_TRUE(placed_key_points(sup, lookup, &k));
+  const double len = std::sqrt(1.0 + 9.0 + 1.0);  // |5.3 - 5.1|
+  EXPECT_NEAR(glm::length(k[0] - (glm::dvec3(4.0, 1.0, 2.0) + glm::dvec3(0.0, len, 0.0))), 0.0, 1e-12);
+  EXPECT_NEAR(glm::length(k[1] - glm::dvec3(4.0, 1.0, 2.0)), 0.0, 1e-12);
+  // The paper's row has no placement rule: its attachment stays on the printed formula.
+  const MuscleDef& paper_sup = muscle_table(MuscleVariant::kPaper)[find_muscle("cheek_sup_l")];
+  EXPECT_FALSE(paper_sup.vertical_pull);
+  const MuscleDef& nas = muscle_table(MuscleVariant::kCorrected)[find_muscle("nasalis_l")];
+  ASSERT_TRUE(placed_key_points(nas, lookup, &k));
+  EXPECT_NEAR(glm::length(k[0] - glm::dvec3(0.0, 0.0, 2.0)), 0.0, 1e-12);
+  const glm::dvec3 pull = glm::normalize(k[0] - k[1]);
+  EXPECT_NEAR(pull.x, -1.0, 1e-12);
+  // 9.7 is missing here: the printed nasalis cannot be placed.
+  const MuscleDef& paper_nas = muscle_table(MuscleVariant::kPaper)[find_muscle("nasalis_l")];
+  EXPECT_FALSE(placed_key_points(paper_nas, lookup, &k));
 }
 
 TEST(LinearMuscle, WatersFieldShape) {
