@@ -9,11 +9,14 @@
 // count may only go down, and a rung no face uses any more is removed from the
 // code (then its count here is 0 and stays 0).
 //
+// FBA_LADDER_NOTES=1 also prints the variants' drive notes of 41, 42, 61, 62.
+//
 // The rung is read from the field name (Builder::deformer / relaxed_deformer
 // name them), so the verdict does not call the calibration's own choice logic.
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <string>
@@ -124,6 +127,9 @@ TEST(DeformerLadder, VariantsTable) {
       Rig rig;
       ASSERT_TRUE(build_rig(v.face, RigOptions{}, &rig)) << v.name;
       add_rows(v.name, rig, &table);
+      if (std::getenv("FBA_LADDER_NOTES"))
+        for (int n : {61, 62, 41, 42})
+          std::printf("%s drive %d: %s\n", v.name.c_str(), n, rig.drives[n - 1].note.c_str());
     }
   }
   // Compact: per rung, "<base face> FAP±" and how many variants use it.
