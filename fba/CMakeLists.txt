@@ -23,6 +23,7 @@ add_library(fba_core
   muscles/muscle_table.cpp
   muscles/linear_muscle.cpp
   muscles/sphincter_muscle.cpp
+  muscles/brow_zone.cpp
   muscles/eyelid_closure.cpp
   muscles/influence_zone.cpp
   # rig/: the animatable representation: fields + joints, jaw, skin bindings, fold test, fold limiter

@@ -7,11 +7,29 @@
 #include <glm/geometric.hpp>
 
 #include "fba/mapping/fap_mapping.h"
+#include "fba/muscles/brow_zone.h"
 #include "fba/muscles/eyelid_closure.h"
 #include "fba/rig/skin_binding.h"
 
 namespace fba {
 namespace {
+
+// The shortest edge path (model units) from the cut to the zone vertex nearest
+// `point`, through the zone; infinity when no path reaches it.
+double cut_distance_to(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& zone,
+                       const std::vector<std::uint32_t>& cut, const glm::dvec3& point) {
+  if (zone.empty() || cut.empty()) return std::numeric_limits<double>::infinity();
+  std::vector<std::uint32_t> seeds;
+  for (std::uint32_t v : cut) seeds.push_back(topo.canon(v));
+  std::vector<char> in_c(skin.positions.size(), 0);
+  for (std::uint32_t v : zone) in_c[topo.canon(v)] = 1;
+  const std::vector<double> g = geodesic_distances(skin, topo, in_c, seeds, std::numeric_limits<double>::infinity());
+  std::uint32_t near = zone[0];
+  for (std::uint32_t v : zone)
+    if (glm::length(glm::dvec3(skin.positions[v]) - point) < glm::length(glm::dvec3(skin.positions[near]) - point))
+      near = v;
+  return g[topo.canon(near)];
+}
 
 int nearest_vertex(const Mesh& mesh, const glm::vec3& p) {
   int best = -1;
@@ -124,6 +142,9 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
   constexpr double kFadeWidth = 2.0;
   constexpr int kFoldIterations = 400;
   constexpr double kMinApproach = 0.25;
+  // The brow skin the upper-lid band takes (beside the eye corners, above the
+  // lid's fold line): the brow muscles may move it (fba/muscles/brow_zone.h).
+  const std::vector<char> brow_skin = brow_skin_in_lid_band(face, skin, rig.regions);
   for (int mi = 0; mi < kNumMuscles; ++mi) {
     const MuscleDef& def = table[mi];
     glm::dvec3 k[3];
@@ -148,7 +169,8 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
       f.muscle = mi;
       FieldPart part;
       part.mesh = rig.skin_mesh;
-      for (std::uint32_t v : compute_zone(skin, rig.skin_topology, rig.regions, inst.linear, def.cut, def.side)) {
+      const std::vector<char>* also = def.cut == ZoneCut::kAboveEyes ? &brow_skin : nullptr;
+      for (std::uint32_t v : compute_zone(skin, rig.skin_topology, rig.regions, inst.linear, def.cut, def.side, also)) {
         const glm::dvec3 d = displacement(inst.linear, glm::dvec3(skin.positions[v]));
         if (glm::length(d) <= 0.0) continue;
         part.vertices.push_back(v);
@@ -216,6 +238,17 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
           carry_field_across_commissure(skin, rig.skin_topology, rig.regions, other, across, across_deltas,
                                         full * across_max / zone_max, &part.vertices, &part.deltas);
         double fade_width = approach * full * cut_max / zone_max;
+        // A brow muscle pulling away from its cut (frontalis: up, away from
+        // the lids) ramps its field over the whole skin between the cut (the
+        // lid below its fold line) and its insertion, so the brow FP moves
+        // fully and the skin between brow and lid stretches evenly (as the
+        // brow deformers do). A ramp as narrow as the brow's lift left the
+        // brow FPs in it (Song: frontalis_inner at 9% of its peak) or
+        // stretched the skin next to the lid (0.82 at a tenth of the range).
+        if (def.cut == ZoneCut::kAboveEyes && approach <= kMinApproach && zone_max > 0.0 && cut_max > 0.0) {
+          const double to_ip = cut_distance_to(skin, rig.skin_topology, part.vertices, cut, k[1]);
+          if (std::isfinite(to_ip)) fade_width = std::max(fade_width, to_ip);
+        }
         // A cheek muscle pulling its insertion towards the lower lid (the
         // cheek raiser, Cheek Sup: FAPs 41/42) fades over the whole skin
         // between its insertion and that cut, so the lifted cheek compresses

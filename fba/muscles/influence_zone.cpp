@@ -77,14 +77,16 @@ std::vector<char> connected_canonical(const MeshTopology& topo, const std::vecto
 }
 
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
-                                        const LinearMuscle& m, ZoneCut cut, Side side) {
+                                        const LinearMuscle& m, ZoneCut cut, Side side,
+                                        const std::vector<char>* also_allowed) {
   const size_t n = skin.positions.size();
   std::vector<char> cand(n, 0);
   double best = std::numeric_limits<double>::infinity();
   for (size_t v = 0; v < n; ++v) {
     const glm::dvec3 p = skin.positions[v];
     if (topo.component[v] < 0) continue;  // used by no triangle: not skin (a seed by distance alone)
-    if (!in_zone(m, p) || !region_allowed(cut, side, regions.label[v])) continue;
+    if (!in_zone(m, p)) continue;
+    if (!region_allowed(cut, side, regions.label[v]) && !(also_allowed && (*also_allowed)[v])) continue;
     cand[v] = 1;
     best = std::min(best, glm::length(p - m.insertion));
   }

@@ -39,8 +39,12 @@ namespace fba {
 bool region_allowed(ZoneCut cut, Side side, Region r);
 
 // Zone of a linear muscle on the skin mesh: ascending vertex indices.
+// `also_allowed` (per skin vertex, or null): vertices the muscle may move
+// although their region label is not allowed for `cut` (the brow skin inside
+// the upper-lid band, fba/muscles/brow_zone.h).
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
-                                        const LinearMuscle& m, ZoneCut cut, Side side);
+                                        const LinearMuscle& m, ZoneCut cut, Side side,
+                                        const std::vector<char>* also_allowed = nullptr);
 
 // Zone of a sphincter (or one half) on the skin mesh: ascending vertex indices.
 std::vector<std::uint32_t> compute_zone(const Mesh& skin, const MeshTopology& topo, const FaceRegions& regions,
