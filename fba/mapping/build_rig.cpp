@@ -142,9 +142,13 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
   constexpr double kFadeWidth = 2.0;
   constexpr int kFoldIterations = 400;
   constexpr double kMinApproach = 0.25;
+  // A brow muscle whose pull points away from the lids by more than this
+  // cosine raises the brow (frontalis; the corrugator pulls across).
+  constexpr double kAwayFromLids = 0.5;
   // The brow skin the upper-lid band takes (beside the eye corners, above the
   // lid's fold line): the brow muscles may move it (fba/muscles/brow_zone.h).
   const std::vector<char> brow_skin = brow_skin_in_lid_band(face, skin, rig.regions);
+  const std::vector<char> brow_line = above_brow_line(face, skin);
   for (int mi = 0; mi < kNumMuscles; ++mi) {
     const MuscleDef& def = table[mi];
     glm::dvec3 k[3];
@@ -225,29 +229,52 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         // Only for the brow muscles: the cheek muscles, pulled away from the
         // lips, stretched the skin at the narrower ramp (MediaPipe's puff_cheek
         // fell back to its deformer).
-        double approach = 1.0;
+        double approach = 1.0, away = 0.0;
         if (!cut.empty() && def.cut == ZoneCut::kAboveEyes) {
           glm::dvec3 centroid(0.0);
           for (std::uint32_t v : cut) centroid += glm::dvec3(skin.positions[v]);
           centroid /= static_cast<double>(cut.size());
           const glm::dvec3 to_cut = centroid - k[1], pull = k[0] - k[1];
           if (glm::length(to_cut) > 0.0 && glm::length(pull) > 0.0)
-            approach = std::clamp(glm::dot(glm::normalize(to_cut), glm::normalize(pull)), kMinApproach, 1.0);
+          {
+            away = glm::dot(glm::normalize(to_cut), glm::normalize(pull));
+            approach = std::clamp(away, kMinApproach, 1.0);
+          }
         }
         if (zone_max > 0.0 && across_max > 0.0)
           carry_field_across_commissure(skin, rig.skin_topology, rig.regions, other, across, across_deltas,
                                         full * across_max / zone_max, &part.vertices, &part.deltas);
         double fade_width = approach * full * cut_max / zone_max;
-        // A brow muscle pulling away from its cut (frontalis: up, away from
-        // the lids) ramps its field over the whole skin between the cut (the
-        // lid below its fold line) and its insertion, so the brow FP moves
-        // fully and the skin between brow and lid stretches evenly (as the
-        // brow deformers do). A ramp as narrow as the brow's lift left the
-        // brow FPs in it (Song: frontalis_inner at 9% of its peak) or
-        // stretched the skin next to the lid (0.82 at a tenth of the range).
-        if (def.cut == ZoneCut::kAboveEyes && approach <= kMinApproach && zone_max > 0.0 && cut_max > 0.0) {
-          const double to_ip = cut_distance_to(skin, rig.skin_topology, part.vertices, cut, k[1]);
-          if (std::isfinite(to_ip)) fade_width = std::max(fade_width, to_ip);
+        // A brow muscle pulling away from the lids (frontalis: up) ramps its
+        // field linearly over the whole skin between the lid's fold line and
+        // the brow line (ramp_field_to_brow, fba/muscles/brow_zone.h): the
+        // brow FPs and the forehead move fully, the skin between brow and lid
+        // stretches evenly (as the brow deformers do), the lid stays. A ramp
+        // as narrow as the brow's lift left the brow FPs in it (Song:
+        // frontalis_inner at 9% of its peak) or stretched the skin next to the
+        // lid (0.82 at a tenth of the range). The other cut vertices (not
+        // lid) keep the fade below.
+        if (def.cut == ZoneCut::kAboveEyes && away < -kAwayFromLids && zone_max > 0.0 && cut_max > 0.0 &&
+            !brow_line.empty()) {
+          slide_field_on_skin(skin, rig.skin_topology, part.vertices, &part.deltas);
+          const std::vector<double> section = brow_section_weights(face, skin, k[1]);
+          if (!section.empty())
+            for (size_t i = 0; i < part.vertices.size(); ++i) part.deltas[i] *= static_cast<float>(section[part.vertices[i]]);
+          std::vector<std::uint32_t> lid_cut, other_cut;
+          double other_max = 0.0;
+          for (std::uint32_t v : cut) {
+            const Region r = rig.regions.label[v];
+            if (r == Region::kUpperLidL || r == Region::kUpperLidR || r == Region::kLowerLidL || r == Region::kLowerLidR) {
+              lid_cut.push_back(v);
+            } else {
+              other_cut.push_back(v);
+              other_max = std::max(other_max, glm::length(displacement(inst.linear, glm::dvec3(skin.positions[v]))));
+            }
+          }
+          ramp_field_to_brow(skin, rig.skin_topology, part.vertices, lid_cut, brow_line, &part.deltas);
+          cut.swap(other_cut);
+          cut_max = other_max;
+          fade_width = approach * full * cut_max / zone_max;
         }
         // A cheek muscle pulling its insertion towards the lower lid (the
         // cheek raiser, Cheek Sup: FAPs 41/42) fades over the whole skin

@@ -2,6 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "fba/face/raised_cosine.h"
+#include "fba/muscles/influence_zone.h"
 
 namespace fba {
 namespace {
@@ -53,6 +59,117 @@ std::vector<char> brow_skin_in_lid_band(const Face& face, const Mesh& skin, cons
     }
   }
   return out;
+}
+
+}  // namespace fba
+
+namespace fba {
+
+std::vector<char> above_brow_line(const Face& face, const Mesh& skin) {
+  const FpId brow[6] = {{4, 6}, {4, 4}, {4, 2}, {4, 1}, {4, 3}, {4, 5}};
+  std::vector<glm::dvec2> line;
+  for (FpId id : brow) {
+    if (!face.has_fp(id)) return {};
+    const glm::dvec3 p = face.fp_position(id);
+    line.push_back({p.x, p.y});
+  }
+  std::sort(line.begin(), line.end(), [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x; });
+  auto at = [&](double x) {
+    if (x <= line.front().x) return line.front().y;
+    for (size_t i = 0; i + 1 < line.size(); ++i)
+      if (x <= line[i + 1].x) {
+        const double w = line[i + 1].x - line[i].x;
+        return w > 0.0 ? line[i].y + (x - line[i].x) / w * (line[i + 1].y - line[i].y) : line[i + 1].y;
+      }
+    return line.back().y;
+  };
+  std::vector<char> out(skin.positions.size(), 0);
+  for (size_t v = 0; v < skin.positions.size(); ++v) out[v] = skin.positions[v].y >= at(skin.positions[v].x) ? 1 : 0;
+  return out;
+}
+
+// Based on: Dijkstra's shortest paths over the mesh edges (geodesic_distances)
+// from both ends of the gap, and the linear interpolation between them.
+void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        const std::vector<std::uint32_t>& cut, const std::vector<char>& above_brow,
+                        std::vector<glm::vec3>* deltas) {
+  if (vertices.empty() || cut.empty() || above_brow.size() != skin.positions.size()) return;
+  const double kInf = std::numeric_limits<double>::infinity();
+  std::vector<char> in_zone_c(topo.num_vertices, 0);
+  for (std::uint32_t v : vertices) in_zone_c[topo.canon(v)] = 1;
+  std::vector<std::uint32_t> from_cut, from_brow;
+  for (std::uint32_t v : cut)
+    if (!in_zone_c[topo.canon(v)]) from_cut.push_back(topo.canon(v));
+  for (std::uint32_t v : vertices)
+    if (above_brow[v]) from_brow.push_back(topo.canon(v));
+  if (from_cut.empty() || from_brow.empty()) return;
+  const std::vector<double> g_cut = geodesic_distances(skin, topo, in_zone_c, from_cut, kInf);
+  const std::vector<double> g_brow = geodesic_distances(skin, topo, in_zone_c, from_brow, kInf);
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const std::uint32_t c = topo.canon(vertices[i]);
+    const double a = g_cut[c], b = g_brow[c];
+    if (!std::isfinite(a) || b <= 0.0) continue;
+    const double s = std::isfinite(b) ? a / (a + b) : 1.0;
+    (*deltas)[i] *= static_cast<float>(s);
+  }
+}
+
+}  // namespace fba
+
+namespace fba {
+
+// Based on: a partition of unity along the brow by linear hat
+// functions centred on the brow FPs.
+std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, const glm::dvec3& insertion) {
+  const bool left = insertion.x >= 0.0;  // the face's left is +X
+  const FpId ids[3] = {left ? FpId{4, 1} : FpId{4, 2}, left ? FpId{4, 3} : FpId{4, 4}, left ? FpId{4, 5} : FpId{4, 6}};
+  double xs[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!face.has_fp(ids[i])) return {};
+    xs[i] = face.fp_position(ids[i]).x;
+  }
+  int c = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(xs[i] - insertion.x) < std::abs(xs[c] - insertion.x)) c = i;
+  std::vector<double> w(skin.positions.size(), 1.0);
+  for (size_t v = 0; v < skin.positions.size(); ++v) {
+    const double x = skin.positions[v].x;
+    // Towards the medial neighbour (index c - 1) and the lateral one (c + 1).
+    for (int n : {c - 1, c + 1}) {
+      if (n < 0 || n > 2) continue;
+      const double span = xs[n] - xs[c];
+      if (!(std::abs(span) > 0.0)) continue;
+      const double t = (x - xs[c]) / span;  // 0 at the centre, 1 at the neighbour
+      if (t > 0.0) w[v] = std::min(w[v], 1.0 - std::min(t, 1.0));
+    }
+  }
+  return w;
+}
+
+}  // namespace fba
+
+namespace fba {
+
+// Based on: area-weighted vertex normals (the sum of the incident triangles'
+// cross products) and the projection onto the tangent plane.
+void slide_field_on_skin(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                         std::vector<glm::vec3>* deltas) {
+  std::vector<glm::dvec3> normal(topo.num_vertices, glm::dvec3(0.0));
+  for (const glm::uvec3& t : skin.triangles) {
+    const glm::dvec3 a(skin.positions[t.x]), b(skin.positions[t.y]), c(skin.positions[t.z]);
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    for (std::uint32_t v : {t.x, t.y, t.z}) normal[topo.canon(v)] += n;
+  }
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const glm::dvec3 n = normal[topo.canon(vertices[i])];
+    const glm::dvec3 d((*deltas)[i]);
+    const double nl = glm::length(n), dl = glm::length(d);
+    if (!(nl > 0.0) || !(dl > 0.0)) continue;
+    const glm::dvec3 u = n / nl;
+    const glm::dvec3 t = d - glm::dot(d, u) * u;
+    const double tl = glm::length(t);
+    if (tl > 1e-6 * dl) (*deltas)[i] = glm::vec3(t * (dl / tl));
+  }
 }
 
 }  // namespace fba

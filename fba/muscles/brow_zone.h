@@ -16,6 +16,7 @@
 
 #include "fba/face/face.h"
 #include "fba/face/face_regions.h"
+#include "fba/face/mesh_topology.h"
 
 namespace fba {
 
@@ -28,5 +29,55 @@ namespace fba {
 // fold on the brow). An eye without its corners, lid or fold FPs adds nothing
 // (its lid band stays the brow muscles' cut). Size: skin.positions.size().
 std::vector<char> brow_skin_in_lid_band(const Face& face, const Mesh& skin, const FaceRegions& regions);
+
+}  // namespace fba
+
+namespace fba {
+
+// Per skin vertex, 1 when it lies on or above the brow line in the front view:
+// the polyline through the brow FPs 4.6, 4.4, 4.2, 4.1, 4.3, 4.5 (x
+// ascending; beyond its ends, the end FP's height). Empty when a brow FP is
+// missing.
+std::vector<char> above_brow_line(const Face& face, const Mesh& skin);
+
+// Ramps a brow muscle's field between the lid and the brow: every zone vertex's
+// delta is scaled by s = g_cut / (g_cut + g_brow), g_cut the shortest edge path
+// through the zone from `cut` (the lid skin below its fold line), g_brow from
+// the zone's vertices above the brow line (s = 1 there, and where no path from
+// the cut arrives). So the brow and the skin above it move fully, the skin
+// between the brow and the lid's fold line stretches evenly (linearly: the
+// least stretch a ramp over that gap can have; skin pulled away from the cut
+// cannot fold), and the lid does not move.
+void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                        const std::vector<std::uint32_t>& cut, const std::vector<char>& above_brow,
+                        std::vector<glm::vec3>* deltas);
+
+}  // namespace fba
+
+namespace fba {
+
+// The share of a brow section a frontalis part raises, at front-view x: the
+// parts (inner, major, outer) split the brow at its FPs like hat functions,
+// so that contracted together they raise it evenly, and each raises its own
+// FP alone (FAPs 31..36 are independent: sadness raises the inner brows and
+// lowers the outer ones). The section is centred on the brow FP of the
+// insertion's side nearest the insertion in x; the weight is 1 there, falls
+// linearly (the least stretch) to 0 at the neighbouring brow FP(s) and stays 1 beyond
+// the brow's ends (medial of 4.1/4.2, lateral of 4.5/4.6). Returns an empty
+// vector (no weighting) when a brow FP is missing. Size: skin.positions.size().
+std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, const glm::dvec3& insertion);
+
+}  // namespace fba
+
+namespace fba {
+
+// Turns a brow field's deltas into the skin's tangent plane (the area-weighted
+// vertex normal of `triangles`), keeping their lengths: the scalp slides over
+// the skull, so the forehead and brows move along the surface rather than
+// along Waters' chord to the attachment, which points into the head on a
+// sloping forehead (MediaPipe 4.3: cos 0.82 with FAP 33's axis, the rest left
+// to corrector deformers) and out of it past the attachment.
+void slide_field_on_skin(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
+                         std::vector<glm::vec3>* deltas);
 
 }  // namespace fba
