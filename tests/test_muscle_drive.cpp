@@ -43,15 +43,12 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // corners: MediaPipe 53/54 -; risorius at the corner's height: MediaPipe 6/7 +,
 // cgal-head 6/7/53/54 +. Before issue 15: Song 11, MediaPipe 25, cgal-head 12 of
 // 49 (muscle_share.py). A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 27}, {"mediapipe", 39}, {"cgal-head", 29}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 27}, {"mediapipe", 39}, {"cgal-head", 30}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the
-// fold check; Song 39/40+, cgal-head 55/56-). cgal-head 1 -> 2 when frontalis
-// raised the brows (brows branch): 35+ is muscle-driven, 36+ not yet
-// (frontalis_outer_r stretches the skin 0.67 at a tenth of the range, the
-// asymmetric mesh; the left one passes).
-const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapipe", 0}, {"cgal-head", 2}};
+// fold check; Song 39/40+, cgal-head 55/56-).
+const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapipe", 0}, {"cgal-head", 1}};
 
 // Muscle-driven rows whose correctors (the deformers of the drive) move the FP
 // by more than 20% of the on-axis target (issue 15: a corrector contributes at
@@ -59,11 +56,11 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // muscle-driven rows) as the bounds; lower them as drives need less correction.
 // Song's went 16 -> 18 when lift_cheek 41/42 + became muscle-driven (its
 // correctors 0.40/0.43); cgal-head's 11 -> 9 when the lids closed by
-// eyelid_closure; cgal-head's 9 -> 12 when frontalis became the drive of
-// 33+/34+/35+ (brows branch: deformer rows before; its pull leaves 0.38, 0.40
-// and 1.04 of the target across FAP 35's axis on cgal-head's sloping brow).
+// eyelid_closure; cgal-head's 9 -> 13 when frontalis became the drive of
+// 33+..36+ (brows branch: deformer rows before, 0% muscle; on cgal-head's
+// sloping brow the pull leaves 0.65-1.04 of the target across the FAP's axis).
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 12}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 18}, {"mediapipe", 23}, {"cgal-head", 13}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 

@@ -13,6 +13,9 @@ namespace fba {
 namespace {
 
 constexpr double kLidBrowShare = 0.7;  // as the lid band and the recognition harness cap the fold
+// The largest turn of a brow delta towards the skin's tangent plane (cos 0.94;
+// the recognition harness asks >= 0.9 towards AP at the insertion).
+constexpr double kMaxSlide = 20.0 * 3.14159265358979323846 / 180.0;
 
 // y of the front-view polyline a -> b -> c (x ascending or not) at x, between its ends.
 double fold_line_at(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, double x) {
@@ -168,7 +171,15 @@ void slide_field_on_skin(const Mesh& skin, const MeshTopology& topo, const std::
     const glm::dvec3 u = n / nl;
     const glm::dvec3 t = d - glm::dot(d, u) * u;
     const double tl = glm::length(t);
-    if (tl > 1e-6 * dl) (*deltas)[i] = glm::vec3(t * (dl / tl));
+    if (!(tl > 1e-6 * dl)) continue;
+    // Turned towards the tangent plane by at most kMaxSlide (the pull stays
+    // within that angle of Waters' direction towards AP).
+    const glm::dvec3 a = d / dl, b = t / tl;
+    const double angle = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
+    if (!(angle > 0.0)) continue;
+    const double turn = std::min(angle, kMaxSlide);
+    const glm::dvec3 dir = (std::sin(angle - turn) * a + std::sin(turn) * b) / std::sin(angle);
+    (*deltas)[i] = glm::vec3(dl * glm::normalize(dir));
   }
 }
 

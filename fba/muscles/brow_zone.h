@@ -72,7 +72,8 @@ std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, con
 namespace fba {
 
 // Turns a brow field's deltas into the skin's tangent plane (the area-weighted
-// vertex normal of `triangles`), keeping their lengths: the scalp slides over
+// vertex normal of `triangles`), by at most 20° (so the pull stays within that
+// angle of Waters' direction), keeping their lengths: the scalp slides over
 // the skull, so the forehead and brows move along the surface rather than
 // along Waters' chord to the attachment, which points into the head on a
 // sloping forehead (MediaPipe 4.3: cos 0.82 with FAP 33's axis, the rest left
