@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "fba/face/raised_cosine.h"
+#include "fba/muscles/eyelid_closure.h"
 #include "fba/muscles/influence_zone.h"
 
 namespace fba {
@@ -17,23 +17,11 @@ constexpr double kLidBrowShare = 0.7;  // as the lid band and the recognition ha
 // the recognition harness asks >= 0.9 towards AP at the insertion).
 constexpr double kMaxSlide = 20.0 * 3.14159265358979323846 / 180.0;
 
-// y of the front-view polyline a -> b -> c (x ascending or not) at x, between its ends.
-double fold_line_at(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c, double x) {
-  glm::dvec2 pts[3] = {a, b, c};
-  std::sort(pts, pts + 3, [](const glm::dvec2& p, const glm::dvec2& q) { return p.x < q.x; });
-  for (int i = 0; i < 2; ++i)
-    if (x <= pts[i + 1].x) {
-      const double w = pts[i + 1].x - pts[i].x;
-      const double t = w > 0.0 ? (x - pts[i].x) / w : 0.0;
-      return pts[i].y + std::clamp(t, 0.0, 1.0) * (pts[i + 1].y - pts[i].y);
-    }
-  return pts[2].y;
-}
-
 }  // namespace
 
-// Based on: the upper lid as the skin between the lid margin and the fold line
-// (corner - fold FP - corner), the polygon the recognition harness uses.
+// Based on: the upper lid as the skin between the lid margin and the fold
+// line, modelled like the margin (fba/muscles/eyelid_closure.h) as the
+// front-view parabola through the eye corners and the fold FP.
 std::vector<char> brow_skin_in_lid_band(const Face& face, const Mesh& skin, const FaceRegions& regions) {
   std::vector<char> out(skin.positions.size(), 0);
   struct Eye {
@@ -52,13 +40,14 @@ std::vector<char> brow_skin_in_lid_band(const Face& face, const Mesh& skin, cons
       const double y_line = 0.5 * (face.fp_position(e.upper).y + face.fp_position(e.lower).y);
       pf.y = std::min(pf.y, y_line + kLidBrowShare * (face.fp_position(e.brow).y - y_line));
     }
-    const double x_lo = std::min(po.x, pi.x), x_hi = std::max(po.x, pi.x);
+    const EyelidMargin fold = make_eyelid_margin(po, pi, pf);
+    if (!(fold.half_width > 0.0) || !(fold.height > 0.0)) continue;
     for (size_t v = 0; v < skin.positions.size(); ++v) {
       if (regions.label[v] != e.label) continue;
-      const glm::dvec3 p(skin.positions[v]);
-      if (p.x < x_lo || p.x > x_hi ||
-          p.y > fold_line_at({po.x, po.y}, {pf.x, pf.y}, {pi.x, pi.y}, p.x))
-        out[v] = 1;
+      glm::dvec3 q = glm::dvec3(skin.positions[v]) - fold.centre;
+      q.z = 0.0;
+      const double s_along = glm::dot(q, fold.along) / fold.half_width, y = glm::dot(q, fold.across);
+      if (std::abs(s_along) >= 1.0 || y > fold.height * (1.0 - s_along * s_along)) out[v] = 1;
     }
   }
   return out;
