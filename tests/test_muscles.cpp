@@ -271,6 +271,32 @@ TEST(SphincterMuscle, ReachAndCornerWeightMoveTheCorners) {
   EXPECT_GT(displacement(m, {-2, 0, 0}).x, 0.0);  // both corners, towards the epicentre
 }
 
+// The upper lid proper, as the recognition harness draws it (independently of
+// fba/muscles/brow_zone): the front-view quadrilateral outer corner, fold FP
+// (lowered to at most 0.7 of the way from the lid line to the brow's middle
+// FP), inner corner, lid FP. A brow muscle may move upper-lid-labelled skin
+// outside it (the band the labels give the lid reaches beside the corners and
+// above the fold).
+bool in_upper_lid_proper(const Face& face, bool left, const glm::dvec3& p) {
+  const FpId outer = left ? FpId{3, 7} : FpId{3, 12}, fold = left ? FpId{3, 13} : FpId{3, 14},
+             inner = left ? FpId{3, 11} : FpId{3, 8}, upper = left ? FpId{3, 1} : FpId{3, 2},
+             lower = left ? FpId{3, 3} : FpId{3, 4}, brow = left ? FpId{4, 3} : FpId{4, 4};
+  for (FpId id : {outer, fold, inner, upper, lower})
+    if (!face.has_fp(id)) return true;  // no lid model: the label decides
+  glm::dvec3 f = face.fp_position(fold);
+  if (face.has_fp(brow)) {
+    const double y_line = 0.5 * (face.fp_position(upper).y + face.fp_position(lower).y);
+    f.y = std::min(f.y, y_line + 0.7 * (face.fp_position(brow).y - y_line));
+  }
+  const glm::dvec3 poly[4] = {face.fp_position(outer), f, face.fp_position(inner), face.fp_position(upper)};
+  bool in = false;  // even-odd rule in (x, y)
+  for (int i = 0, j = 3; i < 4; j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
 bool region_is_lid(Region r) {
   return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
 }
@@ -315,7 +341,10 @@ int check_muscles(const std::string& name, const Face& face, MuscleVariant varia
         ++carried;
         continue;
       }
-      if (!region_allowed(def.cut, def.side, r)) ++crossed;
+      const bool brow_skin = def.cut == ZoneCut::kAboveEyes &&
+                             (r == Region::kUpperLidL || r == Region::kUpperLidR) &&
+                             !in_upper_lid_proper(face, r == Region::kUpperLidL, glm::dvec3(skin.positions[v]));
+      if (!region_allowed(def.cut, def.side, r) && !brow_skin) ++crossed;
       if (mi.half == SphincterHalf::kUpper && (r == Region::kLowerLidL || r == Region::kLowerLidR)) ++crossed;
       if (mi.half == SphincterHalf::kLower && (r == Region::kUpperLidL || r == Region::kUpperLidR)) ++crossed;
     }

@@ -309,6 +309,17 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
       }
       relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
                         full_contraction(inst.linear), kFoldMargin, kFoldIterations, &part.deltas);
+      if (def.cut == ZoneCut::kAboveEyes) {
+        // The brow sections leave vertices of the cone still: not in the zone.
+        size_t kept = 0;
+        for (size_t i = 0; i < part.vertices.size(); ++i)
+          if (glm::length(part.deltas[i]) > 0.0) {
+            part.vertices[kept] = part.vertices[i];
+            part.deltas[kept++] = part.deltas[i];
+          }
+        part.vertices.resize(kept);
+        part.deltas.resize(kept);
+      }
       f.parts.push_back(std::move(part));
       inst.field = static_cast<int>(rig.fields.size());
       add_field(&rig, std::move(f));
