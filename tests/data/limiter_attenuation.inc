@@ -21,10 +21,18 @@
 // step), cgal-head headmotion_long plain folds 1 -> 9 frames (FAP 19 >= 1164,
 // over 100% of the range: the left upper lid passes its inner corner and folds
 // one tiny triangle there, v541-v500-v499, that the limiter does not test).
+// Re-measured after frontalis became the drive of the brow raises (brows,
+// issue 15: fba/muscles/brow_zone.h): lowered cgal-head fear (plain folds 1 -> 0)
+// and MediaPipe interpolation_emot (limited 118 -> 105 frames); raised on
+// purpose: cgal-head angry_0 limited 5 -> 9 of 102 frames (its frames lower the
+// inner brows, FAP 31/32 down to -172, a deformer, while raising the middle and
+// outer ones, 33-36 up to +134, now frontalis; which triangles the limiter
+// saves there is not analysed yet) and cgal-head headmotion_long plain folds 9 -> 11
+// frames (1 head triangle each, as before).
     {"cgal-head", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"cgal-head", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"cgal-head", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"cgal-head", "angry_0.fap", 0.0490, 0.8000, 0},  // limited 5 of 102 frames; plain folds: worst 0
+    {"cgal-head", "angry_0.fap", 0.0882, 0.8000, 0},  // limited 9 of 102 frames; plain folds: worst 0
     {"cgal-head", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"cgal-head", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"cgal-head", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
@@ -34,8 +42,8 @@
     {"cgal-head", "expression joy", 0.0000, 1.0000, 0},
     {"cgal-head", "expression sadness", 0.0000, 1.0000, 0},
     {"cgal-head", "expression surprise", 0.0000, 1.0000, 0},
-    {"cgal-head", "fear.fap", 0.0561, 0.8000, 1},  // limited 6 of 107 frames; plain folds: worst 1 head:1 (frame 74)
-    {"cgal-head", "headmotion_long.fap", 0.0617, 0.4096, 9},  // limited 139 of 2253 frames; plain folds: worst 1 head:1 (frame 473)
+    {"cgal-head", "fear.fap", 0.0561, 0.8000, 0},  // limited 6 of 107 frames; plain folds: worst 0
+    {"cgal-head", "headmotion_long.fap", 0.0617, 0.4096, 11},  // limited 139 of 2253 frames; plain folds: worst 1 head:1 (frame 473)
     {"cgal-head", "interpolation_emot.fap", 0.6696, 0.4096, 0},  // limited 150 of 224 frames; plain folds: worst 0
     {"cgal-head", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
     {"cgal-head", "partial_0.fap", 0.0081, 0.8000, 0},  // limited 1 of 123 frames; plain folds: worst 0
@@ -71,7 +79,7 @@
     {"mediapipe", "expression surprise", 0.0000, 1.0000, 0},
     {"mediapipe", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
     {"mediapipe", "headmotion_long.fap", 0.0000, 1.0000, 0},  // limited 0 of 2253 frames; plain folds: worst 0
-    {"mediapipe", "interpolation_emot.fap", 0.5268, 0.5120, 0},  // limited 118 of 224 frames; plain folds: worst 0
+    {"mediapipe", "interpolation_emot.fap", 0.4688, 0.5120, 0},  // limited 105 of 224 frames; plain folds: worst 0
     {"mediapipe", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
     {"mediapipe", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
     {"mediapipe", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
