@@ -14,23 +14,6 @@
 namespace fba {
 namespace {
 
-// The shortest edge path (model units) from the cut to the zone vertex nearest
-// `point`, through the zone; infinity when no path reaches it.
-double cut_distance_to(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& zone,
-                       const std::vector<std::uint32_t>& cut, const glm::dvec3& point) {
-  if (zone.empty() || cut.empty()) return std::numeric_limits<double>::infinity();
-  std::vector<std::uint32_t> seeds;
-  for (std::uint32_t v : cut) seeds.push_back(topo.canon(v));
-  std::vector<char> in_c(skin.positions.size(), 0);
-  for (std::uint32_t v : zone) in_c[topo.canon(v)] = 1;
-  const std::vector<double> g = geodesic_distances(skin, topo, in_c, seeds, std::numeric_limits<double>::infinity());
-  std::uint32_t near = zone[0];
-  for (std::uint32_t v : zone)
-    if (glm::length(glm::dvec3(skin.positions[v]) - point) < glm::length(glm::dvec3(skin.positions[near]) - point))
-      near = v;
-  return g[topo.canon(near)];
-}
-
 int nearest_vertex(const Mesh& mesh, const glm::vec3& p) {
   int best = -1;
   float best_d = std::numeric_limits<float>::infinity();

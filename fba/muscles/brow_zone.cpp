@@ -53,9 +53,6 @@ std::vector<char> brow_skin_in_lid_band(const Face& face, const Mesh& skin, cons
   return out;
 }
 
-}  // namespace fba
-
-namespace fba {
 
 std::vector<char> above_brow_line(const Face& face, const Mesh& skin) {
   const FpId brow[6] = {{4, 6}, {4, 4}, {4, 2}, {4, 1}, {4, 3}, {4, 5}};
@@ -106,9 +103,6 @@ void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::v
   }
 }
 
-}  // namespace fba
-
-namespace fba {
 
 // Based on: a partition of unity along the brow by linear hat
 // functions centred on the brow FPs.
@@ -138,9 +132,6 @@ std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, con
   return w;
 }
 
-}  // namespace fba
-
-namespace fba {
 
 // Based on: area-weighted vertex normals (the sum of the incident triangles'
 // cross products) and the projection onto the tangent plane.

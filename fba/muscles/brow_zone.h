@@ -34,9 +34,6 @@ namespace fba {
 // (its lid band stays the brow muscles' cut). Size: skin.positions.size().
 std::vector<char> brow_skin_in_lid_band(const Face& face, const Mesh& skin, const FaceRegions& regions);
 
-}  // namespace fba
-
-namespace fba {
 
 // Per skin vertex, 1 when it lies on or above the brow line in the front view:
 // the polyline through the brow FPs 4.6, 4.4, 4.2, 4.1, 4.3, 4.5 (x
@@ -56,9 +53,6 @@ void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::v
                         const std::vector<std::uint32_t>& cut, const std::vector<char>& above_brow,
                         std::vector<glm::vec3>* deltas);
 
-}  // namespace fba
-
-namespace fba {
 
 // The share of a brow section a frontalis part raises, at front-view x: the
 // parts (inner, major, outer) split the brow at its FPs like hat functions,
@@ -71,9 +65,6 @@ namespace fba {
 // vector (no weighting) when a brow FP is missing. Size: skin.positions.size().
 std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, const glm::dvec3& insertion);
 
-}  // namespace fba
-
-namespace fba {
 
 // Turns a brow field's deltas into the skin's tangent plane (the area-weighted
 // vertex normal of `triangles`), by at most 20° (so the pull stays within that

@@ -204,8 +204,7 @@ std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& top
 // Based on: geodesic_distances from the cut vertices and a raised-cosine ramp
 // of the field over `width`.
 void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas,
-                        bool linear) {
+                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas) {
   if (vertices.empty() || cut.empty() || !(width > 0.0)) return;
   std::vector<char> in_zone_c(topo.num_vertices, 0);
   for (std::uint32_t v : vertices) in_zone_c[topo.canon(v)] = 1;
@@ -215,7 +214,7 @@ void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::v
   const std::vector<double> g = geodesic_distances(skin, topo, in_zone_c, seeds, width);
   for (size_t i = 0; i < vertices.size(); ++i) {
     const double t = std::min(g[topo.canon(vertices[i])] / width, 1.0);
-    (*deltas)[i] *= static_cast<float>(linear ? t : raised_cosine_ramp(t));
+    (*deltas)[i] *= static_cast<float>(raised_cosine_ramp(t));
   }
 }
 

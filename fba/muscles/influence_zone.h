@@ -69,13 +69,8 @@ std::vector<double> geodesic_distances(const Mesh& skin, const MeshTopology& top
 // g = the shortest path along mesh edges (model units) from the nearest cut
 // vertex, so the skin stretches over `width` instead of shearing one ring of
 // triangles. Vertices no path from a cut reaches keep their delta.
-// With `linear`, m = min(g/width, 1) instead: for skin pulled away from the
-// cut, which stretches and cannot fold, the linear ramp stretches it least
-// (its slope 1/width is the smallest any ramp over `width` can have; the
-// raised cosine's is π/2 times that).
 void fade_field_at_cuts(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas,
-                        bool linear = false);
+                        const std::vector<std::uint32_t>& cut, double width, std::vector<glm::vec3>* deltas);
 
 // Carries a field cut at the mouth across the commissure: a muscle that may not
 // move `other` (the lip across the opening from its own side) keeps its full
