@@ -46,9 +46,11 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // printed nasalis with a 1.04 corrector, went back to its deformer). Before issue 15: Song 11, MediaPipe 25, cgal-head 12 of
 // 49 (muscle_share.py). cgal-head 26 -> 28 when FAPs 8/9 - became levator labii
 // superioris + zygomaticus minor, 28 -> 30 when puff_cheek 39/40 + pulled 5.1/5.2
-// straight out (Cheek Inf/Center attached lateral of the cheek FP; lowerlip).
+// straight out (Cheek Inf/Center attached lateral of the cheek FP; lowerlip);
+// frontalis raising the brows (fba/muscles/brow_zone.h): Song 33+/34+, cgal-head
+// 33+..36+ (brows).
 // A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 27}, {"mediapipe", 40}, {"cgal-head", 32}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 29}, {"mediapipe", 40}, {"cgal-head", 36}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the
@@ -67,9 +69,13 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // puff_cheek pulled straight out (40+ 0.50 -> 0.07; 39/40+ 0.67 -> 0.00);
 // MediaPipe's 21 -> 20 when 63+ (corrector 1.04) left the nasalis; Song's
 // 17 -> 15 and cgal-head's 11 -> 9 when Cheek Sup pulled 5.3/5.4 straight up
-// (MuscleDef::vertical_pull: 41+/42+ correctors 0.40/0.43 and 0.30 -> 0.00).
+// (MuscleDef::vertical_pull: 41+/42+ correctors 0.40/0.43 and 0.30 -> 0.00);
+// cgal-head's +4 when frontalis became the drive of 33+..36+ (brows branch:
+// deformer rows before, 0% muscle; on cgal-head's sloping brow the pull leaves
+// 0.65-1.04 of the target across the FAP's axis: its placed hairline points
+// 11.2/11.3 sit on top of the skull, behind the brows).
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 20}, {"cgal-head", 9}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 20}, {"cgal-head", 13}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 
