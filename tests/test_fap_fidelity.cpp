@@ -183,7 +183,9 @@ struct CombinedRatchet {
 // by mentalis and the joint solve) has 6 rows off instead of 5, the largest
 // still 2.3 at 74% (was 77%); no upper-lip row is off. For the lead to weigh
 // against the upper lip's correctors (MediaPipe 0.47 -> 0.28, Song 0.56 -> 0.32).
-constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 18, 340}, {"cgal-head", 28, 340}};
+// cgal-head 28 -> 26 with the orbicularis oris drawing the corners in along the
+// mouth's width (muscle_table.cpp kOrisAcross: viseme ou 11 -> 9 rows).
+constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 18, 340}, {"cgal-head", 26, 340}};
 
 TEST_P(FapFidelity, CombinedFapsRatchet) {
   Face face;

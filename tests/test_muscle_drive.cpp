@@ -47,8 +47,10 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // 49 (muscle_share.py). cgal-head 26 -> 28 when FAPs 8/9 - became levator labii
 // superioris + zygomaticus minor, 28 -> 30 when puff_cheek 39/40 + pulled 5.1/5.2
 // straight out (Cheek Inf/Center attached lateral of the cheek FP; lowerlip).
+// Song +4, cgal-head +4: the orbicularis oris drawing the corners in along the
+// mouth's width (kOrisAcross, branch lips): 6/7/53/54 -.
 // A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 27}, {"mediapipe", 40}, {"cgal-head", 32}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 31}, {"mediapipe", 40}, {"cgal-head", 36}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the

@@ -250,7 +250,8 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
       rig.muscles.push_back(std::move(inst));
     } else {
       const bool split = def.cut == ZoneCut::kEyelids;
-      const SphincterMuscle sm = make_sphincter_muscle(k[0], k[1], k[2], def.reach, def.corner_power);
+      const SphincterMuscle sm = make_sphincter_muscle(k[0], k[1], k[2], def.reach, def.corner_power, def.across,
+                                                        glm::dvec3(0.0, 0.0, def.protrusion));
       // The eye opening the halves close (fba/muscles/eyelid_closure.h): corners and lid FPs.
       const bool left_eye = def.side == Side::kLeft;
       const FpId eye_fps[4] = {left_eye ? FpId{3, 7} : FpId{3, 12}, left_eye ? FpId{3, 11} : FpId{3, 8},

@@ -77,7 +77,9 @@ const std::array<MuscleDef, kNumMuscles> kPaper = {{
 // clang-format on
 
 constexpr double kOrisReach = 1.8;
-constexpr double kOrisCornerPower = 1.5;
+constexpr double kOrisCornerPower = 1.0;
+constexpr double kOrisAcross = 0.4;
+constexpr double kOrisProtrusion = 0.2;
 
 std::array<MuscleDef, kNumMuscles> make_corrected() {
   std::array<MuscleDef, kNumMuscles> t = kPaper;
@@ -157,12 +159,32 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // follows with a falloff down to 0 at the rim. The depth semi-axis keeps the
   // lips' (from |8.3 − EP|): grown with the reach, its axis (tilted with
   // EP -> 8.2) reached up to the nose and folded the skin below it. The pull
-  // is weighted towards the corners, (|u|/|8.3 − EP|)^1.5: unweighted, the
+  // is weighted towards the corners, (|u|/|8.3 − EP|)^1: unweighted, the
   // mid-lip FPs (8.5/8.6, 2.6/2.7) moved inwards with the corners although no
   // FAP asks it, and the joint solve's correctors fought it (cgal-head's
-  // viseme ou: 15 FP rows off by > 10% instead of 11). Measured (combined
-  // rows off > 10%, Song / MediaPipe / cgal-head): power 1: 11 / 17 / 31;
-  // 1.5: 13 / 17 / 28; 2 folds the lips at 38-39% of the range everywhere.
+  // viseme ou: 15 FP rows off by > 10% instead of 11).
+  // The ring draws the corners in along its width and squeezes across it
+  // (its v and w parts: the lips' height and depth) at kOrisAcross of that
+  // (issue 15, branch lips). Waters' radial pull, weighted towards the
+  // corners, bunched the lip just medial of the corner: with power 1.5 its
+  // inward pull grew as |u|^2.5 and the pulled-back corner overtook the lip
+  // beside it, folding Song's and cgal-head's corners at 44-48% of the range
+  // where viseme ou needs 49% (280 MW, 1.05 x). Pulling mostly along u, the
+  // corners no longer sink into the mouth, a weaker corner weight suffices,
+  // and the lips are not flattened (mid-lip FPs stay). As the ring tightens
+  // the lips move forward, kOrisProtrusion of the inward pull (+Z): the
+  // corner's forward motion that the FAPs ask for drawn-in corners
+  // (kCornerForward, fap_mapping.cpp), so no corrector has to add it.
+  // Measured (combined rows off > 10%, Song / MediaPipe / cgal-head; ratchet
+  // 13 / 17 / 28): radial, power 1.5 (before): 13 / 17 / 28, FAPs 6-/7-/53-/
+  // 54- deformer-driven on Song and cgal-head; radial, power 1: 11 / 17 / 31;
+  // across 0 (u only), power 1: 13 / 19 / 26; across 0.3-0.5, power 1:
+  // 13 / 17 / 26, and the sphincter drives all four on Song and cgal-head.
+  // Power 0 (no corner weight) or reach 1.6 drive MediaPipe's 6-/7- too but
+  // raise its rows to 25-31: on MediaPipe the inner corner 2.4 lies medial of
+  // the outer 8.3, one field cannot move both by the same -280 MW, and the
+  // correctors make up the difference (its 6-/7- stay on the deformer: the
+  // sphincter folds at 47% of the range there).
   // Risorius: the printed attachment is the cheek FP 5.1/5.2, above and
   // lateral of the corner, so the muscle pulled the corner up as much as out
   // (cgal-head: cos 0.38 to the stretch axis; Song: the corner skin stretched
@@ -187,6 +209,8 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   row("nasalis_l").key = {(P(9, 1) + P(9, 2)) / 2, P(9, 1), P(9, 5)};
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
+  row("orbicularis_oris").across = kOrisAcross;
+  row("orbicularis_oris").protrusion = kOrisProtrusion;
   return t;
 }
 

@@ -121,6 +121,11 @@ struct MuscleDef {
   // muscle pulls its insertion vertically whatever the face's curvature
   // (placed_key_points). False for the others.
   bool vertical_pull = false;
+  // Sphincter: the share of the pull across the semi-major axis kept (1:
+  // Waters' radial pull) and the forward motion (+Z, the face's front) per
+  // unit of the pull along it (make_sphincter_muscle). 1 and 0 for the others.
+  double across = 1.0;
+  double protrusion = 0.0;
 };
 
 constexpr int kNumMuscles = 31;

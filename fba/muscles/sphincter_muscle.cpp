@@ -19,7 +19,8 @@ constexpr double kHalfPi = 1.57079632679489661923;
 // that the pull concentrates at the modiolus, where the fibres of orbicularis
 // oris converge (the modiolus of the anatomy texts).
 SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const glm::dvec3& semi_minor_point,
-                                      const glm::dvec3& epicenter, double reach, double corner_power) {
+                                      const glm::dvec3& epicenter, double reach, double corner_power,
+                                      double across, const glm::dvec3& protrusion) {
   SphincterMuscle m;
   m.epicenter = epicenter;
   const glm::dvec3 du = semi_major_point - epicenter;
@@ -35,6 +36,8 @@ SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const 
   m.a = reach * a;
   m.core = a;
   m.corner_power = corner_power;
+  m.across = std::clamp(across, 0.0, 1.0);
+  m.protrusion = protrusion;
   m.b = b;
   m.c = std::max(std::sqrt(std::max(a * a - b * b, 0.0)), b);
   return m;
@@ -64,7 +67,10 @@ glm::dvec3 displacement(const SphincterMuscle& m, const glm::dvec3& p, Sphincter
     const double t = std::min(1.0, std::abs(glm::dot(p - m.epicenter, m.u)) / m.core);
     along = std::pow(t, m.corner_power);
   }
-  return along * std::cos(rho * kHalfPi) * (m.epicenter - p);
+  const glm::dvec3 pull = m.epicenter - p;
+  const double along_u = glm::dot(pull, m.u);
+  const glm::dvec3 shaped = along_u * m.u + m.across * (pull - along_u * m.u) + std::abs(along_u) * m.protrusion;
+  return along * std::cos(rho * kHalfPi) * shaped;
 }
 
 double full_contraction(const SphincterMuscle& m) { return kFullContraction * m.b; }

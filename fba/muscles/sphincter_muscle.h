@@ -31,6 +31,8 @@ struct SphincterMuscle {
   double a = 0.0, b = 0.0, c = 0.0;  // semi-axes along u, v, w (model units), > 0 when valid
   double core = 0.0;          // |SJ − EP| (a = reach·core)
   double corner_power = 0.0;  // exponent of the corner weight (0: none)
+  double across = 1.0;        // share of the pull across u (its v and w parts) kept (1: Waters' radial pull)
+  glm::dvec3 protrusion{0.0}; // forward motion per unit of the pull along u (model space; 0: none)
 };
 
 // The largest displacement at full contraction: kFullContraction x b.
@@ -47,9 +49,15 @@ enum class SphincterHalf : unsigned char {
 // sphincter reaches past the lip corners SJ so that they move); the depth c is
 // computed from |SJ − EP| as above. `corner_power` > 0 weights the field by
 // min(1, |(p − EP)·u| / |SJ − EP|)^corner_power: the pull concentrates at SJ's
-// end of the axis (the lip corners) and vanishes on the midline.
+// end of the axis (the lip corners) and vanishes on the midline. `across` in
+// [0, 1] scales the pull's parts across u (v, w): below 1 the ring shortens
+// along its width more than it squeezes across it (the mouth's purse string
+// draws the corners in without flattening the lips). `protrusion` adds, per
+// unit of the pull along u, that vector (the lips pushed forward as the ring
+// tightens; its length is the share, e.g. 0.2 of the inward motion).
 SphincterMuscle make_sphincter_muscle(const glm::dvec3& semi_major_point, const glm::dvec3& semi_minor_point,
-                                      const glm::dvec3& epicenter, double reach = 1.0, double corner_power = 0.0);
+                                      const glm::dvec3& epicenter, double reach = 1.0, double corner_power = 0.0,
+                                      double across = 1.0, const glm::dvec3& protrusion = glm::dvec3(0.0));
 
 // Normalised elliptic radius ρ of p (0 at EP, 1 on the ellipsoid).
 double elliptic_radius(const SphincterMuscle& m, const glm::dvec3& p);
@@ -58,7 +66,8 @@ double elliptic_radius(const SphincterMuscle& m, const glm::dvec3& p);
 bool in_zone(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half = SphincterHalf::kWhole);
 
 // Displacement of neutral p per unit contraction: cos(ρ·π/2)·(EP − p) (times
-// the corner weight, make_sphincter_muscle), zero outside the zone or the half.
+// the corner weight, its parts across u times `across`, plus the protrusion:
+// make_sphincter_muscle), zero outside the zone or the half.
 glm::dvec3 displacement(const SphincterMuscle& m, const glm::dvec3& p, SphincterHalf half = SphincterHalf::kWhole);
 
 }  // namespace fba

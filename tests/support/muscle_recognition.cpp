@@ -205,7 +205,8 @@ void check_field(const Face& face, const Rig& rig, const MuscleDef& def, int fie
     lm = make_linear_muscle(*k0, *k1, *k2);
     full = full_contraction(lm);
   } else {
-    sm = make_sphincter_muscle(*k0, *k1, *k2, def.reach, def.corner_power);
+    sm = make_sphincter_muscle(*k0, *k1, *k2, def.reach, def.corner_power, def.across,
+                               glm::dvec3(0.0, 0.0, def.protrusion));
     full = full_contraction(sm);
   }
   reset_pose(&frame->pose);
