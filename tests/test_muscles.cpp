@@ -308,6 +308,36 @@ TEST(SphincterMuscle, ReachAndCornerWeightMoveTheCorners) {
   EXPECT_GT(displacement(m, {-2, 0, 0}).x, 0.0);  // both corners, towards the epicentre
 }
 
+// The mouth's ring (muscle_table.cpp kOrisAcross, kOrisProtrusion): the parts
+// of the pull across u are scaled by `across`, and the skin moves by
+// `protrusion` per unit of the pull along u; across 1 and no protrusion is
+// Waters' radial pull.
+TEST(SphincterMuscle, AcrossAndProtrusionShapeThePull) {
+  const glm::dvec3 sj{2, 0, 0}, sn{0, -1, 0}, ep{0, 0, 0};
+  const SphincterMuscle radial = make_sphincter_muscle(sj, sn, ep, 1.8, 1.0);
+  const SphincterMuscle purse = make_sphincter_muscle(sj, sn, ep, 1.8, 1.0, 0.4, {0, 0, 0.2});
+  // A point off the axis in all three directions (u = x, v = -y, w = u x v = -z).
+  const glm::dvec3 p{1.5, 0.3, -0.2};
+  const glm::dvec3 r = displacement(radial, p), q = displacement(purse, p);
+  const double along_r = glm::dot(r, radial.u);
+  ASSERT_LT(along_r, 0.0);  // towards the epicentre along u
+  // Along u: unchanged; across (v, w): 0.4 of the radial pull; plus 0.2 |along u| forward (+z).
+  EXPECT_NEAR(glm::dot(q, purse.u), along_r, 1e-12);
+  EXPECT_NEAR(glm::dot(q, purse.v), 0.4 * glm::dot(r, radial.v), 1e-12);
+  EXPECT_NEAR(glm::dot(q, purse.w), 0.4 * glm::dot(r, radial.w) + 0.2 * std::abs(along_r) * glm::dot(glm::dvec3(0, 0, 1), purse.w), 1e-12);
+  EXPECT_GT(q.z, r.z);  // pushed forward
+  // Defaults are Waters' pull; across is clamped to [0, 1]; outside the zone nothing moves.
+  const SphincterMuscle plain = make_sphincter_muscle(sj, sn, ep, 1.8, 1.0, 1.0, {0, 0, 0});
+  EXPECT_EQ(displacement(plain, p), r);
+  EXPECT_DOUBLE_EQ(make_sphincter_muscle(sj, sn, ep, 1.8, 1.0, 3.0).across, 1.0);
+  EXPECT_DOUBLE_EQ(make_sphincter_muscle(sj, sn, ep, 1.8, 1.0, -1.0).across, 0.0);
+  EXPECT_EQ(displacement(purse, {10, 0, 0}), glm::dvec3(0.0));
+  // The corrected table's orbicularis oris uses it.
+  const MuscleDef& oris = muscle_table(MuscleVariant::kCorrected)[find_muscle("orbicularis_oris")];
+  EXPECT_LT(oris.across, 1.0);
+  EXPECT_GT(oris.protrusion, 0.0);
+}
+
 bool region_is_lid(Region r) {
   return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
 }
