@@ -116,9 +116,10 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
 // decimated ones; Song's subdivided ones folded too until the jaw's weight
 // smoothing took its step count from the geometry (fba/rig/jaw.cpp). Song's
 // decimated variants also fail 10+ (raise_b_lip_lm), 64- (bend_nose) and 68-
-// (pull_r_ear): one folded triangle each. Song 25 -> 29, MediaPipe 28 -> 30 with the
-// orbicularis oris drawing the corners in along the mouth's width (branch lips).
-const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 29}, {"mediapipe", 30}, {"cgal-head", 26}};
+// (pull_r_ear): one folded triangle each. Measured on main with the nose, lowerlip
+// and lips branches (lips: the orbicularis oris drawing the corners in along the
+// mouth's width): Song 31, MediaPipe 34, cgal-head 30.
+const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 31}, {"mediapipe", 34}, {"cgal-head", 30}};
 const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};
 // The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 40: more than
