@@ -48,9 +48,10 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // superioris + zygomaticus minor, 28 -> 30 when puff_cheek 39/40 + pulled 5.1/5.2
 // straight out (Cheek Inf/Center attached lateral of the cheek FP; lowerlip);
 // frontalis raising the brows (fba/muscles/brow_zone.h): Song 33+/34+, cgal-head
-// 33+..36+ (brows).
+// 33+..36+ (brows); Song +4, cgal-head +4: the orbicularis oris drawing the
+// corners in along the mouth's width (kOrisAcross, branch lips): 6/7/53/54 -.
 // A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 29}, {"mediapipe", 40}, {"cgal-head", 36}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 33}, {"mediapipe", 40}, {"cgal-head", 40}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the

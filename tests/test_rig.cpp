@@ -30,8 +30,9 @@ TEST(Rig, BuildsOnMediapipeWithEveryDriveExplained) {
   constexpr int kMinDriven = 49;  // measured: 49 of 66 (no eyeballs 23-30, tongue 43-47, ears 65-68)
   // Measured: 122 before the corner muscles drove FAPs 12, 13, 59, 60 (two
   // deformers fewer), 120 until session 7's muscle rows (nostril compressor,
-  // cheek puff, brows) left two more deformers unused.
-  constexpr size_t kMinFields = 118;
+  // cheek puff, brows, the corners drawn in) left four more deformers unused.
+  // The count falls as muscle rows replace deformers: lower it then.
+  constexpr size_t kMinFields = 116;
   int driven = 0;
   for (int n = 3; n <= 68; ++n) {
     const FapDrive& d = rig.drives[n - 1];

@@ -116,14 +116,16 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
 // decimated ones; Song's subdivided ones folded too until the jaw's weight
 // smoothing took its step count from the geometry (fba/rig/jaw.cpp). Song's
 // decimated variants also fail 10+ (raise_b_lip_lm), 64- (bend_nose) and 68-
-// (pull_r_ear): one folded triangle each.
-const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 25}, {"mediapipe", 28}, {"cgal-head", 26}};
+// (pull_r_ear): one folded triangle each. Floors measured on main with the
+// session-7 branches merged (nose, lowerlip, brows, lips): Song 32, MediaPipe 38,
+// cgal-head 33 (base faces 33 / 40 / 40).
+const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 32}, {"mediapipe", 38}, {"cgal-head", 33}};
 const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};
-// The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 40: more than
-// on the base face, fewer small triangles to fold; MediaPipe 37, loses 53-/54-)
+// The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 42: more than
+// on the base face, fewer small triangles to fold; MediaPipe 38, loses 53-/54-)
 // and failing fidelity rows (Song: 10+, 11+, 68-).
-const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 37}, {"cgal-head", 40}};
+const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 38}, {"cgal-head", 42}};
 const std::map<std::string, int> kLowPolyFidelityFailBound = {
     {"song", 3}, {"mediapipe", 0}, {"cgal-head", 0}};
 
