@@ -11,14 +11,12 @@
 #include "tests/support/eval_faces.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/muscle_recognition.h"
+#include "tests/support/random_seed.h"
 
 namespace fba {
 namespace {
 
-std::uint64_t test_seed() {
-  if (const char* s = std::getenv("FBA_SEED")) return std::strtoull(s, nullptr, 10);
-  return 1;
-}
+std::uint64_t test_seed() { return test::seed_or(1); }
 
 struct Tables {
   eval::RecognitionTable corrected, paper;

@@ -32,15 +32,13 @@
 #include "tests/support/eval_faces.h"
 #include "tests/support/face_variants.h"
 #include "tests/support/muscle_share.h"
+#include "tests/support/random_seed.h"
 #include "tests/support/shared_data.h"
 
 namespace fba {
 namespace {
 
-std::uint64_t variant_seed() {
-  if (const char* s = std::getenv("FBA_SEED")) return std::strtoull(s, nullptr, 10);
-  return 1;
-}
+std::uint64_t variant_seed() { return test::seed_or(1); }
 
 struct DriveCount {
   int driven = 0;
@@ -142,12 +140,21 @@ int rows_lost(const DriveCount& ref, const DriveCount& c, std::string* rows) {
 
 class VariantDrive : public ::testing::TestWithParam<std::string> {};
 
+// The sample face `name` and its rows.
+::testing::AssertionResult load_base(const std::string& name, Face* base, DriveCount* ref) {
+  if (Status s = eval::load_sample_face(FBA_SOURCE_DIR, name, base); !s)
+    return ::testing::AssertionFailure() << name << ": " << s.message;
+  Rig rig;
+  if (Status s = build_rig(*base, RigOptions{}, &rig); !s)
+    return ::testing::AssertionFailure() << name << ": " << s.message;
+  *ref = count_drives(*base, rig);
+  return ::testing::AssertionSuccess();
+}
+
 TEST_P(VariantDrive, MuscleDrivesHoldOnVariants) {
   Face base;
-  ASSERT_TRUE(eval::load_sample_face(FBA_SOURCE_DIR, GetParam(), &base));
-  Rig base_rig;
-  ASSERT_TRUE(build_rig(base, RigOptions{}, &base_rig));
-  const DriveCount ref = count_drives(base, base_rig);
+  DriveCount ref;
+  ASSERT_TRUE(load_base(GetParam(), &base, &ref));
   const std::uint64_t seed = variant_seed();
   std::printf("%s: %d/49 muscle-driven on the base face; variant seed %llu (FBA_SEED)\n", GetParam().c_str(),
               ref.driven, static_cast<unsigned long long>(seed));
@@ -178,10 +185,8 @@ TEST_P(VariantDrive, MuscleDrivesHoldOnVariants) {
 
 TEST_P(VariantDrive, LowPolyFaceExplainsEveryDeformerRow) {
   Face base;
-  ASSERT_TRUE(eval::load_sample_face(FBA_SOURCE_DIR, GetParam(), &base));
-  Rig base_rig;
-  ASSERT_TRUE(build_rig(base, RigOptions{}, &base_rig));
-  const DriveCount ref = count_drives(base, base_rig);
+  DriveCount ref;
+  ASSERT_TRUE(load_base(GetParam(), &base, &ref));
   Face low;
   bool reached = false;
   ASSERT_TRUE(decimate_skin(base, 400, &low, &reached));

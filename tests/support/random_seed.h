@@ -26,6 +26,13 @@ inline std::uint32_t test_seed() {
   return std::random_device{}();
 }
 
+// FBA_SEED when set, else `fallback`: for tests whose ratchets were measured
+// with one seed (the face variants of the recognition and drive tests).
+inline std::uint64_t seed_or(std::uint64_t fallback) {
+  if (const char* s = std::getenv("FBA_SEED")) return std::strtoull(s, nullptr, 10);
+  return fallback;
+}
+
 }  // namespace fba::test
 
 #define FBA_RANDOM_SEED(var)                                                     \
