@@ -38,6 +38,11 @@ enum class Region : std::uint8_t {
 
 const char* to_string(Region r);
 
+// An upper or lower lid of either eye.
+inline bool is_lid(Region r) {
+  return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
+}
+
 struct FaceRegions {
   std::vector<Region> label;  // per vertex of the skin mesh
   // Boundary loops (indices into MeshTopology::boundary_loops) found at the

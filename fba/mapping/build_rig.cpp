@@ -241,8 +241,7 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
           std::vector<std::uint32_t> lid_cut, other_cut;
           double other_max = 0.0;
           for (std::uint32_t v : cut) {
-            const Region r = rig.regions.label[v];
-            if (r == Region::kUpperLidL || r == Region::kUpperLidR || r == Region::kLowerLidL || r == Region::kLowerLidR) {
+            if (is_lid(rig.regions.label[v])) {
               lid_cut.push_back(v);
             } else {
               other_cut.push_back(v);

@@ -291,12 +291,9 @@ struct Builder {
       std::vector<char> margin;
       if (fp.group == 4) {
         margin.assign(m.positions.size(), 0);
-        auto lid = [](Region r) {
-          return r == Region::kUpperLidL || r == Region::kUpperLidR || r == Region::kLowerLidL || r == Region::kLowerLidR;
-        };
         for (const TopoEdge& edge : topo0.edges) {
           const Region ra = rig.regions.label[edge.a], rb = rig.regions.label[edge.b];
-          if ((edge.face_count == 1 && lid(ra) && lid(rb)) || (lid(ra) && lid(rb) && crosses_opening(ra, rb)))
+          if ((edge.face_count == 1 && is_lid(ra) && is_lid(rb)) || (is_lid(ra) && is_lid(rb) && crosses_opening(ra, rb)))
             margin[edge.a] = margin[edge.b] = 1;
         }
       }

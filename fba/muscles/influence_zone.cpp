@@ -26,10 +26,6 @@ std::vector<std::uint32_t> connected_zone(const MeshTopology& topo, const std::v
   return zone;
 }
 
-bool is_lid(Region r) {
-  return r == Region::kUpperLidL || r == Region::kLowerLidL || r == Region::kUpperLidR || r == Region::kLowerLidR;
-}
-
 }  // namespace
 
 bool region_allowed(ZoneCut cut, Side side, Region r) {
