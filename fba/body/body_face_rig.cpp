@@ -136,20 +136,9 @@ BodyFaceFrame BodyFaceRig::make_frame() const {
 }
 
 void BodyFaceRig::animate(const FapValues& faps, const BapValues& baps, BodyFaceFrame* f) const {
-  // fba::animate (fap_to_pose, evaluate, limit_folds), with evaluate split in
-  // its halves so that the morph the body needs is computed once: the morph,
-  // then the face rig's own skin on a copy of it for the fold limiter (which
-  // judges the skin as the face rig poses it, jaw open). Only a frame whose
-  // weights the limiter scaled back is morphed again (the same sums as before,
-  // so the output is bit for bit what evaluating twice gave).
-  RigFrame& face = f->face;
-  fap_to_pose(rig_, faps, &face.pose, &face.solve);
-  morph(rig_, face.pose, &f->head_morphed);
-  for (std::size_t m = 0; m < face.positions.size(); ++m)
-    std::copy(f->head_morphed[m].begin(), f->head_morphed[m].end(), face.positions[m].begin());
-  skin_morphed(rig_, face.pose, &face.positions);
-  face.fold = face.limit_folds ? limit_folds(rig_, &face.limiter, &face.pose, &face.positions) : FoldReport{};
-  if (face.fold.fields_limited > 0) morph(rig_, face.pose, &f->head_morphed);
+  // The face rig posed as fba::animate does (the fold limiter judges the face
+  // rig's own skin, jaw open), and the morph of its weights, computed once.
+  fba::animate(rig_, faps, &f->face, &f->head_morphed);
   for (std::size_t fm = 0; fm < head_.body_mesh.size(); ++fm) {
     auto& dst = f->morphed[static_cast<std::size_t>(head_.body_mesh[fm])];
     const auto& src = f->head_morphed[fm];

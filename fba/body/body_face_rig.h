@@ -8,9 +8,10 @@
 //  2. Its morph (p0 + sum k_i D_i: muscles, deformers, the mouth bag; every
 //     face joint at rest) is written onto the body's head vertices; the rest
 //     of the body keeps its neutral positions. The morph is computed once
-//     (fba/rig/rig.h morph) and the fold limiter judges the face rig's own
-//     skin of it (skin_morphed); only a frame whose weights the limiter scaled
-//     back is morphed again, so the face rig is evaluated once per frame.
+//     (fba/mapping/animate.h, animate with a morph output: the fold limiter
+//     judges the face rig's own skin of it; only a frame whose weights the
+//     limiter scaled back is morphed again), so the face rig is evaluated once
+//     per frame.
 //  3. The skeleton is posed from the BAPs. The face's jaw and eye joints
 //     become three more joints of the skin: `jaw` a child of skullbase,
 //     `eye_l` / `eye_r` children of l_/r_eyeball_joint (skullbase when the

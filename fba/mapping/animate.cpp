@@ -1,5 +1,7 @@
 #include "fba/mapping/animate.h"
 
+#include <algorithm>
+
 namespace fba {
 
 RigFrame make_frame(const Rig& rig) {
@@ -15,6 +17,16 @@ void animate(const Rig& rig, const FapValues& values, RigFrame* frame) {
   fap_to_pose(rig, values, &frame->pose, &frame->solve);
   evaluate(rig, frame->pose, &frame->positions);
   frame->fold = frame->limit_folds ? limit_folds(rig, &frame->limiter, &frame->pose, &frame->positions) : FoldReport{};
+}
+
+void animate(const Rig& rig, const FapValues& values, RigFrame* frame, MeshPositions* morphed) {
+  fap_to_pose(rig, values, &frame->pose, &frame->solve);
+  morph(rig, frame->pose, morphed);
+  for (std::size_t m = 0; m < frame->positions.size(); ++m)
+    std::copy((*morphed)[m].begin(), (*morphed)[m].end(), frame->positions[m].begin());
+  skin_morphed(rig, frame->pose, &frame->positions);
+  frame->fold = frame->limit_folds ? limit_folds(rig, &frame->limiter, &frame->pose, &frame->positions) : FoldReport{};
+  if (frame->fold.fields_limited > 0) morph(rig, frame->pose, morphed);
 }
 
 }  // namespace fba

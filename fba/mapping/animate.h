@@ -30,4 +30,12 @@ RigFrame make_frame(const Rig& rig);
 // No allocation.
 void animate(const Rig& rig, const FapValues& values, RigFrame* frame);
 
+// The same, and *morphed gets the morph of the final (limited) weights with
+// every face joint at rest (fba/rig/rig.h morph: what a body skins on its own
+// skeleton, fba/body/body_face_rig.h). The morph is computed once: the frame's
+// positions are its skin (skin_morphed); only a frame whose weights the
+// limiter scaled back is morphed again. frame->positions are bit for bit what
+// animate() gives. morphed from make_positions(rig). No allocation.
+void animate(const Rig& rig, const FapValues& values, RigFrame* frame, MeshPositions* morphed);
+
 }  // namespace fba
