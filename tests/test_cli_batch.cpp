@@ -146,9 +146,11 @@ TEST(CliBatch, RenderKilledMidwayLeavesNoFrameFolderAndKeepsAnOldOne) {
 }
 
 TEST(CliBatch, ExportKilledAtAnyTimeLeavesNothingOrAWholeFile) {
+  // A kill may land before the rename (no file may appear), or after it while the process is still exiting
+  // (then the file must be whole): what must never be seen is a partial file under the output name.
   const fs::path d = fresh_dir("export");
   const fs::path out = d / "joy.glb";
-  int killed = 0;
+  int killed_before_output = 0;
   for (int ms : {50, 200, 400, 700, 1000, 1500}) {
     fs::remove(out);
     const pid_t pid = spawn({"export", kJoy, "-o", out.string()});
@@ -156,21 +158,23 @@ TEST(CliBatch, ExportKilledAtAnyTimeLeavesNothingOrAWholeFile) {
     ::kill(pid, SIGKILL);
     int st = 0;
     ASSERT_EQ(::waitpid(pid, &st, 0), pid);
-    if (WIFSIGNALED(st)) {
-      ++killed;
-      EXPECT_FALSE(fs::exists(out)) << "killed after " << ms << " ms, yet " << out << " exists";
-    } else {
-      ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
-      const std::string glb = slurp(out);
-      ASSERT_GE(glb.size(), 12u);
-      EXPECT_EQ(glb.substr(0, 4), "glTF");
-      const std::uint32_t length = static_cast<unsigned char>(glb[8]) | static_cast<unsigned char>(glb[9]) << 8 |
-                                   static_cast<unsigned char>(glb[10]) << 16 |
-                                   static_cast<std::uint32_t>(static_cast<unsigned char>(glb[11])) << 24;
-      EXPECT_EQ(length, glb.size()) << "the GLB header's length differs from the file's";
+    if (!WIFSIGNALED(st)) {
+      ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "export exited with " << st;
     }
+    if (!fs::exists(out)) {
+      EXPECT_TRUE(WIFSIGNALED(st)) << "export exited 0 after " << ms << " ms without writing " << out;
+      ++killed_before_output;
+      continue;
+    }
+    const std::string glb = slurp(out);
+    ASSERT_GE(glb.size(), 12u) << "killed after " << ms << " ms: " << out << " is truncated";
+    EXPECT_EQ(glb.substr(0, 4), "glTF");
+    const std::uint32_t length = static_cast<unsigned char>(glb[8]) | static_cast<unsigned char>(glb[9]) << 8 |
+                                 static_cast<unsigned char>(glb[10]) << 16 |
+                                 static_cast<std::uint32_t>(static_cast<unsigned char>(glb[11])) << 24;
+    EXPECT_EQ(length, glb.size()) << "after " << ms << " ms the GLB header's length differs from the file's";
   }
-  EXPECT_GT(killed, 0) << "every export finished before the kill: nothing was tested";
+  EXPECT_GT(killed_before_output, 0) << "every export wrote its file before the kill: nothing was tested";
   fs::remove_all(d);
 }
 
