@@ -33,6 +33,7 @@ add_library(fba_player
   render/body_view.cpp
   playback/body_check.cpp
   playback/bap_stream.cpp
+  playback/scene.cpp
 )
 add_library(fba::player ALIAS fba_player)
 # Where fbaplayer export --html finds three.js (player/gltf/html_viewer.h).
@@ -72,6 +73,7 @@ add_executable(fbaplayer
   cli/cli_args.cpp
   cli/cli_common.cpp
   cli/cli_render.cpp
+  cli/cli_scene.cpp
   cli/cli_play.cpp
   cli/cli_face.cpp
   cli/cli_info.cpp

@@ -42,6 +42,7 @@
 #include "codec/fba_decoder.h"
 #include "player/io/image_file.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/shared_data.h"
 
 namespace {
 
@@ -466,6 +467,78 @@ TEST(Play, KeysPauseStepSaveRestartQuit) {
   press("q");
   EXPECT_EQ(c.wait(30), 0) << c.stderr_text();
   EXPECT_LT((now_ns() - t_quit) * 1e-9, 8.0) << "q quits (the stream had seconds left)";
+}
+
+TEST(Play, FaceAndBodyStreamPlaysOnTheBodyAsRenderShowsIt) {
+  // yes_0 (a nod: .fap face + .bap body) plays on the bundled body, looping: paused, the saved frame is
+  // render's frame of the same stream, and it is not the neutral body (the BAPs and FAPs reached the window).
+  FBA_REQUIRE_SHARED();
+  const fs::path dir = temp_dir("body");
+  const fs::path e = fba::test::shared_dir() / "conformance/fba/expected";
+  const std::string fap = (e / "yes_0.fap").string(), bap = (e / "yes_0.bap").string();
+  const fs::path log_path = dir / "log.txt";
+  Child c;
+  ASSERT_TRUE(c.start({"play", fap, "--bap", bap, "--view", "upper", "--size", "64x96", "--loop", "--frame-log",
+                       log_path.string(), "--threads", "1"},
+                      dir, false, kDummyAudio));
+  ASSERT_TRUE(wait_for_frames(log_path, 12, 60)) << c.stderr_text();
+  press("space");
+  std::vector<Shown> shown = read_frame_log(log_path);
+  ASSERT_FALSE(shown.empty());
+  if (shown.back().frame == 0) {  // the neutral start of the loop: one frame on
+    press("Right");
+    shown = read_frame_log(log_path);
+  }
+  const std::int64_t k = shown.back().frame;
+  press("s");
+  char name[64];
+  std::snprintf(name, sizeof name, "fbaplayer_frame_%05lld.png", static_cast<long long>(k));
+  fba::Image saved;
+  ASSERT_TRUE(fba::player::read_image_file((dir / name).string(), &saved).ok()) << c.stderr_text();
+  press("q");
+  EXPECT_EQ(c.wait(30), 0) << c.stderr_text();
+
+  const std::string one = std::to_string(k);
+  const std::string cmd = std::string(FBAPLAYER_PATH) + " render '" + fap + "' --bap '" + bap +
+                          "' --view upper --size 64x96 --quiet --threads 2 --frames 0:" + one + " -o '" +
+                          (dir / "ref").string() + "' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  char ref_name[32], zero_name[32];
+  std::snprintf(ref_name, sizeof ref_name, "frame_%05lld.png", static_cast<long long>(k));
+  std::snprintf(zero_name, sizeof zero_name, "frame_%05d.png", 0);
+  fba::Image ref, neutral;
+  ASSERT_TRUE(fba::player::read_image_file((dir / "ref" / ref_name).string(), &ref).ok());
+  ASSERT_TRUE(fba::player::read_image_file((dir / "ref" / zero_name).string(), &neutral).ok());
+  EXPECT_EQ(saved.width, 64);
+  EXPECT_EQ(saved.height, 96);
+  EXPECT_TRUE(saved.rgba == ref.rgba) << "play's frame " << k << " differs from render's";
+  // The body is drawn (not only the background) and it moved since frame 0.
+  long body = 0, moved = 0;
+  for (size_t i = 0; i < ref.rgba.size(); i += 4) {
+    body += ref.rgba[i] != 40 || ref.rgba[i + 1] != 44 || ref.rgba[i + 2] != 52;
+    moved += ref.rgba[i] != neutral.rgba[i] || ref.rgba[i + 1] != neutral.rgba[i + 1];
+  }
+  EXPECT_GT(body, 64 * 96 / 10) << "the body is not in the frame";
+  EXPECT_GT(moved, 20) << "frame " << k << " looks like frame 0: the stream did not move the body";
+}
+
+TEST(Play, BodyOnlyStreamPlaysToItsEnd) {
+  // A .bap without FAPs: play picks the body by itself (as render does) and ends with the stream.
+  FBA_REQUIRE_SHARED();
+  const fs::path dir = temp_dir("bodyonly");
+  const fs::path bap = fba::test::shared_dir() / "conformance/fba/expected/yes_0.bap";
+  Child c;
+  ASSERT_TRUE(c.start({"play", bap.string(), "--size", "48x64", "--frame-log", (dir / "log.txt").string(),
+                       "--stats"},
+                      dir, false, kDummyAudio));
+  EXPECT_EQ(c.wait(60), 0) << c.stderr_text();
+  const std::vector<Shown> shown = read_frame_log(dir / "log.txt");
+  EXPECT_GT(shown.size(), 10u) << c.stderr_text();
+  // --face with a body-only stream is a clear error.
+  Child f;
+  ASSERT_TRUE(f.start({"play", bap.string(), "--face", "x.glb"}, dir, false, kDummyAudio));
+  EXPECT_EQ(f.wait(30), 1);
+  EXPECT_NE(f.stderr_text().find("the stream carries no FAPs"), std::string::npos) << f.stderr_text();
 }
 
 TEST(Play, FourSecondStreamPlaysInFourSeconds) {

@@ -1,5 +1,6 @@
-// fbaplayer play IN [--face FACE] [--audio SOUND.wav] ...: watch a FAP stream
-// in a window, in real time, in sync with its sound, also while it arrives.
+// fbaplayer play IN [--face FACE | --body BODY] [--audio SOUND.wav] ...: watch a
+// FAP/BAP stream in a window, in real time, in sync with its sound, also while
+// it arrives. It plays on the scene `render` would use (player/cli/cli_scene.h).
 //
 // Threads: the main thread owns the window (SDL wants its events there), the
 // clock and the decisions; a FrameFeed thread decodes the stream into the
@@ -31,13 +32,11 @@
 #include <thread>
 #include <vector>
 
-#include "codec/fap_source.h"
-#include "fba/mapping/build_rig.h"
-#include "fba/rig/rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
+#include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
-#include "player/io/face_io.h"
+#include "player/cli/cli_scene.h"
 #include "player/live/audio_clock.h"
 #include "player/live/frame_feed.h"
 #include "player/live/live_input.h"
@@ -55,9 +54,12 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUsage =
-    "usage: fbaplayer play IN [--face FACE] [--audio SOUND.wav] [options]\n"
+    "usage: fbaplayer play IN [--face FACE | --body BODY] [--audio SOUND.wav] [options]\n"
     "       fbaplayer play --listen PORT [options]\n"
-    "  Plays the FAP stream IN in a window at its frame rate (the pixels of `render`).\n"
+    "  Plays the stream IN in a window at its frame rate (the pixels of `render`). As in render, a\n"
+    "  stream with a body part (a .bap, an .fba with BAPs, IN.fap --bap X.bap) plays on the bundled\n"
+    "  body unless --face is given (its FAPs move the body's face, its BAPs the skeleton); a\n"
+    "  face-only stream plays on the face unless --body is given (a live stream: only with --body).\n"
     "  IN: a .fap/.fba file, '-' (standard input) or tcp://HOST:PORT (connects to a sender);\n"
     "  --listen PORT accepts one sender. A live stream (raw .fba bytes or .fap text) is shown\n"
     "  frame by frame as it arrives; its end ends playback.\n"
@@ -66,6 +68,12 @@ constexpr const char* kUsage =
     "options:\n"
     "  --face FACE          face (.glb/.gltf/.obj/.off/.wrl); default: the bundled Song face\n"
     "  --fdp FILE           sidecar feature points for FACE (.json or Xface .fdp)\n"
+    "  --body BODY          play on a skinned body (.glb, or a MakeHuman folder); default for\n"
+    "                       streams with BAPs: the bundled MakeHuman body\n"
+    "  --bap X.bap          a .bap played together with a .fap IN\n"
+    "  --view V             body camera: body (default), upper or face\n"
+    "  --bap-convention C   BAP axes and order: visage (default), greta or vreng\n"
+    "  --bap-dialect D      unit of the .bap values: mpeg4 or vreng; default: recognised\n"
     "  --audio SOUND.wav    sound to play; its clock drives the picture\n"
     "  --size WxH           window size in pixels (default 512x512; one number = square)\n"
     "  --loop               start again at the end\n"
@@ -104,8 +112,10 @@ int cli_play(const Args& args) {
   const std::vector<OptionSpec> specs = {
       {"face", true},  {"fdp", true},     {"audio", true}, {"size", true},      {"loop", false},
       {"stats", false}, {"hud", false},   {"listen", true}, {"threads", true},  {"yaw", true},
-      {"pitch", true}, {"frame-log", true}, {"quiet", false}};
-  if (int code = 0; !parse_command(args, specs, kUsage, 0, 1, {}, &a, &code)) return code;
+      {"pitch", true}, {"frame-log", true}, {"quiet", false}, {"view", true}};
+  if (int code = 0; !parse_command(args, with_body_options(specs, kOptBody | kOptBap | kOptConvention | kOptDialect),
+                                   kUsage, 0, 1, {}, &a, &code))
+    return code;
   const bool quiet = a.has("quiet");
   const bool want_stats = a.has("stats");
   const bool hud = a.has("hud");
@@ -142,40 +152,39 @@ int cli_play(const Args& args) {
   long long threads = std::max(1u, std::thread::hardware_concurrency());
   if (Status s = parse_int_option(a, "threads", 1, 256, &threads); !s) return report_usage_error(s);
 
-  // A file is checked before anything opens (its header, the first .fba plane).
+  BodyOptions body_options;
+  if (Status s = parse_body_options(a, &body_options); !s) return report_usage_error(s);
+  if (a.has("body") && a.has("face"))
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "give --face or --body, not both"));
+  if (!parse_body_view(a.get_or("view", "body")))
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
+  if (live && !body_options.bap.empty())
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap goes with a .fap file, not a live stream"));
+  // A file is checked to its end before anything opens; it decides face or body.
+  std::unique_ptr<StreamProbe> probe;
   if (!live) {
-    codec::FapSource probe;
-    if (Status s = probe.open(in); !s) return report_error(s);
-    if (!probe.has_fap())
-      return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no FAPs (a .bap?)"));
+    probe = std::make_unique<StreamProbe>();
+    if (Status s = probe_stream(in, body_options.bap, probe.get()); !s) return report_error(s);
   }
+  bool body_mode = false;
+  if (Status s = plays_on_body(a, probe.get(), &body_mode); !s) return report_error(s);
   // No display: say so before the (slow) face and rig.
   {
     const char* x = std::getenv("DISPLAY");
     const char* w = std::getenv("WAYLAND_DISPLAY");
     if ((!x || !*x) && (!w || !*w)) {
-      PlayWindow probe;
-      return report_error(probe.open("", 16, 16));
+      PlayWindow no_display;
+      return report_error(no_display.open("", 16, 16));
     }
   }
 
-  std::string face_path = a.get_or("face", "");
-  if (face_path.empty()) {
-    face_path = default_face_path();
-    std::error_code ec;
-    if (!fs::is_regular_file(face_path, ec))
-      return report_error(Status::error(Errc::kIoError, "no --face given and the bundled face was not found (" +
-                                                            face_path + "): pass --face FACE"));
-  }
-  FaceLoadOptions lo;
-  lo.fdp_path = a.get_or("fdp", "");
-  Face face;
-  std::vector<std::string> warnings;
-  if (Status s = load_face(face_path, lo, &face, &warnings); !s) return report_error(s);
+  Scene scene;
+  SceneSetup setup;
+  if (Status s = open_scene(a, body_options, probe.get(), body_mode, &scene, &ro.camera, &setup); !s)
+    return report_error(s);
   if (!quiet)
-    for (const std::string& w : warnings) report_warning(w);
-  Rig rig;
-  if (Status s = build_rig(face, RigOptions{}, &rig); !s) return report_error(s);
+    for (const std::string& w : setup.warnings) report_warning(w);
+  probe.reset();  // (the feed reads the file again)
 
   std::FILE* frame_log = nullptr;
   if (auto v = a.get("frame-log")) {
@@ -205,7 +214,7 @@ int cli_play(const Args& args) {
   const auto wake = [&window] { window.wake(); };
 
   RenderQueue queue;
-  if (Status s = queue.start(face, rig, ro, static_cast<int>(threads), wake); !s) {
+  if (Status s = queue.start(scene, ro, static_cast<int>(threads), wake); !s) {
     close_log();
     return report_error(s);
   }
@@ -246,7 +255,7 @@ int cli_play(const Args& args) {
     if (address.kind == LiveAddress::Kind::kStdin && !quiet) std::fprintf(stderr, "reading stdin\n");
     std::fflush(stderr);
     feed.start_live(&input, wake);
-  } else if (Status s = feed.start_file(in); !s) {  // (no wake-up per frame: the clock paces the loop)
+  } else if (Status s = feed.start_file(in, body_options.bap); !s) {  // (no wake-up per frame: the clock paces the loop)
     close_log();
     return report_error(s);  // (threads stop in the destructors)
   }
@@ -261,6 +270,8 @@ int cli_play(const Args& args) {
   const int ahead = static_cast<int>(threads) + 1;
   double rate = 0.0;
   bool rate_warned = false;
+  FapValues request_faps;
+  BapValues request_baps{};
   const auto t_start = Clock::now();
 
   while (failure.ok()) {
@@ -307,11 +318,10 @@ int cli_play(const Args& args) {
       }
       const std::int64_t want = std::min(target, n - 1);
       const std::int64_t first = std::max(floor, want);
-      FapValues values;
       for (std::int64_t k = first; k < n && k <= want + ahead; ++k) {
         if (queue.requested(k)) continue;
-        feed.values(k, &values);
-        queue.request(k, values);
+        feed.values(k, &request_faps, &request_baps);
+        queue.request(k, request_faps, request_baps);
       }
       queue.cancel_before(first);
       std::int64_t k = -1;

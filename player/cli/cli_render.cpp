@@ -2,8 +2,8 @@
 // write PNG frames, a contact sheet and/or an H.264 video.
 //
 // Pipeline: the main thread reads the stream (player/playback/playback.h) and hands the
-// complete FAP values of each output frame to N worker threads; a worker
-// animates the rig (fba/mapping/animate.h), renders (player/render/renderer.h) and writes the
+// complete FAP (and BAP) values of each output frame to N worker threads; a worker
+// poses the scene (player/playback/scene.h), renders (player/render/renderer.h) and writes the
 // frame's PNG; finished frames pass, in frame order, through a small reorder
 // buffer to the video pipe, the contact sheet and the progress bar. At most
 // 2N + 2 frames are in flight, so memory does not grow with the stream. Every
@@ -29,23 +29,17 @@
 #include <vector>
 
 #include "codec/fap_source.h"
-#include "fba/mapping/animate.h"
-#include "fba/mapping/build_rig.h"
-#include "fba/rig/rig.h"
-#include "fba/body/body_face_rig.h"
-#include "fba/body/body_rig.h"
 #include "player/cli/cli.h"
 #include "player/cli/cli_args.h"
 #include "player/cli/cli_body_options.h"
 #include "player/cli/cli_common.h"
 #include "player/cli/cli_outputs.h"
+#include "player/cli/cli_scene.h"
 #include "player/render/contact_sheet.h"
-#include "player/io/face_io.h"
 #include "player/playback/playback.h"
 #include "player/render/png.h"
 #include "player/render/renderer.h"
 #include "player/render/video.h"
-#include "player/render/body_view.h"
 
 namespace fba::player {
 namespace {
@@ -206,34 +200,18 @@ int cli_render(const Args& args) {
   BodyOptions body_options;
   if (Status s = parse_body_options(a, &body_options); !s) return report_usage_error(s);
   const std::string bap_path = body_options.bap;
-  const auto view = parse_body_view(a.get_or("view", "body"));
-  if (!view) return report_usage_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
   if (a.has("body") && a.has("face"))
     return report_usage_error(Status::error(Errc::kInvalidArgument, "give --face or --body, not both"));
-  codec::FapSource probe;
-  if (Status s = probe.open(in, bap_path); !s) return report_error(s);
-  std::int64_t max_frame = -1;
-  bool bap_frames = false;  // the stream carries a body part (not only a header that allows one)
-  ExtensionBapUse extension_baps;
-  {
-    codec::StreamFrame f;
-    while (probe.next(&f)) {
-      max_frame = std::max(max_frame, f.frame_number);
-      bap_frames |= f.has_bap;
-      if (f.has_bap) note_extension_baps(f.bap.value, f.frame_number, &extension_baps);
-    }
-    if (!probe.status().ok()) return report_error(probe.status());
-  }
-  // Body mode: --body, or a stream with a body part (unless --face): face and body play on the body.
-  const bool body_mode = a.has("body") || (!a.has("face") && (bap_frames || (probe.has_bap() && !probe.has_fap())));
-  if (!body_mode && !probe.has_fap())
-    return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream carries no FAPs"));
-  if (body_mode && !probe.has_bap() && !probe.has_fap())
-    return report_error(Status::error(Errc::kInvalidArgument, in + ": --body given but the stream carries neither FAPs nor BAPs"));
+  if (!parse_body_view(a.get_or("view", "body")))
+    return report_usage_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
+  StreamProbe probe;
+  if (Status s = probe_stream(in, bap_path, &probe); !s) return report_error(s);
+  bool body_mode = false;
+  if (Status s = plays_on_body(a, &probe, &body_mode); !s) return report_error(s);
   if (!quiet)
-    for (const std::string& w : probe.warnings()) report_warning(w);
-  if (max_frame < 0) return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream has no frames"));
-  const std::int64_t total = max_frame + 1;
+    for (const std::string& w : probe.source.warnings()) report_warning(w);
+  if (probe.max_frame < 0) return report_error(Status::error(Errc::kInvalidArgument, in + ": the stream has no frames"));
+  const std::int64_t total = probe.max_frame + 1;
   if (last < 0 || last > total) last = total;
   if (first >= last)
     return report_error(Status::error(Errc::kInvalidArgument,
@@ -244,60 +222,21 @@ int cli_render(const Args& args) {
                                       in + ": " + std::to_string(last - first) +
                                           " output frames; render at most " + std::to_string(kMaxFrames) +
                                           " at once (use --frames A:B)"));
-  double rate = probe.frame_rate();
+  double rate = probe.source.frame_rate();
   if (!(rate > 0.0) || rate > 1000.0) {
     if (!quiet) report_warning(in + ": frame rate " + std::to_string(rate) + " is not usable; using 25");
     rate = 25.0;
   }
 
-  // The body and its rig (body mode), else the face and its rig.
-  Body body;
-  BodyRig body_rig;
-  BodyFaceRig body_face;  // the face on the body (streams with FAPs, bodies with feature points)
-  bool face_on_body = false;
-  std::string body_path = a.get_or("body", "");
-  if (body_mode) {
-    if (body_path.empty()) body_path = default_body_path();
-    BapStreamUnits units;
-    if (Status s = load_body_rig(body_options, probe.bap_text_layout(), &body, &body_rig, &units); !s) return report_error(s);
-    if (!quiet) {
-      for (const std::string& w : units.warnings) report_warning(w);
-      if (const std::string w = unmapped_extension_warning(extension_baps, body_rig, in); !w.empty()) report_warning(w);
-    }
-    if (Status s = frame_body_view(body, *view, &ro.camera); !s) return report_error(s);
-    if (probe.has_fap()) {
-      if (Status s = body_face.init(body, body_options.convention, units.units); s.ok())
-        face_on_body = true;
-      else if (s.code == Errc::kMissingFeaturePoint) {
-        if (!quiet) report_warning(body_path + ": " + s.message + "; the face part (FAPs) is not played, only the BAPs");
-      } else {
-        return report_error(s);
-      }
-    }
-  }
-  std::string face_path = body_mode ? body_path : a.get_or("face", "");
-  if (face_path.empty()) {
-    face_path = default_face_path();
-    std::error_code ec;
-    if (!fs::is_regular_file(face_path, ec))
-      return report_error(Status::error(
-          Errc::kIoError, "no --face given and the bundled face was not found (looked for "
-                          "share/fba/faces/song.glb and samples/faces/song.glb above the executable, "
-                          "then " + face_path + "): pass --face FACE"));
-  }
-  FaceLoadOptions lo;
-  lo.fdp_path = a.get_or("fdp", "");
-  Face face;
-  std::vector<std::string> warnings;
-  Rig rig;
-  if (body_mode) {
-    face = body.meshes;
-  } else {
-    if (Status s = load_face(face_path, lo, &face, &warnings); !s) return report_error(s);
-    if (!quiet)
-      for (const std::string& w : warnings) report_warning(w);
-    if (Status s = build_rig(face, RigOptions{}, &rig); !s) return report_error(s);
-  }
+  // The face and its rig, or the body and its rig (and the face on its head).
+  Scene scene;
+  SceneSetup setup;
+  if (Status s = open_scene(a, body_options, &probe, body_mode, &scene, &ro.camera, &setup); !s)
+    return report_error(s);
+  if (!quiet)
+    for (const std::string& w : setup.warnings) report_warning(w);
+  const std::string& face_path = setup.shown;
+  const Face& face = scene.meshes;
   Renderer probe_renderer;  // validates the options once, before any thread starts
   if (Status s = probe_renderer.init(face, ro); !s) return report_error(s);
 
@@ -353,10 +292,7 @@ int cli_render(const Args& args) {
 
   auto worker = [&]() {
     Renderer renderer;
-    RigFrame frame = body_mode ? RigFrame{} : make_frame(rig);
-    BodyPose body_pose;
-    BodyPositions body_positions;
-    BodyFaceFrame body_face_frame = face_on_body ? body_face.make_frame() : BodyFaceFrame{};
+    ScenePose poser(scene);
     Image own;  // this worker's frame buffer when nothing downstream keeps the pixels
     PngEncoder png;
     Status init = renderer.init(face, ro);
@@ -380,18 +316,7 @@ int cli_render(const Args& args) {
         }
       }
       Image& target = keep_images ? image : own;
-      Status s;
-      if (face_on_body) {
-        body_face.animate(job.values, job.bap, &body_face_frame);
-        s = renderer.render(body_face_frame.positions, &target);
-      } else if (body_mode) {
-        body_rig.pose(job.bap, &body_pose);
-        body_rig.skin(body_pose, &body_positions);
-        s = renderer.render(body_positions, &target);
-      } else {
-        animate(rig, job.values, &frame);
-        s = renderer.render(frame.positions, &target);
-      }
+      Status s = renderer.render(poser.pose(job.values, job.bap), &target);
       if (s && !out_dir.empty()) s = png.write(frame_file(frames_path, job.index), target);
       std::lock_guard<std::mutex> lock(pipe.mutex);
       if (!s) {

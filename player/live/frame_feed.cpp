@@ -52,11 +52,9 @@ struct FrameFeed::Reader {
 FrameFeed::FrameFeed() = default;
 FrameFeed::~FrameFeed() { stop(); }
 
-Status FrameFeed::start_file(const std::string& path, std::function<void()> notify) {
+Status FrameFeed::start_file(const std::string& path, const std::string& bap, std::function<void()> notify) {
   reader_ = std::make_unique<Reader>();
-  if (Status s = reader_->source.open(path); !s) return s;
-  if (!reader_->source.has_fap())
-    return Status::error(Errc::kInvalidArgument, path + ": the stream carries no FAPs (a .bap?)");
+  if (Status s = reader_->source.open(path, bap); !s) return s;
   frame_rate_ = reader_->source.frame_rate();
   notify_ = std::move(notify);
   path_ = path;
@@ -102,10 +100,14 @@ std::vector<std::string> FrameFeed::warnings() const {
   return warnings_;
 }
 
-void FrameFeed::values(std::int64_t k, FapValues* values) const {
+void FrameFeed::values(std::int64_t k, FapValues* values, BapValues* baps) const {
   std::lock_guard<std::mutex> lock(mutex_);
   values->clear();
   values->value = frames_[static_cast<std::size_t>(k)].value;
+  if (baps_.empty())
+    baps->fill(0);
+  else
+    *baps = baps_[static_cast<std::size_t>(k)];
 }
 
 FrameFeed::Clock::time_point FrameFeed::arrival(std::int64_t k) const {
@@ -113,7 +115,7 @@ FrameFeed::Clock::time_point FrameFeed::arrival(std::int64_t k) const {
   return frames_[static_cast<std::size_t>(k)].arrival;
 }
 
-bool FrameFeed::add(std::int64_t number, const FapValues& values) {
+bool FrameFeed::add(std::int64_t number, const FapValues& values, const BapValues* baps) {
   const auto now = Clock::now();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -124,8 +126,10 @@ bool FrameFeed::add(std::int64_t number, const FapValues& values) {
                                                      std::to_string(kMaxFrames) + " frames");
       return false;
     }
+    if (baps && baps_.empty()) baps_.resize(frames_.size(), BapValues{});  // the frames before held none
     if (number < have) {
       frames_.back() = {values.value, now};  // another stream frame with the same number
+      if (baps) baps_.back() = *baps;
     } else {
       // Skipped numbers hold the previous values (the neutral face before the first).
       Stored held{};
@@ -133,6 +137,10 @@ bool FrameFeed::add(std::int64_t number, const FapValues& values) {
       held.arrival = now;
       frames_.resize(static_cast<std::size_t>(number), held);
       frames_.push_back({values.value, now});
+      if (baps) {
+        baps_.resize(static_cast<std::size_t>(number), baps_.empty() ? BapValues{} : baps_.back());
+        baps_.push_back(*baps);
+      }
     }
   }
   if (notify_) notify_();
@@ -154,16 +162,23 @@ void FrameFeed::end(const Status& s) {
 
 namespace {
 
-// The shared per-frame step: apply, fill, expand.
+// The shared per-frame step: apply, fill, expand; BAPs held (player/playback/playback.cpp's rules).
 struct StateStep {
   FapState state{FapStateOptions{}};
   FapValues values;
+  BapValues baps{};
+  bool any_bap = false;  // a frame carried BAPs: from then on every frame keeps them
   void apply(const codec::StreamFrame& f) {
     if (f.has_fap) state.apply(f.fap);
+    if (f.has_bap) {
+      apply_bap_frame(f.bap, &baps);
+      any_bap = true;
+    }
     values.clear();
     state.fill(&values);
     add_high_level_faps(default_high_level_table(), &values);
   }
+  const BapValues* kept_baps() const { return any_bap ? &baps : nullptr; }
 };
 
 }  // namespace
@@ -173,7 +188,7 @@ void FrameFeed::run_file() {
   codec::StreamFrame f;
   while (!stopping_ && reader_->next(&f)) {
     step.apply(f);
-    if (!add(f.frame_number, step.values)) return end(Status::success());
+    if (!add(f.frame_number, step.values, step.kept_baps())) return end(Status::success());
   }
   end(reader_->status());
 }
@@ -187,7 +202,8 @@ void FrameFeed::run_live() {
   Status s;
   switch (kind) {
     case codec::StreamKind::kBapText:
-      return end(Status::error(Errc::kInvalidArgument, r.name + ": a .bap stream carries no FAPs"));
+      return end(Status::error(Errc::kInvalidArgument,
+                               r.name + ": a live .bap text stream is not supported (send .fba, or play the file)"));
     case codec::StreamKind::kFba:
       r.use = Reader::Use::kFba;
       s = r.fba.open_file(r.pipe_path);
@@ -216,7 +232,7 @@ void FrameFeed::run_live() {
     }
     first = false;
     step.apply(f);
-    if (!add(f.frame_number, step.values)) return end(Status::success());
+    if (!add(f.frame_number, step.values, step.kept_baps())) return end(Status::success());
   }
   end(stopping_ ? Status::success() : r.status());
 }

@@ -1,24 +1,28 @@
-// FrameFeed: a FAP stream decoded on a thread of its own, as fast as its input
-// arrives, into the complete FAP values of every output frame (the timeline
-// that `fbaplayer play` shows, seeks and loops in).
+// FrameFeed: a FAP (and BAP) stream decoded on a thread of its own, as fast as
+// its input arrives, into the complete FAP and BAP values of every output frame
+// (the timeline that `fbaplayer play` shows, seeks and loops in).
 //
 // Output frames follow player/playback.h: frame k holds the state after every
 // stream frame numbered <= k (skipped frame numbers hold the previous values;
-// FAP 1 and 2 expanded through the default high-level table). Unlike Playback,
+// FAP 1 and 2 expanded through the default high-level table; a BAP keeps its
+// last value until the stream carries it again, 0 before). Unlike Playback,
 // frame k is available as soon as stream frame k is complete — no look-ahead —
 // so a live sender's frame is shown without waiting for the next one.
 //
-// Input: a file (.fap or .fba, any kind codec::FapSource opens), or a
+// Input: a file (.fap, .bap or .fba, a .fap with a .bap beside it: any kind
+// codec::FapSource opens), or a
 // LiveInput (player/live/live_input.h) whose relay pipe is read by the decoder
 // that fits the stream's first bytes. Each output frame records its arrival
 // time (steady clock, when the decoder completed it). `notify` (optional) is
 // called from the decoding thread after each new frame and at the end.
 //
 // Memory: the timeline keeps every output frame's values (kNumFaps doubles,
-// 544 bytes a frame: 49 MB for an hour at 25 fps); at most kMaxFrames frames
-// (an error beyond). Errors (status()): the decoders' ("file:line: ..." /
-// "name: bit N: ...", the live input's name in place of the pipe's), a stream
-// without FAPs, too many frames. Frames before an error stay available.
+// 544 bytes a frame: 49 MB for an hour at 25 fps; from the first frame that
+// carries BAPs on, kNumBaps ints more, 1 184 bytes a frame); at most kMaxFrames
+// frames (an error beyond). Errors (status()): the decoders' ("file:line: ..." /
+// "name: bit N: ...", the live input's name in place of the pipe's), a live
+// .bap text stream (send .fba), too many frames. Frames before an error stay
+// available.
 #pragma once
 
 #include <array>
@@ -32,6 +36,7 @@
 #include <thread>
 #include <vector>
 
+#include "fba/body/bap_semantics.h"
 #include "fba/standard/fap_values.h"
 #include "fba/standard/status.h"
 #include "player/live/live_input.h"
@@ -48,9 +53,9 @@ class FrameFeed {
   FrameFeed(const FrameFeed&) = delete;
   FrameFeed& operator=(const FrameFeed&) = delete;
 
-  // Opens a file (errors of the open are returned: the frame rate is known
-  // after it) and starts decoding it.
-  Status start_file(const std::string& path, std::function<void()> notify = {});
+  // Opens a file, with an optional .bap played beside a .fap (errors of the
+  // open are returned: the frame rate is known after it), and starts decoding it.
+  Status start_file(const std::string& path, const std::string& bap = "", std::function<void()> notify = {});
   // Starts decoding what `input` (started, outliving the feed) relays.
   void start_live(LiveInput* input, std::function<void()> notify = {});
   // Stops decoding (and the live input, which unblocks the decoder) and joins the thread.
@@ -65,8 +70,9 @@ class FrameFeed {
   double frame_rate() const;
   std::vector<std::string> warnings() const;
 
-  // Values of output frame k (< size()) into *values (viseme/expression fields empty).
-  void values(std::int64_t k, FapValues* values) const;
+  // Values of output frame k (< size()) into *values (viseme/expression fields empty)
+  // and *baps (all 0 while the stream has carried no BAPs).
+  void values(std::int64_t k, FapValues* values, BapValues* baps) const;
   Clock::time_point arrival(std::int64_t k) const;
 
  private:
@@ -76,8 +82,9 @@ class FrameFeed {
   };
   void run_file();
   void run_live();
-  // Appends stream frame number `number` with state `values` (thread only).
-  bool add(std::int64_t number, const FapValues& values);
+  // Appends stream frame number `number` with state `values` and `baps`
+  // (nullptr: no BAPs so far) (thread only).
+  bool add(std::int64_t number, const FapValues& values, const BapValues* baps);
   void end(const Status& s);
 
   struct Reader;  // the decoder in use (frame_feed.cpp)
@@ -90,6 +97,7 @@ class FrameFeed {
 
   mutable std::mutex mutex_;
   std::vector<Stored> frames_;
+  std::vector<BapValues> baps_;  // per output frame once a frame carried BAPs, else empty
   bool done_ = false;
   Status status_;
   double frame_rate_ = 0.0;

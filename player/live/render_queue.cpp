@@ -1,24 +1,22 @@
-// Based on: the worker pool of player/cli_render.cpp (one Renderer and
-// RigFrame per thread, frames independent of each other), reduced to a
+// Based on: the worker pool of player/cli/cli_render.cpp (one Renderer and
+// ScenePose per thread, frames independent of each other), reduced to a
 // request/collect queue for real-time display.
 #include "player/live/render_queue.h"
 
 #include <algorithm>
 
-#include "fba/mapping/animate.h"
 
 namespace fba::player {
 
 RenderQueue::~RenderQueue() { stop(); }
 
-Status RenderQueue::start(const fba::Face& face, const fba::Rig& rig, const RenderOptions& options, int threads,
+Status RenderQueue::start(const Scene& scene, const RenderOptions& options, int threads,
                           std::function<void()> notify) {
   if (threads < 1 || threads > 256)
     return Status::error(Errc::kInvalidArgument, "render threads must be 1..256");
   Renderer probe;  // validates the options once, before any thread starts
-  if (Status s = probe.init(face, options); !s) return s;
-  face_ = &face;
-  rig_ = &rig;
+  if (Status s = probe.init(scene.meshes, options); !s) return s;
+  scene_ = &scene;
   options_ = options;
   notify_ = std::move(notify);
   for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
@@ -35,13 +33,13 @@ void RenderQueue::stop() {
   workers_.clear();
 }
 
-void RenderQueue::request(std::int64_t index, const FapValues& values) {
+void RenderQueue::request(std::int64_t index, const FapValues& faps, const BapValues& baps) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stop_) return;
   for (const Job& j : jobs_)
     if (j.index == index) return;
   if (running_.count(index) || done_.count(index)) return;
-  jobs_.push_back({index, values});
+  jobs_.push_back({index, faps, baps});
   work_ready_.notify_one();
 }
 
@@ -103,8 +101,8 @@ double RenderQueue::render_seconds() const {
 
 void RenderQueue::work() {
   Renderer renderer;
-  RigFrame frame = make_frame(*rig_);
-  const Status init = renderer.init(*face_, options_);
+  ScenePose poser(*scene_);
+  const Status init = renderer.init(scene_->meshes, options_);
   for (;;) {
     Job job;
     fba::Image image;
@@ -129,8 +127,7 @@ void RenderQueue::work() {
       }
     }
     const auto t0 = std::chrono::steady_clock::now();
-    animate(*rig_, job.values, &frame);
-    const Status s = renderer.render(frame.positions, &image);
+    const Status s = renderer.render(poser.pose(job.faps, job.baps), &image);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     {
       std::lock_guard<std::mutex> lock(mutex_);

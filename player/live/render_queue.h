@@ -1,9 +1,9 @@
-// RenderQueue: worker threads that turn output frames (FAP values) into images
-// ahead of the moment they are shown, for `fbaplayer play`.
+// RenderQueue: worker threads that turn output frames (FAP and BAP values) into
+// images ahead of the moment they are shown, for `fbaplayer play`.
 //
-// Each worker owns a Renderer and a RigFrame and does what `render` does per
-// frame (fba::animate, then Renderer::render), so the pixels are those of
-// `fbaplayer render` for the same frame, size and camera. Frames are rendered
+// Each worker owns a Renderer and a ScenePose and does what `render` does per
+// frame (pose the scene, player/playback/scene.h, then Renderer::render), so
+// the pixels are those of `fbaplayer render` for the same frame, size and camera. Frames are rendered
 // in request order; finished images wait until take_newest() collects them.
 // A frame that is no longer wanted (late, or before a seek) is forgotten:
 // queued work below a bound is cancelled (cancel_before), results of an older
@@ -25,10 +25,10 @@
 #include <thread>
 #include <vector>
 
-#include "fba/face/face.h"
+#include "fba/body/bap_semantics.h"
 #include "fba/standard/fap_values.h"
-#include "fba/rig/rig.h"
 #include "fba/standard/status.h"
+#include "player/playback/scene.h"
 #include "player/render/renderer.h"
 
 namespace fba::player {
@@ -40,13 +40,12 @@ class RenderQueue {
   RenderQueue(const RenderQueue&) = delete;
   RenderQueue& operator=(const RenderQueue&) = delete;
 
-  // Starts `threads` (1..256) workers. face and rig must outlive the queue.
-  Status start(const fba::Face& face, const fba::Rig& rig, const RenderOptions& options, int threads,
-               std::function<void()> notify = {});
+  // Starts `threads` (1..256) workers. The scene must outlive the queue.
+  Status start(const Scene& scene, const RenderOptions& options, int threads, std::function<void()> notify = {});
   void stop();
 
   // Asks for frame `index` unless it is already queued, rendering or finished.
-  void request(std::int64_t index, const FapValues& values);
+  void request(std::int64_t index, const FapValues& faps, const BapValues& baps);
   bool requested(std::int64_t index) const;
   // Cancels queued (not started) frames below `index`.
   void cancel_before(std::int64_t index);
@@ -66,12 +65,12 @@ class RenderQueue {
  private:
   struct Job {
     std::int64_t index;
-    FapValues values;
+    FapValues faps;
+    BapValues baps;
   };
   void work();
 
-  const fba::Face* face_ = nullptr;
-  const fba::Rig* rig_ = nullptr;
+  const Scene* scene_ = nullptr;
   RenderOptions options_;
   std::function<void()> notify_;
   std::vector<std::thread> workers_;

@@ -35,8 +35,19 @@ namespace {
 using namespace fba;
 using namespace fba::player;
 
-using bench::Scene;
 using bench::scene;
+
+// The bench face as the scene play draws (player/playback/scene.h).
+const fba::player::Scene& play_scene() {
+  static const std::unique_ptr<fba::player::Scene> s = [] {
+    auto p = std::make_unique<fba::player::Scene>();
+    p->meshes = scene().face;
+    p->rig = scene().rig;
+    return p;
+  }();
+  return *s;
+}
+const BapValues kNoBaps{};
 
 void pose(int i, FapValues* v) {
   v->clear();
@@ -84,7 +95,7 @@ void BM_PlayRender(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   Signal done;
   RenderQueue q;
-  if (Status s = q.start(scene().face, scene().rig, ro, threads, [&] { done.notify(); }); !s) {
+  if (Status s = q.start(play_scene(), ro, threads, [&] { done.notify(); }); !s) {
     state.SkipWithError(s.message.c_str());
     return;
   }
@@ -95,7 +106,7 @@ void BM_PlayRender(benchmark::State& state) {
   for (auto _ : state) {
     while (next_request < next_take + threads + 1) {
       pose(static_cast<int>(next_request), &v);
-      q.request(next_request++, v);
+      q.request(next_request++, v, kNoBaps);
     }
     take(q, done, next_take++, &image);
   }
@@ -135,7 +146,7 @@ void BM_LiveLatency(benchmark::State& state) {
   FrameFeed feed;
   feed.start_live(&input, [&] { arrived.notify(); });
   RenderQueue q;
-  if (Status s = q.start(scene().face, scene().rig, ro, 1, [&] { rendered.notify(); }); !s) {
+  if (Status s = q.start(play_scene(), ro, 1, [&] { rendered.notify(); }); !s) {
     state.SkipWithError(s.message.c_str());
     return;
   }
@@ -164,8 +175,9 @@ void BM_LiveLatency(benchmark::State& state) {
       state.SkipWithError(feed.status().message.c_str());
       break;
     }
-    feed.values(k, &v);
-    q.request(k, v);
+    BapValues baps{};
+    feed.values(k, &v, &baps);
+    q.request(k, v, kNoBaps);
     take(q, rendered, k, &image);
     state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     ++k;
