@@ -91,15 +91,6 @@ std::vector<std::uint8_t> base64_decode(const std::string& s) {
   return out;
 }
 
-std::string html_unescape(std::string s) {
-  for (auto [from, to] : {std::pair<const char*, const char*>{"&quot;", "\""}, {"&lt;", "<"}, {"&gt;", ">"},
-                          {"&#39;", "'"}, {"&amp;", "&"}}) {
-    for (size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += std::strlen(to))
-      s.replace(p, std::strlen(from), to);
-  }
-  return s;
-}
-
 // A server process we started; killed (by its pid) on scope exit.
 struct Server {
   pid_t pid = -1;
@@ -350,27 +341,42 @@ TEST(GltfThreejs, RendersTheFaceAsOurRenderer) {
                           "/silhouette.html?files=/data/anim.glb,/data/broken.glb&w=" + std::to_string(kSize) +
                           "&h=" + std::to_string(kSize) + "&times=" + times + "&view=" + matrix_param(cam.view) +
                           "&proj=" + matrix_param(cam.projection);
+  // The page POSTs its result (serve.js writes result.json); chromium runs until then, in real time: a
+  // virtual-time budget (--dump-dom) ran out before the page finished on a loaded machine.
   const std::string cmd =
-      "timeout 240 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "exec timeout 300 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
       "--disable-background-networking --disable-component-update --disable-sync --enable-unsafe-swiftshader "
       "--use-angle=swiftshader --user-data-dir=" +
-      quote(dir / "profile") + " --virtual-time-budget=120000 --dump-dom '" + url + "' > " + quote(dir / "dom.html") +
-      " 2> " + quote(dir / "chromium.log");
-  // Retries: on a loaded machine the page can miss chromium's virtual-time budget.
-  std::string dom;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    fs::remove_all(dir / "profile");
-    const int rc = std::system(cmd.c_str());
-    ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << "chromium failed:\n" << slurp(dir / "chromium.log");
-    dom = slurp(dir / "dom.html");
-    if (dom.find("<pre id=\"result\"></pre>") == std::string::npos) break;
-    std::printf("the page did not finish (attempt %d)\n", attempt + 1);
+      quote(dir / "profile") + " '" + url + "' > /dev/null 2> " + quote(dir / "chromium.log");
+  std::fflush(stdout);
+  const pid_t browser = fork();
+  ASSERT_GE(browser, 0);
+  if (browser == 0) {
+    setpgid(0, 0);  // chromium and its children in one group, ended together below
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
   }
-  const size_t a = dom.find("<pre id=\"result\">");
-  const size_t b = dom.find("</pre>", a);
-  ASSERT_TRUE(a != std::string::npos && b != std::string::npos) << dom.substr(0, 2000);
-  const std::string text = html_unescape(dom.substr(a + 17, b - a - 17));
-  ASSERT_FALSE(text.empty()) << "the page did not finish:\n" << slurp(dir / "chromium.log");
+  setpgid(browser, browser);
+  const fs::path result_file = dir / "result.json";
+  int browser_status = 0;
+  bool browser_ended = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(result_file) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(290)) {
+    if (waitpid(browser, &browser_status, WNOHANG) == browser) {
+      browser_ended = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  kill(-browser, SIGTERM);
+  if (!browser_ended) waitpid(browser, &browser_status, 0);
+  ASSERT_TRUE(fs::exists(result_file)) << "the page posted no result in " << waited << " s (chromium "
+                                       << (browser_ended ? "ended" : "still running") << "):\n"
+                                       << slurp(dir / "chromium.log");
+  std::printf("the page finished in %.1f s\n", waited);
+  const std::string text = slurp(result_file);
+  ASSERT_FALSE(text.empty());
   const nlohmann::json result = nlohmann::json::parse(text);
   ASSERT_TRUE(result.at("ok").get<bool>()) << result.dump();
   ASSERT_EQ(result.at("files").size(), 2u);
