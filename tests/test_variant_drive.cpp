@@ -122,8 +122,13 @@ const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};
 // The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 42: more than
 // on the base face, fewer small triangles to fold; MediaPipe 38, loses 53-/54-)
-// and failing fidelity rows (Song: 10+, 11+, 68-).
-const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 38}, {"cgal-head", 42}};
+// and failing fidelity rows (Song: 10+, 11+, 68-). Song 41 -> 40 (brows2): its
+// inner frontalis now ramps from the lid to the brow line as on the base face
+// (where it made 31+/32+/35+/36+ muscle-driven, 33 -> 37); on the 400-vertex
+// remesh the ramp spans about one edge beside the left inner eye corner, the
+// fold relaxation takes that field to its floor and 4.1 gets 27% of its peak
+// (31+ back to its deformer; 32+ stays muscle-driven).
+const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 40}, {"mediapipe", 38}, {"cgal-head", 42}};
 const std::map<std::string, int> kLowPolyFidelityFailBound = {
     {"song", 3}, {"mediapipe", 0}, {"cgal-head", 0}};
 

@@ -108,21 +108,24 @@ void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::v
 // functions centred on the brow FPs.
 std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, const glm::dvec3& insertion) {
   const bool left = insertion.x >= 0.0;  // the face's left is +X
-  const FpId ids[3] = {left ? FpId{4, 1} : FpId{4, 2}, left ? FpId{4, 3} : FpId{4, 4}, left ? FpId{4, 5} : FpId{4, 6}};
-  double xs[3];
-  for (int i = 0; i < 3; ++i) {
+  // The other side's inner brow FP first: the inner sections of the two sides
+  // meet across the glabella as the others meet along the brow.
+  const FpId ids[4] = {left ? FpId{4, 2} : FpId{4, 1}, left ? FpId{4, 1} : FpId{4, 2}, left ? FpId{4, 3} : FpId{4, 4},
+                       left ? FpId{4, 5} : FpId{4, 6}};
+  double xs[4];
+  for (int i = 0; i < 4; ++i) {
     if (!face.has_fp(ids[i])) return {};
     xs[i] = face.fp_position(ids[i]).x;
   }
-  int c = 0;
-  for (int i = 1; i < 3; ++i)
+  int c = 1;
+  for (int i = 2; i < 4; ++i)
     if (std::abs(xs[i] - insertion.x) < std::abs(xs[c] - insertion.x)) c = i;
   std::vector<double> w(skin.positions.size(), 1.0);
   for (size_t v = 0; v < skin.positions.size(); ++v) {
     const double x = skin.positions[v].x;
     // Towards the medial neighbour (index c - 1) and the lateral one (c + 1).
     for (int n : {c - 1, c + 1}) {
-      if (n < 0 || n > 2) continue;
+      if (n < 0 || n > 3) continue;
       const double span = xs[n] - xs[c];
       if (!(std::abs(span) > 0.0)) continue;
       const double t = (x - xs[c]) / span;  // 0 at the centre, 1 at the neighbour

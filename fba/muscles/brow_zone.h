@@ -60,9 +60,14 @@ void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::v
 // FP alone (FAPs 31..36 are independent: sadness raises the inner brows and
 // lowers the outer ones). The section is centred on the brow FP of the
 // insertion's side nearest the insertion in x; the weight is 1 there, falls
-// linearly (the least stretch) to 0 at the neighbouring brow FP(s) and stays 1 beyond
-// the brow's ends (medial of 4.1/4.2, lateral of 4.5/4.6). Returns an empty
-// vector (no weighting) when a brow FP is missing. Size: skin.positions.size().
+// linearly (the least stretch) to 0 at the neighbouring brow FP(s) and stays 1
+// lateral of the brow's outer end (4.5/4.6). The inner FP's medial neighbour is
+// the other side's inner FP (4.2 for 4.1): the two inner parts share the
+// glabella, half each on the midline (with weight 1 medial of 4.1 both moved it
+// fully, the glabella rose twice as far as the brows with 31 and 32 together,
+// and cgal-head's inner brow FP got only 52% of the field's peak, which sat on
+// the midline). Returns an empty vector (no weighting) when a brow FP is
+// missing. Size: skin.positions.size().
 std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, const glm::dvec3& insertion);
 
 
