@@ -29,6 +29,12 @@
 // outer ones, 33-36 up to +134, now frontalis; which triangles the limiter
 // saves there is not analysed yet) and cgal-head headmotion_long plain folds 9 -> 11
 // frames (1 head triangle each, as before).
+// Re-measured after Song's inner and outer frontalis took the brow ramp (brows2:
+// 31+/32+/35+/36+ muscle-driven): lowered Song yes_0 (limited 11 -> 0 of 58
+// frames, plain folds 2 -> 0), Song angry_0 plain folds 4 -> 2, Song and
+// MediaPipe interpolation_emot (147 -> 144, 105 -> 104 frames) and cgal-head
+// viseme ou least factor 0.64 -> 0.80 (the bounds on main were measured
+// before the last session-7 merges; main's build gives the same 0.80).
     {"cgal-head", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"cgal-head", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"cgal-head", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
@@ -62,7 +68,7 @@
     {"cgal-head", "viseme kk", 0.0000, 1.0000, 0},
     {"cgal-head", "viseme nn", 0.0000, 1.0000, 0},
     {"cgal-head", "viseme oh", 0.0000, 1.0000, 0},
-    {"cgal-head", "viseme ou", 1.0000, 0.6400, 0},
+    {"cgal-head", "viseme ou", 1.0000, 0.8000, 0},
     {"cgal-head", "yes_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 58 frames; plain folds: worst 0
     {"mediapipe", "7_basic_emotion.fap", 0.0000, 1.0000, 0},  // limited 0 of 7 frames; plain folds: worst 0
     {"mediapipe", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
@@ -79,7 +85,7 @@
     {"mediapipe", "expression surprise", 0.0000, 1.0000, 0},
     {"mediapipe", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
     {"mediapipe", "headmotion_long.fap", 0.0000, 1.0000, 0},  // limited 0 of 2253 frames; plain folds: worst 0
-    {"mediapipe", "interpolation_emot.fap", 0.4688, 0.5120, 0},  // limited 105 of 224 frames; plain folds: worst 0
+    {"mediapipe", "interpolation_emot.fap", 0.4643, 0.5120, 0},  // limited 104 of 224 frames; plain folds: worst 0
     {"mediapipe", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
     {"mediapipe", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
     {"mediapipe", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
@@ -102,7 +108,7 @@
     {"song", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"song", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"song", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"song", "angry_0.fap", 0.0000, 1.0000, 4},  // limited 0 of 102 frames; plain folds: worst 2 song_head:1 song_eyeblow_upper:1 (frame 70)
+    {"song", "angry_0.fap", 0.0000, 1.0000, 2},  // limited 0 of 102 frames; plain folds: worst 1 song_eyeblow_upper:1 (frame 70)
     {"song", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"song", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"song", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
@@ -114,7 +120,7 @@
     {"song", "expression surprise", 0.0000, 1.0000, 0},
     {"song", "fear.fap", 0.5234, 0.6400, 12},  // limited 56 of 107 frames; plain folds: worst 2 song_head:2 (frame 15)
     {"song", "headmotion_long.fap", 0.0617, 0.3277, 0},  // limited 139 of 2253 frames; plain folds: worst 0
-    {"song", "interpolation_emot.fap", 0.6562, 0.3277, 0},  // limited 147 of 224 frames; plain folds: worst 0
+    {"song", "interpolation_emot.fap", 0.6429, 0.3277, 0},  // limited 144 of 224 frames; plain folds: worst 0
     {"song", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
     {"song", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
     {"song", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
@@ -133,4 +139,4 @@
     {"song", "viseme nn", 0.0000, 1.0000, 0},
     {"song", "viseme oh", 0.0000, 1.0000, 0},
     {"song", "viseme ou", 0.0000, 1.0000, 0},
-    {"song", "yes_0.fap", 0.1897, 0.8000, 2},  // limited 11 of 58 frames; plain folds: worst 1 song_head:1 (frame 28)
+    {"song", "yes_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 58 frames; plain folds: worst 0
