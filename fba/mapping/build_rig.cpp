@@ -128,7 +128,7 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
   // A brow muscle whose pull points away from the lids by more than this
   // cosine raises the brow (frontalis; the corrugator pulls across).
   constexpr double kAwayFromLids = 0.5;
-  // ... or pulls the brow nearly straight up the face (+Y) by more than this cosine.
+  // ... or pulls nearly straight up the face (+Y) by more than this cosine.
   constexpr double kStraightUp = 0.9;
   // The brow skin the upper-lid band takes (beside the eye corners, above the
   // lid's fold line): the brow muscles may move it (fba/muscles/brow_zone.h).
@@ -235,11 +235,14 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         // lid (0.82 at a tenth of the range). The other cut vertices (not
         // lid) keep the fade below.
         // A brow muscle raises the brow when its pull (IP -> AP) points away
-        // from the lids (the cut) or up the face (+Y, the brow FAPs' axis) by
-        // more than kAwayFromLids: Song's inner and outer frontalis pull up and
-        // medially (cosine 0.45 / 0.50 away from the lid cut's centroid, which
-        // lies below and lateral of 4.1), missed the ramp and stretched the skin
-        // beside the inner eye corner by 0.80 at a tenth of the range.
+        // from the lids (the cut's centroid, cosine kAwayFromLids) or straight
+        // up the face (+Y, the brow FAPs' axis, cosine kStraightUp): Song's
+        // inner and outer frontalis pull up (0.96 / 0.99) but the lid cut lies
+        // below and lateral of 4.1 / 4.5 (0.45 / 0.50 away from it); without
+        // the ramp they stretched the skin beside the inner eye corner by 0.80
+        // at a tenth of the range. (cgal-head's pull up its sloping forehead,
+        // 0.58-0.77, stays below kStraightUp; with the ramp its inner brow
+        // FPs got 58% / 52% of their fields' peaks, a left/right split.)
         double up = 0.0;
         if (glm::length(k[0] - k[1]) > 0.0) up = glm::normalize(k[0] - k[1]).y;
         if (def.cut == ZoneCut::kAboveEyes && (away < -kAwayFromLids || up > kStraightUp) && zone_max > 0.0 && cut_max > 0.0 &&
