@@ -78,7 +78,10 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // 0.65-1.04 of the target across the FAP's axis: its placed hairline points
 // 11.2/11.3 sit on top of the skull, behind the brows).
 constexpr double kCorrectorLimit = 0.2;
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 20}, {"cgal-head", 13}};
+// MediaPipe 20 -> 18 and cgal-head 13 -> 10 when frontalis major/outer were
+// attached straight above their insertions (brows2: 33/34 + 0.43 -> 0.17 and
+// 0.65 -> 0.07/0.10; 35/36 + 0.43 -> 0.20 and 1.04 -> 0.31/0.10).
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 18}, {"cgal-head", 10}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 

@@ -130,6 +130,9 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
   constexpr double kAwayFromLids = 0.5;
   // ... or pulls nearly straight up the face (+Y) by more than this cosine.
   constexpr double kStraightUp = 0.9;
+  // The skin normal the brow fields slide along: over a ball of this share
+  // of the muscle length (slide_field_on_skin).
+  constexpr double kSheetRadius = 0.1;
   // The brow skin the upper-lid band takes (beside the eye corners, above the
   // lid's fold line): the brow muscles may move it (fba/muscles/brow_zone.h).
   const std::vector<char> brow_skin = brow_skin_in_lid_band(face, skin, rig.regions);
@@ -247,7 +250,7 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         if (glm::length(k[0] - k[1]) > 0.0) up = glm::normalize(k[0] - k[1]).y;
         if (def.cut == ZoneCut::kAboveEyes && (away < -kAwayFromLids || up > kStraightUp) && zone_max > 0.0 && cut_max > 0.0 &&
             !brow_line.empty()) {
-          slide_field_on_skin(skin, rig.skin_topology, part.vertices, &part.deltas);
+          slide_field_on_skin(skin, rig.skin_topology, part.vertices, kSheetRadius * glm::length(k[0] - k[1]), &part.deltas);
           const std::vector<double> section = brow_section_weights(face, skin, k[1]);
           if (!section.empty())
             for (size_t i = 0; i < part.vertices.size(); ++i) part.deltas[i] *= static_cast<float>(section[part.vertices[i]]);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <array>
 
 #include <glm/geometric.hpp>
 
@@ -136,15 +138,45 @@ std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, con
 }
 
 
-// Based on: area-weighted vertex normals (the sum of the incident triangles'
-// cross products) and the projection onto the tangent plane.
+// Based on: area-weighted normals (the sum of the triangles' cross products)
+// over a ball around each vertex, found through a uniform grid of triangle
+// centroids, and the projection onto the tangent plane.
 void slide_field_on_skin(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                         std::vector<glm::vec3>* deltas) {
+                         double radius, std::vector<glm::vec3>* deltas) {
   std::vector<glm::dvec3> normal(topo.num_vertices, glm::dvec3(0.0));
-  for (const glm::uvec3& t : skin.triangles) {
+  std::vector<glm::dvec3> centroid(skin.triangles.size()), area(skin.triangles.size());
+  for (size_t ti = 0; ti < skin.triangles.size(); ++ti) {
+    const glm::uvec3& t = skin.triangles[ti];
     const glm::dvec3 a(skin.positions[t.x]), b(skin.positions[t.y]), c(skin.positions[t.z]);
-    const glm::dvec3 n = glm::cross(b - a, c - a);
-    for (std::uint32_t v : {t.x, t.y, t.z}) normal[topo.canon(v)] += n;
+    area[ti] = glm::cross(b - a, c - a);
+    centroid[ti] = (a + b + c) / 3.0;
+    for (std::uint32_t v : {t.x, t.y, t.z}) normal[topo.canon(v)] += area[ti];
+  }
+  if (radius > 0.0) {
+    // The skin's normal over a ball of `radius`: one vertex's normal turns
+    // with the mesh's facets (a subdivided brow ridge turned neighbouring
+    // deltas apart and stretched the skin 0.9 at a tenth of the range).
+    auto cell = [radius](const glm::dvec3& p) {
+      return std::array<long long, 3>{static_cast<long long>(std::floor(p.x / radius)),
+                                      static_cast<long long>(std::floor(p.y / radius)),
+                                      static_cast<long long>(std::floor(p.z / radius))};
+    };
+    std::map<std::array<long long, 3>, std::vector<std::uint32_t>> grid;
+    for (size_t ti = 0; ti < centroid.size(); ++ti) grid[cell(centroid[ti])].push_back(static_cast<std::uint32_t>(ti));
+    for (std::uint32_t v : vertices) {
+      const glm::dvec3 p(skin.positions[v]);
+      const std::array<long long, 3> c = cell(p);
+      glm::dvec3 n(0.0);
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy)
+          for (long long dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == grid.end()) continue;
+            for (std::uint32_t ti : it->second)
+              if (glm::length(centroid[ti] - p) <= radius) n += area[ti];
+          }
+      if (glm::length(n) > 0.0) normal[topo.canon(v)] = n;
+    }
   }
   for (size_t i = 0; i < vertices.size(); ++i) {
     const glm::dvec3 n = normal[topo.canon(vertices[i])];

@@ -71,14 +71,19 @@ void ramp_field_to_brow(const Mesh& skin, const MeshTopology& topo, const std::v
 std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, const glm::dvec3& insertion);
 
 
-// Turns a brow field's deltas into the skin's tangent plane (the area-weighted
-// vertex normal of `triangles`), by at most 20° (so the pull stays within that
-// angle of Waters' direction), keeping their lengths: the scalp slides over
-// the skull, so the forehead and brows move along the surface rather than
-// along Waters' chord to the attachment, which points into the head on a
-// sloping forehead (MediaPipe 4.3: cos 0.82 with FAP 33's axis, the rest left
-// to corrector deformers) and out of it past the attachment.
+// Turns a brow field's deltas into the skin's tangent plane (the normal of
+// the skin's triangles whose centroids lie within `radius`, model units, of
+// the vertex, area-weighted; radius <= 0: the vertex's incident triangles),
+// by at most 20° (so the pull stays within that angle of Waters' direction),
+// keeping their lengths: the scalp slides over the skull, so the forehead and
+// brows move along the surface rather than along Waters' chord to the
+// attachment, which points into the head on a sloping forehead (MediaPipe
+// 4.3: cos 0.82 with FAP 33's axis, the rest left to corrector deformers) and
+// out of it past the attachment. The ball keeps the turn from following single
+// facets: with the incident triangles alone, neighbouring deltas on a
+// subdivided brow ridge turned apart and stretched the skin by 0.9 at a tenth
+// of the range (MediaPipe's >4000-vertex variants).
 void slide_field_on_skin(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
-                         std::vector<glm::vec3>* deltas);
+                         double radius, std::vector<glm::vec3>* deltas);
 
 }  // namespace fba

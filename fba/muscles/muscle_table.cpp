@@ -207,6 +207,20 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // edge of the nose on its side (9.5/9.4: the moved part is the ala).
   row("nasalis_r").key = {(P(9, 1) + P(9, 2)) / 2, P(9, 2), P(9, 4)};
   row("nasalis_l").key = {(P(9, 1) + P(9, 2)) / 2, P(9, 1), P(9, 5)};
+  // Frontalis major and outer: the frontal belly's fibres run straight up
+  // from the brow skin to the galea aponeurotica; the printed attachments on
+  // the hairline FPs 11.2/11.3 lie, on a face whose hairline FPs are placed
+  // on top of the skull (cgal-head), 3 units behind the brows, and the pull
+  // pointed back: its FAPs 33-36 + needed correctors of 0.65-1.04 of the
+  // target across the axis (MediaPipe 0.43). Attached straight above the
+  // insertion at the printed distance (vertical_pull), then slid on the skin
+  // (fba/muscles/brow_zone.h): correctors cgal-head 33/34 + 0.07/0.10, 35/36 +
+  // 0.31/0.10, MediaPipe 0.17 / 0.20, Song 0.14 / 0.02 (before 0.10 / 0.04).
+  // The inner part keeps its printed attachment: straight up, Song's inner
+  // brow slid forward along its brow ridge (corrector 0.10 -> 0.34) and
+  // cgal-head's subdivided variants folded a triangle in recognition.
+  for (const char* name : {"frontalis_major_r", "frontalis_major_l", "frontalis_outer_r", "frontalis_outer_l"})
+    row(name).vertical_pull = true;
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
   row("orbicularis_oris").across = kOrisAcross;

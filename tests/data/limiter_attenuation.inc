@@ -35,10 +35,13 @@
 // MediaPipe interpolation_emot (147 -> 144, 105 -> 104 frames) and cgal-head
 // viseme ou least factor 0.64 -> 0.80 (the bounds on main were measured
 // before the last session-7 merges; main's build gives the same 0.80).
+// Frontalis major/outer attached straight above their insertions (brows2):
+// cgal-head angry_0 limited 9 -> 5 of 102 frames (session 7 raised it 5 -> 9
+// when those rows became frontalis pulling back towards 11.2/11.3).
     {"cgal-head", "7_basic_emotion.fap", 0.1429, 0.6400, 0},  // limited 1 of 7 frames; plain folds: worst 0
     {"cgal-head", "AU_Interpolation_1112.fap", 0.0000, 1.0000, 0},  // limited 0 of 1 frames; plain folds: worst 0
     {"cgal-head", "anger.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
-    {"cgal-head", "angry_0.fap", 0.0882, 0.8000, 0},  // limited 9 of 102 frames; plain folds: worst 0
+    {"cgal-head", "angry_0.fap", 0.0490, 0.8000, 0},  // limited 5 of 102 frames; plain folds: worst 0
     {"cgal-head", "audio_en.lproj_enter-location.fap", 0.0000, 1.0000, 0},  // limited 0 of 98 frames; plain folds: worst 0
     {"cgal-head", "audio_es.lproj_vote-unlock.fap", 0.0000, 1.0000, 0},  // limited 0 of 45 frames; plain folds: worst 0
     {"cgal-head", "basic_emotion.fap", 0.1538, 0.6400, 0},  // limited 2 of 13 frames; plain folds: worst 0
