@@ -51,7 +51,7 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // 33+..36+ (brows); Song +4, cgal-head +4: the orbicularis oris drawing the
 // corners in along the mouth's width (kOrisAcross, branch lips): 6/7/53/54 -.
 // Song 33 -> 37: 31+/32+/35+/36+ by frontalis inner/outer once the brow ramp
-// also takes a pull straight up the face (brows2: correctors 0.04-0.10).
+// also takes a pull straight up the face (brows2: correctors 0.02-0.11).
 // A ratchet: raise these as rows become muscle-driven.
 const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 37}, {"mediapipe", 40}, {"cgal-head", 40}};
 
