@@ -243,9 +243,11 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         // inner and outer frontalis pull up (0.96 / 0.99) but the lid cut lies
         // below and lateral of 4.1 / 4.5 (0.45 / 0.50 away from it); without
         // the ramp they stretched the skin beside the inner eye corner by 0.80
-        // at a tenth of the range. (cgal-head's pull up its sloping forehead,
-        // 0.58-0.77, stays below kStraightUp; with the ramp its inner brow
-        // FPs got 58% / 52% of their fields' peaks, a left/right split.)
+        // at a tenth of the range. (cgal-head's inner frontalis, pulling back
+        // up its sloping forehead at 0.77, stays below kStraightUp; with the
+        // ramp its inner brow FPs got 58% / 52% of their fields' peaks, a
+        // left/right split. Frontalis major/outer are attached straight up,
+        // make_corrected: 1.00.)
         double up = 0.0;
         if (glm::length(k[0] - k[1]) > 0.0) up = glm::normalize(k[0] - k[1]).y;
         if (def.cut == ZoneCut::kAboveEyes && (away < -kAwayFromLids || up > kStraightUp) && zone_max > 0.0 && cut_max > 0.0 &&
