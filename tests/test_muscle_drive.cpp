@@ -52,8 +52,10 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // corners in along the mouth's width (kOrisAcross, branch lips): 6/7/53/54 -.
 // Song 33 -> 37: 31+/32+/35+/36+ by frontalis inner/outer once the brow ramp
 // also takes a pull straight up the face (brows2: correctors 0.02-0.11).
+// raise_nose 63 + by levator labii superioris alaeque nasi (a 32nd/33rd row,
+// not in the paper's 31; fba/muscles/muscle_table.cpp): +1 on every face (mouth2).
 // A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 37}, {"mediapipe", 40}, {"cgal-head", 40}};
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 38}, {"mediapipe", 41}, {"cgal-head", 41}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the
@@ -76,12 +78,17 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // cgal-head's +4 when frontalis became the drive of 33+..36+ (brows branch:
 // deformer rows before, 0% muscle; on cgal-head's sloping brow the pull leaves
 // 0.65-1.04 of the target across the FAP's axis: its placed hairline points
-// 11.2/11.3 sit on top of the skull, behind the brows).
+// 11.2/11.3 sit on top of the skull, behind the brows); +1 on every face when
+// raise_nose 63 + became muscle-driven (levator labii superioris alaeque nasi,
+// a deformer row before, 0% muscle): the pair pulls the nose tip up and back,
+// correctors 0.38 Song, 0.54 MediaPipe, 0.39 cgal-head along Z (the tip lies
+// in front of the ala the muscle inserts at; with Waters' chord to 9.6/9.7
+// they were 0.6 / 1.04 / 1.5).
 constexpr double kCorrectorLimit = 0.2;
 // MediaPipe 20 -> 18 and cgal-head 13 -> 10 when frontalis major/outer were
 // attached straight above their insertions (brows2: 33/34 + 0.43 -> 0.17 and
 // 0.65 -> 0.07/0.10; 35/36 + 0.43 -> 0.20 and 1.04 -> 0.31/0.10).
-const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 18}, {"cgal-head", 10}};
+const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 16}, {"mediapipe", 19}, {"cgal-head", 11}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
 

@@ -32,7 +32,8 @@ double coef_of(const FpCombination& c, FpId id) {
   return 0.0;
 }
 
-TEST(MuscleTable, ThirtyOneUniqueMusclesInBothVariants) {
+// The paper's 31 and levator labii superioris alaeque nasi (right, left).
+TEST(MuscleTable, ThirtyThreeUniqueMusclesInBothVariants) {
   for (MuscleVariant v : {MuscleVariant::kPaper, MuscleVariant::kCorrected}) {
     const auto& t = muscle_table(v);
     std::set<std::string> names;
@@ -49,8 +50,8 @@ TEST(MuscleTable, ThirtyOneUniqueMusclesInBothVariants) {
         EXPECT_NEAR(sum, 1.0, 1e-12) << m.name << " " << to_string(k);  // an affine point
       }
     }
-    EXPECT_EQ(names.size(), 31u);
-    EXPECT_EQ(linear, 28);
+    EXPECT_EQ(names.size(), 33u);
+    EXPECT_EQ(linear, 30);
     EXPECT_EQ(sphincter, 3);
   }
   for (int i = 0; i < kNumMuscles; ++i)
@@ -137,6 +138,31 @@ TEST(MuscleTable, PlacedKeyPoints) {
   // 9.7 is missing here: the printed nasalis cannot be placed.
   const MuscleDef& paper_nas = muscle_table(MuscleVariant::kPaper)[find_muscle("nasalis_l")];
   EXPECT_FALSE(placed_key_points(paper_nas, lookup, &k));
+}
+
+// Levator labii superioris alaeque nasi (not in the paper's 31: raise_nose,
+// FAP 63): the corrected row attaches straight above the ala 9.1 at |9.7 - 9.1|
+// (vertical_pull), so the pair pulls the nose up rather than along the chord
+// into the nose bone; the paper variant's row keeps 9.7.
+TEST(MuscleTable, LevatorAlaequeNasiPullsTheAlaUp) {
+  const std::map<std::pair<int, int>, glm::dvec3> fps = {
+      {{9, 1}, {1.0, 0.0, 2.0}}, {{9, 7}, {0.4, 3.0, 1.0}}, {{9, 3}, {0.0, 0.2, 3.0}}, {{8, 1}, {0.0, -1.0, 2.5}}};
+  const FpLookup lookup = [&](FpId id) -> std::optional<glm::dvec3> {
+    const auto it = fps.find({id.group, id.index});
+    if (it == fps.end()) return std::nullopt;
+    return it->second;
+  };
+  const int i = find_muscle("levator_labii_superioris_alaeque_nasi_l");
+  ASSERT_GE(i, 0);
+  ASSERT_GE(find_muscle("levator_labii_superioris_alaeque_nasi_r"), 0);
+  std::array<glm::dvec3, 3> k;
+  ASSERT_TRUE(placed_key_points(muscle_table(MuscleVariant::kCorrected)[i], lookup, &k));
+  const double len = std::sqrt(0.36 + 9.0 + 1.0);  // |9.7 - 9.1|
+  EXPECT_NEAR(glm::length(k[0] - glm::dvec3(1.0, len, 2.0)), 0.0, 1e-12);
+  EXPECT_NEAR(glm::length(k[1] - glm::dvec3(1.0, 0.0, 2.0)), 0.0, 1e-12);
+  EXPECT_NEAR(glm::length(k[2] - glm::dvec3(0.0, -0.4, 2.75)), 0.0, 1e-12);  // 1/2 (9.3 + 8.1)
+  ASSERT_TRUE(placed_key_points(muscle_table(MuscleVariant::kPaper)[i], lookup, &k));
+  EXPECT_NEAR(glm::length(k[0] - glm::dvec3(0.4, 3.0, 1.0)), 0.0, 1e-12);
 }
 
 TEST(LinearMuscle, WatersFieldShape) {

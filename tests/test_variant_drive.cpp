@@ -116,8 +116,10 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
 // decimated variants also fail 10+ (raise_b_lip_lm), 64- (bend_nose) and 68-
 // (pull_r_ear): one folded triangle each. Floors measured on main with the
 // session-7 branches merged (nose, lowerlip, brows, lips): Song 32, MediaPipe 38,
-// cgal-head 33 (base faces 33 / 40 / 40).
-const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 32}, {"mediapipe", 38}, {"cgal-head", 33}};
+// cgal-head 33 (base faces 33 / 40 / 40); +1 each when raise_nose 63 + became
+// muscle-driven (levator labii superioris alaeque nasi, kept on every variant:
+// 33 / 39 / 34, mouth2).
+const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 33}, {"mediapipe", 39}, {"cgal-head", 34}};
 const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};
 // The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 42: more than
@@ -127,8 +129,8 @@ const std::map<std::string, int> kVariantFidelityFailBound = {
 // (where it made 31+/32+/35+/36+ muscle-driven, 33 -> 37); on the 400-vertex
 // remesh the ramp spans about one edge beside the left inner eye corner, the
 // fold relaxation takes that field to its floor and 4.1 gets 27% of its peak
-// (31+ back to its deformer; 32+ stays muscle-driven).
-const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 40}, {"mediapipe", 38}, {"cgal-head", 42}};
+// (31+ back to its deformer; 32+ stays muscle-driven); +1 each with 63 + (mouth2).
+const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 39}, {"cgal-head", 43}};
 const std::map<std::string, int> kLowPolyFidelityFailBound = {
     {"song", 3}, {"mediapipe", 0}, {"cgal-head", 0}};
 

@@ -101,7 +101,8 @@ const std::array<FapRule, kNumFaps> kFapRules = {{
   {60, "zygomaticus_major_r", "depressor_anguli_oris_r"},
   {61, "deformer", "nasalis_l"},                               // stretch_l_nose; < 0: nasalis (transverse part) compresses
   {62, "deformer", "nasalis_r"},
-  {63, "nasalis_l+nasalis_r", "deformer"},                     // raise_nose: the compressor pulls 9.3 back, not up: deformer (note)
+  // raise_nose: levator labii superioris alaeque nasi (not in the paper's 31) raises the ala and the tip
+  {63, "levator_labii_superioris_alaeque_nasi_l+levator_labii_superioris_alaeque_nasi_r", "deformer"},
   {64, "deformer", "deformer"},                                // bend_nose
   {65, "deformer", "deformer"}, {66, "deformer", "deformer"},  // raise ears
   {67, "deformer", "deformer"}, {68, "deformer", "deformer"},  // pull ears

@@ -73,6 +73,17 @@ const std::array<MuscleDef, kNumMuscles> kPaper = {{
   {"orbicularis_oculi_r", "Orbicularis Oculi", S, kR, ZoneCut::kEyelids, {P(3,12), P(3,10), (P(3,8) + P(3,12)) / 2}},
   {"orbicularis_oculi_l", "Orbicularis Oculi", S, kL, ZoneCut::kEyelids, {P(3,7), P(3,9), (P(3,7) + P(3,11)) / 2}},
   {"orbicularis_oris", "Orbicularis Oris", S, kC, ZoneCut::kNone, {P(8,3), P(8,2), (P(8,3) + P(8,4)) / 2}},
+  // Not in the paper's tables (issue 15: raise_nose, FAP 63 +, has no muscle of
+  // the 31): levator labii superioris alaeque nasi, from the frontal process of
+  // the maxilla beside the nasal bridge (9.6/9.7, the upper edge of the nose
+  // bone) down the side of the nose to the ala (9.1/9.2), its reference point
+  // midway between the nose tip and the upper lip's middle, ½(9.3 + 8.1): the
+  // zone takes the tip and the skin below the nose (the muscle inserts into
+  // the ala and the upper lip).
+  // In both variants (the paper variant's rig has it too); make_corrected
+  // places its attachment (vertical_pull).
+  {"levator_labii_superioris_alaeque_nasi_r", "L.L.S.A.N.", L, kR, ZoneCut::kAboveMouth, {P(9,6), P(9,2), (P(9,3) + P(8,1)) / 2}},
+  {"levator_labii_superioris_alaeque_nasi_l", "L.L.S.A.N.", L, kL, ZoneCut::kAboveMouth, {P(9,7), P(9,1), (P(9,3) + P(8,1)) / 2}},
 }};
 // clang-format on
 
@@ -221,6 +232,27 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // cgal-head's subdivided variants folded a triangle in recognition.
   for (const char* name : {"frontalis_major_r", "frontalis_major_l", "frontalis_outer_r", "frontalis_outer_l"})
     row(name).vertical_pull = true;
+  // Levator labii superioris alaeque nasi raises the nose (FAP 63 +, 9.3 up,
+  // the pair together). Its fibres run down the side of the nose, in the skin
+  // over it; Waters' chord from the ala to 9.6/9.7 runs through the nose
+  // bone, so the pair pulled the tip up and back (cosine with FAP 63's axis
+  // 0.85 Song, 0.69 MediaPipe, 0.56 cgal-head; the rest, 0.6-1.5 of the
+  // target, left to the tip's Z deformer). The attachment is placed straight
+  // above the ala at the printed length (vertical_pull): cosine 0.93 / 0.88 /
+  // 0.93, the back tilt left (0.38 / 0.54 / 0.39 of the target across the
+  // axis) is the tip's depth in front of the ala. Reference point: with the
+  // nose tip 9.3 (the printed nasalis's) Rf ended just below the nose and the
+  // skin between the nose and the upper lip stretched 0.85 (Song) / 0.60
+  // (cgal-head) at a tenth of the range (63 + fell back to its deformer);
+  // with ½(9.3 + 8.1) or 8.1 the falloff spreads down to the lip and nothing
+  // stretches, but with 8.1 FAP 63 alone at a quarter of its range lifted
+  // Song's upper lip off the lower one (docs/session8/mouth2_nose_*). Turning
+  // the field into the skin's tangent plane per vertex (slide_field_on_skin,
+  // the frontalis's) cut the back tilt on MediaPipe and cgal-head to 0.16 /
+  // 0.25 but stretched Song's skin below the nose 1.4 (the normals turn
+  // sharply around the nostrils and the lip).
+  row("levator_labii_superioris_alaeque_nasi_r").vertical_pull = true;
+  row("levator_labii_superioris_alaeque_nasi_l").vertical_pull = true;
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
   row("orbicularis_oris").across = kOrisAcross;

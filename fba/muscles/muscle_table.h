@@ -1,4 +1,4 @@
-// The paper's muscle table: key points of the 31 muscles as combinations of
+// The muscle table: key points of the paper's 31 muscles (and the rows it lacks) as combinations of
 // MPEG-4 feature points, in two variants (the paper as printed, and corrected).
 //
 // Based on: Bouzid, El Ghoul, Jemni, "Synthesizing Facial Expressions for Sign
@@ -128,10 +128,12 @@ struct MuscleDef {
   double protrusion = 0.0;
 };
 
-constexpr int kNumMuscles = 31;
+constexpr int kNumMuscles = 33;
 
-// The 31 muscles: 22 paired linear (11 pairs, right then left as in Table 1),
-// 6 cheek (3 per side), 3 sphincters (oculi right, oculi left, oris).
+// The paper's 31 muscles: 22 paired linear (11 pairs, right then left as in
+// Table 1), 6 cheek (3 per side), 3 sphincters (oculi right, oculi left, oris);
+// then the rows the paper lacks: levator labii superioris alaeque nasi (right,
+// left; raise_nose, FAP 63).
 const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant);
 
 // The muscle's key points on a face: key[0..2] evaluated (evaluate below), then
