@@ -25,6 +25,7 @@ add_library(fba_core
   muscles/sphincter_muscle.cpp
   muscles/brow_zone.cpp
   muscles/eyelid_closure.cpp
+  muscles/skin_plane.cpp
   muscles/influence_zone.cpp
   # rig/: the animatable representation: fields + joints, jaw, skin bindings, fold test, fold limiter
   rig/rig.cpp

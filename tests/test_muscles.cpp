@@ -20,6 +20,7 @@
 #include "fba/mapping/build_rig.h"
 #include "fba/rig/fold_test.h"
 #include "fba/rig/rig.h"
+#include "fba/muscles/skin_plane.h"
 #include "fba/muscles/sphincter_muscle.h"
 #include "tests/support/rig_test_faces.h"
 
@@ -208,6 +209,39 @@ Mesh grid_mesh(int n) {
       m.triangles.push_back({a, d, c});
     }
   return m;
+}
+
+// fba/muscles/skin_plane.h: on a flat patch (the grid, normal +Z) a field
+// pulling 30° into the skin turns by the 20° limit, one pulling 10° out of it
+// lies in the plane afterwards, lengths kept; a delta along the normal and a
+// zero delta stay. The weighted normal of the flat patch is +Z.
+TEST(FieldShaping, TurnIntoSkinPlaneBoundsTheTurn) {
+  const Mesh m = grid_mesh(6);
+  MeshTopology topo;
+  ASSERT_TRUE(build_topology(m, &topo));
+  const double deg = 3.14159265358979323846 / 180.0;
+  std::vector<std::uint32_t> vertices = {7, 8, 9, 14};
+  std::vector<glm::vec3> deltas = {glm::vec3(0.0, std::cos(30 * deg), -std::sin(30 * deg)),
+                                   2.0f * glm::vec3(std::cos(10 * deg), 0.0, std::sin(10 * deg)),
+                                   glm::vec3(0.0, 0.0, 0.5), glm::vec3(0.0)};
+  const glm::dvec3 n = field_skin_normal(m, topo, vertices, deltas);
+  EXPECT_NEAR(std::abs(n.z), 1.0, 1e-9);
+  const glm::dvec3 up(0.0, 0.0, n.z > 0 ? 1.0 : -1.0);
+  turn_field_into_plane(up, kMaxSkinPlaneTurn, &deltas);
+  EXPECT_NEAR(kMaxSkinPlaneTurn, 20 * deg, 1e-12);
+  EXPECT_NEAR(glm::length(deltas[0]), 1.0, 1e-6);
+  EXPECT_NEAR(deltas[0].z * up.z, -std::sin(10 * deg), 1e-6);  // 30° - 20° into the skin
+  EXPECT_NEAR(deltas[0].x, 0.0, 1e-6);
+  EXPECT_NEAR(glm::length(deltas[1]), 2.0, 1e-6);
+  EXPECT_NEAR(deltas[1].z, 0.0, 1e-6);  // 10° out of it: into the plane
+  EXPECT_GT(deltas[1].x, 0.0);
+  EXPECT_NEAR(glm::length(deltas[2] - glm::vec3(0.0, 0.0, 0.5)), 0.0, 1e-7);
+  EXPECT_EQ(deltas[3], glm::vec3(0.0));
+  // An empty field has no plane; a zero normal changes nothing.
+  EXPECT_EQ(field_skin_normal(m, topo, {}, {}), glm::dvec3(0.0));
+  std::vector<glm::vec3> same = {glm::vec3(0.0, 1.0, -1.0)};
+  turn_field_into_plane(glm::dvec3(0.0), kMaxSkinPlaneTurn, &same);
+  EXPECT_EQ(same[0], glm::vec3(0.0, 1.0, -1.0));
 }
 
 TEST(FieldShaping, FadeRampsTheFieldOverTheBandFromTheCut) {

@@ -8,6 +8,7 @@
 
 #include "fba/mapping/fap_mapping.h"
 #include "fba/muscles/brow_zone.h"
+#include "fba/muscles/skin_plane.h"
 #include "fba/muscles/eyelid_closure.h"
 #include "fba/rig/skin_binding.h"
 
@@ -302,6 +303,12 @@ void build_muscle_fields(const Face& face, const RigOptions& options, Rig* out) 
         if (zone_max > 0.0 && cut_max > 0.0)
           fade_field_at_cuts(skin, rig.skin_topology, part.vertices, cut, fade_width, &part.deltas);
       }
+      // A muscle lying in the skin over the bone (levator labii superioris
+      // alaeque nasi) draws the skin along its surface: its field is turned
+      // towards the skin's mean plane under it (fba/muscles/skin_plane.h).
+      if (def.in_skin_plane)
+        turn_field_into_plane(field_skin_normal(skin, rig.skin_topology, part.vertices, part.deltas), kMaxSkinPlaneTurn,
+                              &part.deltas);
       relax_field_folds(rig.skin_topology, skin.triangles, skin.positions, part.vertices,
                         full_contraction(inst.linear), kFoldMargin, kFoldIterations, &part.deltas);
       if (def.cut == ZoneCut::kAboveEyes) {

@@ -237,22 +237,26 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // over it; Waters' chord from the ala to 9.6/9.7 runs through the nose
   // bone, so the pair pulled the tip up and back (cosine with FAP 63's axis
   // 0.85 Song, 0.69 MediaPipe, 0.56 cgal-head; the rest, 0.6-1.5 of the
-  // target, left to the tip's Z deformer). The attachment is placed straight
-  // above the ala at the printed length (vertical_pull): cosine 0.93 / 0.88 /
-  // 0.93, the back tilt left (0.38 / 0.54 / 0.39 of the target across the
-  // axis) is the tip's depth in front of the ala. Reference point: with the
-  // nose tip 9.3 (the printed nasalis's) Rf ended just below the nose and the
-  // skin between the nose and the upper lip stretched 0.85 (Song) / 0.60
-  // (cgal-head) at a tenth of the range (63 + fell back to its deformer);
-  // with ½(9.3 + 8.1) or 8.1 the falloff spreads down to the lip and nothing
-  // stretches, but with 8.1 FAP 63 alone at a quarter of its range lifted
-  // Song's upper lip off the lower one (docs/session8/mouth2_nose_*). Turning
-  // the field into the skin's tangent plane per vertex (slide_field_on_skin,
-  // the frontalis's) cut the back tilt on MediaPipe and cgal-head to 0.16 /
-  // 0.25 but stretched Song's skin below the nose 1.4 (the normals turn
-  // sharply around the nostrils and the lip).
+  // target, left to the tip's Z deformer). Two placement rules: the
+  // attachment straight above the ala at the printed length (vertical_pull:
+  // cosine 0.93 / 0.88 / 0.93, the tip's depth in front of the ala still
+  // tilting the pull back, correctors 0.38 / 0.54 / 0.39), and the field's
+  // deltas turned by at most 20° towards the mean plane of the skin it moves
+  // (in_skin_plane, fba/muscles/skin_plane.h): correctors 0.06 / 0.22 / 0.17.
+  // Reference point: with the nose tip 9.3 (the printed nasalis's) Rf ended
+  // just below the nose and the skin between the nose and the upper lip
+  // stretched 0.85 (Song) / 0.60 (cgal-head) at a tenth of the range (63 +
+  // fell back to its deformer); with ½(9.3 + 8.1) or 8.1 the falloff spreads
+  // down to the lip and nothing stretches, but with 8.1 FAP 63 alone at a
+  // quarter of its range lifted Song's upper lip off the lower one
+  // (docs/session8/mouth2_nose_song_rp_8.1_tried.png). Turning each delta
+  // towards its own vertex's tangent plane instead (slide_field_on_skin, the
+  // frontalis's) stretched Song's skin below the nose 1.4 (the normals turn
+  // sharply around the nostrils and at the lip).
   row("levator_labii_superioris_alaeque_nasi_r").vertical_pull = true;
   row("levator_labii_superioris_alaeque_nasi_l").vertical_pull = true;
+  row("levator_labii_superioris_alaeque_nasi_r").in_skin_plane = true;
+  row("levator_labii_superioris_alaeque_nasi_l").in_skin_plane = true;
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
   row("orbicularis_oris").across = kOrisAcross;

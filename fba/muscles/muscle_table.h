@@ -121,6 +121,11 @@ struct MuscleDef {
   // muscle pulls its insertion vertically whatever the face's curvature
   // (placed_key_points). False for the others.
   bool vertical_pull = false;
+  // Linear: when true, the field's deltas are turned towards the mean plane
+  // of the skin it moves, by at most kMaxSkinPlaneTurn (fba/muscles/skin_plane.h:
+  // the muscle draws the skin along its surface, not along Waters' chord into
+  // the bone). False for the others.
+  bool in_skin_plane = false;
   // Sphincter: the share of the pull across the semi-major axis kept (1:
   // Waters' radial pull) and the forward motion (+Z, the face's front) per
   // unit of the pull along it (make_sphincter_muscle). 1 and 0 for the others.
@@ -129,6 +134,11 @@ struct MuscleDef {
 };
 
 constexpr int kNumMuscles = 33;
+
+// The largest turn of a field with MuscleDef::in_skin_plane (radians): 20°,
+// the frontalis's slide (fba/muscles/brow_zone.h); the recognition harness
+// wants the insertion moving within 25.8° (cosine 0.9) of the attachment.
+constexpr double kMaxSkinPlaneTurn = 20.0 * 3.14159265358979323846 / 180.0;
 
 // The paper's 31 muscles: 22 paired linear (11 pairs, right then left as in
 // Table 1), 6 cheek (3 per side), 3 sphincters (oculi right, oculi left, oris);
