@@ -87,10 +87,10 @@ void print(const char* title, const RungTable& t) {
 // it, a brow over the upper lid / both lids); "f"/"fn": fold-relaxed.
 // Measured after the nasalis became the compressor (Song's 61-/62- left _w2_j)
 // and lowerlip's puff_cheek (w1 100 -> 98); w1 88 on main at session 8's start,
-// 85 when raise_nose 63 + left its deformer on the three faces (mouth2):
+// 81 with brows2 and raise_nose 63 + off its deformer on the three faces (mouth2):
 // the relaxed rungs (_f, _fn) and _w2_j2 serve only face variants.
 const std::map<std::string, int> kSampleRowsPerRungBound = {
-    {"w1", 85}, {"w2", 12}, {"w1_j", 7}, {"w2_j", 1}, {"w1_j2", 1}, {"w2_j2", 0},
+    {"w1", 81}, {"w2", 12}, {"w1_j", 7}, {"w2_j", 1}, {"w1_j2", 1}, {"w2_j2", 0},
     {"w1_f", 0}, {"w1_fn", 0}, {"w1_j_f", 0}, {"w1_j_fn", 0}};
 
 TEST(DeformerLadder, SampleFacesUseOnlyTheRungsMeasured) {

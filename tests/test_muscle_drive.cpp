@@ -78,17 +78,18 @@ const std::map<std::string, int> kUnmirroredTwinsBound = {{"song", 1}, {"mediapi
 // cgal-head's +4 when frontalis became the drive of 33+..36+ (brows branch:
 // deformer rows before, 0% muscle; on cgal-head's sloping brow the pull leaves
 // 0.65-1.04 of the target across the FAP's axis: its placed hairline points
-// 11.2/11.3 sit on top of the skull, behind the brows); MediaPipe's +1 when
-// raise_nose 63 + became muscle-driven (levator labii superioris alaeque nasi,
-// a deformer row before, 0% muscle): its field turned into the skin's mean
-// plane by at most 20° (fba/muscles/skin_plane.h) leaves the nose tip's back
-// tilt to the Z corrector: 0.22 MediaPipe, 0.17 cgal-head, 0.06 Song (Waters'
-// chord to 9.6/9.7: 0.6 / 1.04 / 1.5; attached straight above the ala: 0.38 /
-// 0.54 / 0.39).
+// 11.2/11.3 sit on top of the skull, behind the brows).
 constexpr double kCorrectorLimit = 0.2;
 // MediaPipe 20 -> 18 and cgal-head 13 -> 10 when frontalis major/outer were
 // attached straight above their insertions (brows2: 33/34 + 0.43 -> 0.17 and
 // 0.65 -> 0.07/0.10; 35/36 + 0.43 -> 0.20 and 1.04 -> 0.31/0.10).
+// MediaPipe 18 -> 19 when raise_nose 63 + became muscle-driven (levator labii
+// superioris alaeque nasi, a deformer row before, 0% muscle; mouth2): its
+// field turned into the skin's mean plane by at most 20°
+// (fba/muscles/skin_plane.h) leaves the nose tip's back tilt to the Z
+// corrector: 0.22 MediaPipe, 0.17 cgal-head, 0.06 Song (Waters' chord to
+// 9.6/9.7: 0.6 / 1.04 / 1.5; attached straight above the ala: 0.38 / 0.54 /
+// 0.39).
 const std::map<std::string, int> kCorrectorOverLimitBound = {{"song", 15}, {"mediapipe", 19}, {"cgal-head", 10}};
 
 class MuscleDrive : public ::testing::TestWithParam<std::string> {};
