@@ -107,6 +107,29 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
   EXPECT_EQ(muscle_table(MuscleVariant::kCorrected)[find_muscle("zygomaticus_major_l")].key[1].fp[0], (FpId{8, 3}));
 }
 
+// The corner muscles' insertion test: one lip corner, or a point between the
+// inner and the outer corner of one side (the risorius's modiolus, ½(2.4 + 8.3));
+// not a mix of the two sides, a negative weight, a sum other than 1 or any
+// other FP. The corrected risorius inserts at the modiolus and attaches at its
+// height, 0.4 mouth widths lateral.
+TEST(MuscleTable, LipCornerInsertion) {
+  EXPECT_TRUE(is_lip_corner_insertion(P(8, 3)));
+  EXPECT_TRUE(is_lip_corner_insertion(P(2, 5)));
+  EXPECT_TRUE(is_lip_corner_insertion((P(2, 4) + P(8, 3)) / 2));
+  EXPECT_TRUE(is_lip_corner_insertion(P(8, 4) / 4 + 3 * P(2, 5) / 4));
+  EXPECT_FALSE(is_lip_corner_insertion((P(2, 4) + P(8, 4)) / 2));
+  EXPECT_FALSE(is_lip_corner_insertion(2 * P(8, 3) - P(2, 4)));
+  EXPECT_FALSE(is_lip_corner_insertion(P(8, 3) / 2));
+  EXPECT_FALSE(is_lip_corner_insertion(P(2, 2)));
+  EXPECT_FALSE(is_lip_corner_insertion((P(8, 3) + P(5, 1)) / 2));
+  const MuscleDef& ris = muscle_table(MuscleVariant::kCorrected)[find_muscle("risorius_l")];
+  EXPECT_TRUE(is_lip_corner_insertion(ris.key[1]));
+  EXPECT_NEAR(coef_of(ris.key[1], {2, 4}), 0.5, 1e-12);
+  EXPECT_NEAR(coef_of(ris.key[1], {8, 3}), 0.5, 1e-12);
+  EXPECT_NEAR(coef_of(ris.key[0], {8, 3}), 0.7, 1e-12);
+  EXPECT_NEAR(coef_of(ris.key[0], {8, 4}), -0.2, 1e-12);
+}
+
 // placed_key_points: the printed formulas, then the placement rules. Cheek Sup
 // (vertical_pull) attaches straight above 5.3 at |5.3 - 5.1|, whatever the
 // cheek line's slant; the nasalis (compressor) attaches midway between the

@@ -206,8 +206,21 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // (Song, MediaPipe); 0.45 and more engage the fold limiter on more frames
   // of the emotion streams (risorius with zygomaticus major and the cheek:
   // tests/data/limiter_attenuation.inc).
-  row("risorius_r").key[0] = P(2, 5) + 2 * (P(2, 5) - P(2, 4)) / 5;
-  row("risorius_l").key[0] = P(2, 4) + 2 * (P(2, 4) - P(2, 5)) / 5;
+  // The insertion is the modiolus, midway between the inner and the outer lip
+  // corner of its side, ½(2.4 + 8.3) (issue 15, branch corners2): where the
+  // two corners are one vertex (Song, cgal-head) nothing changes; where the
+  // inner corner 2.4 lies medial of and behind the outer 8.3 (MediaPipe: 0.13
+  // lateral, 0.22 above, 0.54 in front), a muscle inserted at 2.4 reached 8.3
+  // lateral of its insertion at part of its peak and folded a triangle at 23%
+  // of the range of FAPs 53/54 +, so they fell back to deformers. Inserted at
+  // 8.3 it drives 53/54 + but pulls 2.4 up and forward (6/7 + correctors
+  // 0.00 -> 0.30); at the midpoint both pairs are muscle-driven with
+  // correctors 0.16 (6/7 +) and 0.17 (53/54 +). The attachment and the
+  // reference point are taken from the same point.
+  constexpr FpCombination kModiolusR = (P(2, 5) + P(8, 4)) / 2;
+  constexpr FpCombination kModiolusL = (P(2, 4) + P(8, 3)) / 2;
+  row("risorius_r").key = {kModiolusR + 2 * (kModiolusR - kModiolusL) / 5, kModiolusR, kModiolusR + (kModiolusR - P(9, 2)) / 3};
+  row("risorius_l").key = {kModiolusL + 2 * (kModiolusL - kModiolusR) / 5, kModiolusL, kModiolusL + (kModiolusL - P(9, 1)) / 3};
   // Nasalis: as printed (9.7 -> 9.1) it pulls the nostril border up along the
   // nose (cosine 0.1-0.2 with FAP 61/62's X axis on the sample faces), so the
   // nostril could not be compressed (61-/62-: 9.1/9.2 towards the midline).
@@ -319,9 +332,20 @@ const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant) {
 }
 
 bool is_lip_corner_insertion(const FpCombination& c) {
-  if (c.count != 1 || c.coef[0] != 1.0) return false;
-  const FpId f = c.fp[0];
-  return f == FpId{8, 3} || f == FpId{8, 4} || f == FpId{2, 4} || f == FpId{2, 5};
+  // One lip corner, or a point between the inner and outer corner of one side
+  // (non-negative weights summing to 1 over {2.4, 8.3} or {2.5, 8.4}).
+  if (c.count < 1) return false;
+  const bool left = c.fp[0] == FpId{8, 3} || c.fp[0] == FpId{2, 4};
+  const bool right = c.fp[0] == FpId{8, 4} || c.fp[0] == FpId{2, 5};
+  if (!left && !right) return false;
+  double sum = 0.0;
+  for (int i = 0; i < c.count; ++i) {
+    const FpId f = c.fp[i];
+    const bool on_side = left ? (f == FpId{8, 3} || f == FpId{2, 4}) : (f == FpId{8, 4} || f == FpId{2, 5});
+    if (!on_side || c.coef[i] < 0.0) return false;
+    sum += c.coef[i];
+  }
+  return std::abs(sum - 1.0) < 1e-9;
 }
 
 int find_muscle(const char* name) {

@@ -151,9 +151,11 @@ const std::array<MuscleDef, kNumMuscles>& muscle_table(MuscleVariant variant);
 // missing FP). The one computation the rig and the recognition harness share.
 Status placed_key_points(const MuscleDef& def, const FpLookup& lookup, std::array<glm::dvec3, 3>* out);
 
-// True when the key point is one of the lip corners (8.3, 8.4, 2.4, 2.5) alone:
-// the insertion of a corner muscle (zygomaticus major and depressor anguli oris
-// in the corrected table), whose field moves the commissure where the lips join.
+// True when the key point is one of the lip corners (8.3, 8.4, 2.4, 2.5) alone,
+// or a point between the inner and the outer corner of one side (non-negative
+// weights summing to 1 over {2.4, 8.3} or {2.5, 8.4}: the risorius's modiolus):
+// the insertion of a corner muscle (zygomaticus major, depressor anguli oris and
+// risorius in the corrected table), whose field moves the commissure where the lips join.
 bool is_lip_corner_insertion(const FpCombination& c);
 
 // Index of a muscle by name in muscle_table(), or -1.
