@@ -185,7 +185,12 @@ struct CombinedRatchet {
 // against the upper lip's correctors (MediaPipe 0.47 -> 0.28, Song 0.56 -> 0.32).
 // cgal-head 28 -> 26 with the orbicularis oris drawing the corners in along the
 // mouth's width (muscle_table.cpp kOrisAcross: viseme ou 11 -> 9 rows).
-constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 18, 340}, {"cgal-head", 26, 340}};
+// MediaPipe 18 -> 12 with the orbicularis oris's ellipse through the modiolus,
+// ½(2.4 + 8.3), instead of the outer corner (corners2): fear's lower lip 6 -> 0
+// rows off (6/7 - now by the sphincter, its inner and outer corners drawn in
+// together); Song and cgal-head, whose inner and outer corners are one vertex,
+// are unchanged.
+constexpr CombinedRatchet kCombinedRatchet[] = {{"song", 13, 340}, {"mediapipe", 12, 340}, {"cgal-head", 26, 340}};
 
 TEST_P(FapFidelity, CombinedFapsRatchet) {
   Face face;

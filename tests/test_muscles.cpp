@@ -93,7 +93,7 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
                                          "depressor_anguli_oris_l", "mentalis_r", "mentalis_l", "cheek_inf_r",
                                          "cheek_inf_l", "cheek_center_r", "cheek_center_l", "cheek_sup_r", "cheek_sup_l",
                                          "orbicularis_oculi_r", "orbicularis_oculi_l", "risorius_r", "risorius_l",
-                                         "nasalis_r", "nasalis_l"};
+                                         "nasalis_r", "nasalis_l", "orbicularis_oris"};
   for (int i = 0; i < kNumMuscles; ++i) {
     const MuscleDef& p = muscle_table(MuscleVariant::kPaper)[i];
     const MuscleDef& c = muscle_table(MuscleVariant::kCorrected)[i];

@@ -25,6 +25,12 @@ constexpr FpCombination kKSupR = P(5, 2) + (P(5, 2) - P(8, 4));
 // (make_corrected says why and what other distances gave).
 constexpr FpCombination kKPuffL = P(5, 1) + 3 * (P(5, 1) - P(5, 2)) / 4;
 constexpr FpCombination kKPuffR = P(5, 2) + 3 * (P(5, 2) - P(5, 1)) / 4;
+// The modiolus of each side, where the lip muscles converge: midway between the
+// inner and the outer lip corner (one point where they are one vertex). The
+// corrected risorius inserts there and the orbicularis oris's ring passes
+// through it (make_corrected says why).
+constexpr FpCombination kModiolusL = (P(2, 4) + P(8, 3)) / 2;
+constexpr FpCombination kModiolusR = (P(2, 5) + P(8, 4)) / 2;
 
 // clang-format off
 // Tables 1 and 2 of the paper, exactly as printed: per row name, paper label,
@@ -209,18 +215,18 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   // The insertion is the modiolus, midway between the inner and the outer lip
   // corner of its side, ½(2.4 + 8.3) (issue 15, branch corners2): where the
   // two corners are one vertex (Song, cgal-head) nothing changes; where the
-  // inner corner 2.4 lies medial of and behind the outer 8.3 (MediaPipe: 0.13
-  // lateral, 0.22 above, 0.54 in front), a muscle inserted at 2.4 reached 8.3
+  // inner corner 2.4 lies medial of and behind the outer 8.3 (MediaPipe: 8.3 is 0.13
+  // lateral, 0.23 above, 0.54 in front), a muscle inserted at 2.4 reached 8.3
   // lateral of its insertion at part of its peak and folded a triangle at 23%
   // of the range of FAPs 53/54 +, so they fell back to deformers. Inserted at
   // 8.3 it drives 53/54 + but pulls 2.4 up and forward (6/7 + correctors
   // 0.00 -> 0.30); at the midpoint both pairs are muscle-driven with
   // correctors 0.16 (6/7 +) and 0.17 (53/54 +). The attachment and the
   // reference point are taken from the same point.
-  constexpr FpCombination kModiolusR = (P(2, 5) + P(8, 4)) / 2;
-  constexpr FpCombination kModiolusL = (P(2, 4) + P(8, 3)) / 2;
-  row("risorius_r").key = {kModiolusR + 2 * (kModiolusR - kModiolusL) / 5, kModiolusR, kModiolusR + (kModiolusR - P(9, 2)) / 3};
-  row("risorius_l").key = {kModiolusL + 2 * (kModiolusL - kModiolusR) / 5, kModiolusL, kModiolusL + (kModiolusL - P(9, 1)) / 3};
+  row("risorius_r").key = {kModiolusR + 2 * (kModiolusR - kModiolusL) / 5, kModiolusR,
+                           kModiolusR + (kModiolusR - P(9, 2)) / 3};
+  row("risorius_l").key = {kModiolusL + 2 * (kModiolusL - kModiolusR) / 5, kModiolusL,
+                           kModiolusL + (kModiolusL - P(9, 1)) / 3};
   // Nasalis: as printed (9.7 -> 9.1) it pulls the nostril border up along the
   // nose (cosine 0.1-0.2 with FAP 61/62's X axis on the sample faces), so the
   // nostril could not be compressed (61-/62-: 9.1/9.2 towards the midline).
@@ -270,6 +276,20 @@ std::array<MuscleDef, kNumMuscles> make_corrected() {
   row("levator_labii_superioris_alaeque_nasi_l").vertical_pull = true;
   row("levator_labii_superioris_alaeque_nasi_r").in_skin_plane = true;
   row("levator_labii_superioris_alaeque_nasi_l").in_skin_plane = true;
+  // The ring's semi-major point is the modiolus, ½(2.4 + 8.3), and its
+  // epicentre the middle of the two modioli (issue 15, branch corners2), not
+  // the outer corner 8.3 and ½(8.3 + 8.4): where the inner corner 2.4 lies
+  // medial of, below and behind the outer one (MediaPipe: 0.13, 0.23 and 0.54
+  // model units, mouth width 4.6), 2.4 sat off the ring's axis, further out
+  // in the ellipsoid (ρ 0.63 against 8.3's 0.56), and its inward pull along
+  // the axis was 0.76 of 8.3's: drawing 2.4 in by FAP 6/7 − moved 8.3 1.3
+  // times as far and folded the lip between them at 47% of the range (viseme
+  // ou needs 49%). Through the modiolus the corners lie on either side of the
+  // axis (ρ 0.57 and 0.60, pull ratio 0.98) and move in together:
+  // MediaPipe's 6/7 − muscle-driven (corrector 0.05), its combined
+  // rows 18 -> 12 (fear's lower lip 6 -> 0). Where the two corners are one
+  // vertex (Song, cgal-head) the ring is the same.
+  row("orbicularis_oris").key = {kModiolusL, P(8, 2), (kModiolusL + kModiolusR) / 2};
   row("orbicularis_oris").reach = kOrisReach;
   row("orbicularis_oris").corner_power = kOrisCornerPower;
   row("orbicularis_oris").across = kOrisAcross;
