@@ -89,9 +89,10 @@ void print(const char* title, const RungTable& t) {
 // and lowerlip's puff_cheek (w1 100 -> 98); w1 88 on main at session 8's start,
 // 81 with brows2 and raise_nose 63 + off its deformer on the three faces (mouth2):
 // the relaxed rungs (_f, _fn) and _w2_j2 serve only face variants.
-// Re-measured on corners2 (risorius at the modiolus: MediaPipe 53/54 + left
-// _w1; the session-7 merges had already brought w1 to 88 and w2 to 6):
-// w1 98 -> 86, w2 12 -> 6.
+// Re-measured on corners2 (the risorius at the modiolus: MediaPipe 53/54 +
+// left _w1; the orbicularis oris through it: MediaPipe 6/7 - left _w2; the
+// session-7 merges had already brought w1 to 88 and w2 to 6): w1 98 -> 86,
+// w2 12 -> 4 (Song's corner stretch 6/7/53/54 + only).
 const std::map<std::string, int> kSampleRowsPerRungBound = {
     {"w1", 81}, {"w2", 12}, {"w1_j", 7}, {"w2_j", 1}, {"w1_j2", 1}, {"w2_j2", 0},
     {"w1_f", 0}, {"w1_fn", 0}, {"w1_j_f", 0}, {"w1_j_fn", 0}};
