@@ -111,7 +111,7 @@ TEST(MuscleTable, CorrectedChangesOnlyTheDocumentedRows) {
 // inner and the outer corner of one side (the risorius's modiolus, ½(2.4 + 8.3));
 // not a mix of the two sides, a negative weight, a sum other than 1 or any
 // other FP. The corrected risorius inserts at the modiolus and attaches at its
-// height, 0.4 mouth widths lateral.
+// height, 0.4 mouth widths lateral; the orbicularis oris's ring passes through it.
 TEST(MuscleTable, LipCornerInsertion) {
   EXPECT_TRUE(is_lip_corner_insertion(P(8, 3)));
   EXPECT_TRUE(is_lip_corner_insertion(P(2, 5)));
@@ -128,6 +128,12 @@ TEST(MuscleTable, LipCornerInsertion) {
   EXPECT_NEAR(coef_of(ris.key[1], {8, 3}), 0.5, 1e-12);
   EXPECT_NEAR(coef_of(ris.key[0], {8, 3}), 0.7, 1e-12);
   EXPECT_NEAR(coef_of(ris.key[0], {8, 4}), -0.2, 1e-12);
+  // The orbicularis oris's ring passes through the modioli: semi-major point
+  // ½(2.4 + 8.3), epicentre the middle of both sides' corners.
+  const MuscleDef& oris = muscle_table(MuscleVariant::kCorrected)[find_muscle("orbicularis_oris")];
+  EXPECT_NEAR(coef_of(oris.key[0], {2, 4}), 0.5, 1e-12);
+  EXPECT_NEAR(coef_of(oris.key[0], {8, 3}), 0.5, 1e-12);
+  for (const FpId f : {FpId{2, 4}, FpId{8, 3}, FpId{2, 5}, FpId{8, 4}}) EXPECT_NEAR(coef_of(oris.key[2], f), 0.25, 1e-12);
 }
 
 // placed_key_points: the printed formulas, then the placement rules. Cheek Sup
