@@ -94,7 +94,9 @@ void print(const char* title, const RungTable& t) {
 // session-7 merges had already brought w1 to 88 and w2 to 6): w1 98 -> 86,
 // w2 12 -> 4 (Song's corner stretch 6/7/53/54 + only).
 const std::map<std::string, int> kSampleRowsPerRungBound = {
-    {"w1", 81}, {"w2", 12}, {"w1_j", 7}, {"w2_j", 1}, {"w1_j2", 1}, {"w2_j2", 0},
+    // corners2: w1 81 -> 79 (MediaPipe 53/54 + by the risorius at the modiolus),
+    // w2 12 -> 4 (MediaPipe 6/7 - by the orbicularis oris; Song's 6/7/53/54 + left).
+    {"w1", 79}, {"w2", 4}, {"w1_j", 7}, {"w2_j", 1}, {"w1_j2", 1}, {"w2_j2", 0},
     {"w1_f", 0}, {"w1_fn", 0}, {"w1_j_f", 0}, {"w1_j_fn", 0}};
 
 TEST(DeformerLadder, SampleFacesUseOnlyTheRungsMeasured) {

@@ -55,7 +55,10 @@ Share measure(const Face& face, const Rig& rig, int n, int sign) { return test::
 // raise_nose 63 + by levator labii superioris alaeque nasi (a 32nd/33rd row,
 // not in the paper's 31; fba/muscles/muscle_table.cpp): +1 on every face (mouth2).
 // A ratchet: raise these as rows become muscle-driven.
-const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 38}, {"mediapipe", 41}, {"cgal-head", 41}};
+// MediaPipe +4 (corners2): 53/54 + by the risorius inserted at the modiolus,
+// ½(2.4 + 8.3), instead of the inner corner 2.4, and 6/7 - by the orbicularis
+// oris, its ring through the modioli instead of the outer corners.
+const std::map<std::string, int> kMuscleDrivenFloor = {{"song", 38}, {"mediapipe", 45}, {"cgal-head", 41}};
 
 // Twin (FAP, sign) pairs whose muscle drives are not mirrored today (a ratchet:
 // one side falls back to its deformers where the other's muscle passes the

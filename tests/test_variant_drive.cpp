@@ -119,7 +119,9 @@ FidelityCount count_fidelity(const Face& face, const Rig& rig) {
 // cgal-head 33 (base faces 33 / 40 / 40); +1 each when raise_nose 63 + became
 // muscle-driven (levator labii superioris alaeque nasi, kept on every variant:
 // 33 / 39 / 34, mouth2).
-const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 33}, {"mediapipe", 39}, {"cgal-head", 34}};
+// MediaPipe 39 -> 41 on corners2 (the risorius and the orbicularis oris through
+// the modiolus: 53/54 +, 6/7 -; its subdivided variants lose 6/7/53/54 +).
+const std::map<std::string, int> kVariantMuscleDrivenFloor = {{"song", 33}, {"mediapipe", 41}, {"cgal-head", 34}};
 const std::map<std::string, int> kVariantFidelityFailBound = {
     {"song", 5}, {"mediapipe", 2}, {"cgal-head", 2}};
 // The low-poly remesh: muscle-driven rows (Song 41 and cgal-head 42: more than
@@ -130,7 +132,8 @@ const std::map<std::string, int> kVariantFidelityFailBound = {
 // remesh the ramp spans about one edge beside the left inner eye corner, the
 // fold relaxation takes that field to its floor and 4.1 gets 27% of its peak
 // (31+ back to its deformer; 32+ stays muscle-driven); +1 each with 63 + (mouth2).
-const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 39}, {"cgal-head", 43}};
+// MediaPipe 39 -> 41 on corners2 (53/54 + by the risorius at the modiolus).
+const std::map<std::string, int> kLowPolyMuscleDrivenFloor = {{"song", 41}, {"mediapipe", 41}, {"cgal-head", 43}};
 const std::map<std::string, int> kLowPolyFidelityFailBound = {
     {"song", 3}, {"mediapipe", 0}, {"cgal-head", 0}};
 

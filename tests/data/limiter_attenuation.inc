@@ -29,6 +29,14 @@
 // outer ones, 33-36 up to +134, now frontalis; which triangles the limiter
 // saves there is not analysed yet) and cgal-head headmotion_long plain folds 9 -> 11
 // frames (1 head triangle each, as before).
+// Raised on corners2 (the risorius and the orbicularis oris through the
+// modiolus, ½(2.4 + 8.3): MediaPipe 53/54 + and 6/7 - muscle-driven, combined
+// rows 18 -> 12): MediaPipe interpolation_emot limited 104 -> 105 of 224 frames
+// (the value before brows2 lowered it), fewer of them at the least factor
+// 0.512 (6 -> 4 frames). The new frame is 101, the chin (FAP 18 = 841 with
+// depressor anguli oris and mentalis): triangles 122/123 at vertex 18 fold and
+// are held at 0.8; the corner muscles are not among its limited fields (the
+// lip group's joint solve shares out its FAPs slightly differently).
 // Re-measured after Song's inner and outer frontalis took the brow ramp (brows2:
 // 31+/32+/35+/36+ muscle-driven): lowered Song yes_0 (limited 11 -> 0 of 58
 // frames, plain folds 2 -> 0), Song angry_0 plain folds 4 -> 2, Song and
@@ -88,7 +96,7 @@
     {"mediapipe", "expression surprise", 0.0000, 1.0000, 0},
     {"mediapipe", "fear.fap", 0.0000, 1.0000, 0},  // limited 0 of 107 frames; plain folds: worst 0
     {"mediapipe", "headmotion_long.fap", 0.0000, 1.0000, 0},  // limited 0 of 2253 frames; plain folds: worst 0
-    {"mediapipe", "interpolation_emot.fap", 0.4643, 0.5120, 0},  // limited 104 of 224 frames; plain folds: worst 0
+    {"mediapipe", "interpolation_emot.fap", 0.4688, 0.5120, 0},  // limited 105 of 224 frames; plain folds: worst 0
     {"mediapipe", "joy.fap", 0.0000, 1.0000, 0},  // limited 0 of 108 frames; plain folds: worst 0
     {"mediapipe", "partial_0.fap", 0.0000, 1.0000, 0},  // limited 0 of 123 frames; plain folds: worst 0
     {"mediapipe", "test.fap", 0.0000, 1.0000, 0},  // limited 0 of 43 frames; plain folds: worst 0
