@@ -75,26 +75,42 @@ void fit_remainder_with_correctors(int nf, int nr, int nc, const std::array<int,
   }
   if (k == 0) return;
   auto& at = s->at;
+  std::array<int, kMaxJointUnknowns> act{};
+  int na = 0;
+  for (int a = 0; a < nf + nc; ++a)
+    if (on[a]) act[na++] = a;
   std::array<double, kMaxGroupRows> res{};
   for (int r = 0; r < nr; ++r) {
     double p = 0.0;
-    for (int a = 0; a < nf + nc; ++a)
-      if (on[a] && at[r][a] != 0.0) p += at[r][a] * x[a];
+    for (int j = 0; j < na; ++j)
+      if (at[r][act[j]] != 0.0) p += at[r][act[j]] * x[act[j]];
     res[r] = t[r] - p;
   }
+  // Bᵀres and BᵀB (B: A's columns idx) by rows, from each row's non-zeros: the
+  // sums over r ascending of the non-zero products, i.e. those of the dense
+  // column sums bit for bit (adding a zero product changes no sum: none is -0).
   double* m = s->m.data();
   std::array<double, kMaxGroupRows> y{};
-  for (int p = 0; p < k; ++p) {
-    double b = 0.0;
-    for (int r = 0; r < nr; ++r) b += at[r][idx[p]] * res[r];
-    y[p] = b;
-    for (int q = 0; q <= p; ++q) {
-      double g = 0.0;
-      for (int r = 0; r < nr; ++r) g += at[r][idx[p]] * at[r][idx[q]];
-      m[p * k + q] = g;
+  for (int p = 0; p < k; ++p)
+    for (int q = 0; q <= p; ++q) m[p * k + q] = 0.0;
+  std::uint8_t* nz = s->nz.data();
+  std::array<double, kMaxGroupRows> vals;
+  for (int r = 0; r < nr; ++r) {
+    int c = 0;
+    for (int p = 0; p < k; ++p) {
+      const double v = at[r][idx[p]];
+      if (v == 0.0) continue;
+      nz[c] = static_cast<std::uint8_t>(p);
+      vals[c++] = v;
     }
-    m[p * k + p] += kJointRegularisation;
+    for (int i = 0; i < c; ++i) {
+      const double vp = vals[i];
+      double* mp = m + nz[i] * k;
+      y[nz[i]] += vp * res[r];
+      for (int j = 0; j <= i; ++j) mp[nz[j]] += vp * vals[j];
+    }
   }
+  for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
   // Dense Cholesky L·Lᵀ (lower triangle in place), then L·z = b, Lᵀ·y = z.
   for (int i = 0; i < k; ++i) {
     for (int j = 0; j <= i; ++j) {
