@@ -321,31 +321,34 @@ void update_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkn
 
 // (AᵀA + λI) y = Aᵀt over the active unknowns: compacted to k x k (lower
 // triangle, stride k), Cholesky (right-looking, skipping zero multipliers)
-// with the forward solve L·y = rhs folded in, each column's non-zeros kept for
-// the backward solve Lᵀ·y = z. Writes gs->x (0 for inactive unknowns); false
-// when the matrix is not positive definite (cannot happen with λ > 0).
+// with the forward solve L·y = rhs folded in, then the backward solve
+// Lᵀ·y = z over each column's non-zeros. Writes gs->x (0 for inactive
+// unknowns); false when the matrix is not positive definite (cannot happen
+// with λ > 0).
+//
+// A later pass with the same active unknowns, in which only FAP columns
+// changed (a FAP switched side: `redo`, their positions ≥ kc, ascending),
+// starts from the previous pass's factorisation: the correctors' columns of L
+// (rows and columns < kc) and the other FAPs' rows of those columns do not
+// depend on the changed entries, and the FAP block after the correctors'
+// elimination is kept (s->schur). Only the changed FAPs' rows and columns are
+// brought through the correctors' elimination again, each entry receiving the
+// same updates in the same column order as the full factorisation, so the
+// result is the same bit for bit; the FAP block is then factorised as usual.
+// On Song's lip group this saves ~2/3 of a second pass.
 bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnknowns>& act, int k, int kc,
-                            JointSolveScratch* s) {
+                            const int* redo, int nredo, JointSolveScratch* s) {
   const auto& gram = s->gram;
   double* m = s->m.data();
   std::uint8_t* nz = s->nz.data();
   std::array<double, kMaxJointUnknowns> y, vals;
-  std::array<int, kMaxJointUnknowns + 1> col_start;
-  for (int p = 0; p < k; ++p) {
-    const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
-    double* mp = m + p * k;
-    for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
-    y[p] = gs->bt[act[p]];
-  }
-  for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
-  int nnz = 0;
-  for (int i = 0; i < k; ++i) {
+  // Column i of the right-looking factorisation (correctors sparse, FAP block dense).
+  auto eliminate = [&](int i) {
     const double d = m[i * k + i];
     if (!(d > 0.0)) return false;
     const double lii = std::sqrt(d);
     m[i * k + i] = lii;
     y[i] /= lii;
-    col_start[i] = nnz;
     int c = 0;
     for (int p = i + 1; p < k; ++p) {
       double& l = m[p * k + i];
@@ -353,7 +356,6 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
       l /= lii;
       nz[c] = static_cast<std::uint8_t>(p);
       vals[c++] = l;
-      s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
       y[p] -= l * y[i];
     }
     if (i < kc) {
@@ -364,7 +366,8 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
       }
     } else {
       // The FAP block is dense after fill-in: column i into vals by row
-      // (zeros included; subtracting 0 changes no entry), contiguous updates.
+      // (zeros included; subtracting 0 changes no entry: no entry is ever -0),
+      // contiguous updates.
       for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
       for (int p = i + 1; p < k; ++p) {
         const double lpi = vals[p];
@@ -373,13 +376,74 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
         for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
       }
     }
+    return true;
+  };
+  if (redo == nullptr) {
+    for (int p = 0; p < k; ++p) {
+      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+      double* mp = m + p * k;
+      for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
+      y[p] = gs->bt[act[p]];
+    }
+    for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
+    for (int i = 0; i < kc; ++i)
+      if (!eliminate(i)) return false;
+  } else {
+    std::array<char, kMaxJointUnknowns> changed{};
+    for (int e = 0; e < nredo; ++e) changed[redo[e]] = 1;
+    for (int p = kc; p < k; ++p) {
+      const double* sp = s->schur.data() + (p - kc) * kMaxFapGroup;
+      for (int q = kc; q <= p; ++q) m[p * k + q] = sp[q - kc];
+    }
+    for (int p = 0; p < k; ++p) y[p] = s->schur_y[p];
+    for (int e = 0; e < nredo; ++e) {
+      const int p = redo[e];
+      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+      for (int q = 0; q <= p; ++q) m[p * k + q] = gp[act[q]];
+      m[p * k + p] += kJointRegularisation;
+      for (int r = p + 1; r < k; ++r) m[r * k + p] = gram[act[r]][act[p]];
+      y[p] = gs->bt[act[p]];
+    }
+    for (int i = 0; i < kc; ++i) {
+      const double lii = m[i * k + i];
+      for (int e = 0; e < nredo; ++e) {
+        const int p = redo[e];
+        double& l = m[p * k + i];
+        if (l == 0.0) continue;
+        l /= lii;
+        y[p] -= l * y[i];
+      }
+      for (int e = 0; e < nredo; ++e) {
+        const int p = redo[e];
+        const double lpi = m[p * k + i];
+        if (lpi == 0.0) continue;
+        double* mp = m + p * k;
+        for (int q = i + 1; q <= p; ++q) {
+          const double lq = m[q * k + i];
+          if (lq != 0.0) mp[q] -= lpi * lq;
+        }
+        for (int r = p + 1; r < k; ++r) {
+          if (changed[r]) continue;  // its own row has it
+          const double lr = m[r * k + i];
+          if (lr != 0.0) m[r * k + p] -= lr * lpi;
+        }
+      }
+    }
   }
-  col_start[k] = nnz;
+  // The FAP block after the correctors' elimination, for a later pass.
+  for (int p = kc; p < k; ++p) {
+    double* sp = s->schur.data() + (p - kc) * kMaxFapGroup;
+    for (int q = kc; q <= p; ++q) sp[q - kc] = m[p * k + q];
+  }
+  for (int p = 0; p < k; ++p) s->schur_y[p] = y[p];
+  for (int i = kc; i < k; ++i)
+    if (!eliminate(i)) return false;
+  // Lᵀ·y = z: column p's non-zeros below the diagonal (a zero term changes no sum).
   for (int p = k - 1; p >= 0; --p) {
     double sum = y[p];
-    for (int e = col_start[p]; e < col_start[p + 1]; ++e) {
-      const int i = s->col_nz[e];
-      sum -= m[i * k + p] * y[i];
+    for (int i = p + 1; i < k; ++i) {
+      const double l = m[i * k + p];
+      if (l != 0.0) sum -= l * y[i];
     }
     y[p] = sum / m[p * k + p];
   }
@@ -440,17 +504,32 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
   row_targets(g, &gs);
   init_unknowns(g, &gs);
   for (int a = 0; a < gs.unknowns(); ++a) fill_column(g, gs, a, s);
+  std::array<int, kMaxJointUnknowns> prev_act{};
+  int prev_k = -1;
   for (int pass = 0; pass < 2 * gs.nf + 1; ++pass) {
     // AᵀA and Aᵀt live by unknown across passes.
     std::array<int, kMaxJointUnknowns> act;
     int kc = 0;
     const int k = active_unknowns(gs, &act, &kc);
+    // Same unknowns as the last pass and only FAP columns changed: refactorise
+    // from the last pass's (solve_normal_equations).
+    std::array<int, kMaxJointUnknowns> redo;
+    int nredo = 0;
+    bool reuse = pass > 0 && k == prev_k && std::equal(act.begin(), act.begin() + k, prev_act.begin());
+    for (int p = 0; p < k && reuse; ++p)
+      if (gs.dirty[act[p]]) {
+        if (p < kc) reuse = false;
+        redo[nredo++] = p;
+      }
     if (pass == 0) {
       build_normal_equations(&gs, act, k, s);
     } else {
       update_normal_equations(&gs, act, k, s);
     }
-    if (!solve_normal_equations(&gs, act, k, kc, s)) return;  // keep the values as given
+    if (!solve_normal_equations(&gs, act, k, kc, reuse ? redo.data() : nullptr, nredo, s))
+      return;  // keep the values as given
+    prev_act = act;
+    prev_k = k;
     if (!enforce_sign_constraints(g, &gs, s)) break;
   }
   fit_remainder_with_correctors(gs.nf, gs.nr, gs.nc, gs.rows, gs.t, gs.corr, gs.on, gs.x, s);

@@ -30,13 +30,14 @@ constexpr int kMaxJointUnknowns = kMaxFapGroup + kMaxGroupRows;  // FAPs + corre
 // Scratch of one group solve (internal to fap_joint_solve.cpp; fixed size,
 // ~240 KB). Row-major A (at[r][a]: row r of unknown a's column), AᵀA by
 // unknown (kept across the active-set passes), the compacted normal matrix /
-// Cholesky factor and the non-zero index lists.
+// Cholesky factor, a non-zero index list and the FAP block kept across passes.
 struct JointSolveScratch {
   std::array<std::array<double, kMaxJointUnknowns>, kMaxGroupRows> at;
   std::array<std::array<double, kMaxJointUnknowns>, kMaxJointUnknowns> gram;
   std::array<double, kMaxJointUnknowns * kMaxJointUnknowns> m;
   std::array<std::uint8_t, kMaxJointUnknowns> nz;
-  std::array<std::uint8_t, kMaxJointUnknowns * kMaxJointUnknowns> col_nz;
+  std::array<double, kMaxFapGroup * kMaxFapGroup> schur;  // FAP block after the correctors' elimination (stride kMaxFapGroup)
+  std::array<double, kMaxJointUnknowns> schur_y;          // the forward solve at that point
 };
 
 // Caller-owned state of the group solves: the scratch on the heap (one per

@@ -92,6 +92,15 @@ void add_fields(const Rig& rig, const Pose& pose, MeshPositions* out) {
   }
 }
 
+// Four floats in one vector register (GCC/Clang vector extension).
+using Float4 = float __attribute__((vector_size(16)));
+Float4 lanes(const glm::vec3& v) { return Float4{v.x, v.y, v.z, 0.0f}; }
+void store(const Float4& v, glm::vec3* out) { *out = glm::vec3(v[0], v[1], v[2]); }
+struct Affine4 {
+  Float4 c0, c1, c2, c3;  // the columns of M (xyz)
+  Float4 operator()(const glm::vec3& p) const { return (c0 * p.x + c1 * p.y) + (c2 * p.z + c3); }
+};
+
 // Linear-blend skinning of the morphed positions in out, in place, with the
 // joint matrices `mats`. Mesh m < 64 with bit m of `from_neutral` set is read
 // from rig.neutral instead (a rigid mesh evaluate did not copy).
@@ -101,23 +110,23 @@ void skin_in_place(const Rig& rig, const std::array<glm::mat4, kNumJoints>& mats
   std::array<bool, kNumJoints> identity{};
   for (int j = 0; j < kNumJoints; ++j) identity[j] = mats[j] == glm::mat4(1.0f);
   // M·(p, 1) on the xyz rows only, summed in glm's order for mat4·vec4
-  // ((c0·x + c1·y) + (c2·z + c3·1)), so results match it bit for bit.
-  struct Affine {
-    glm::vec3 c0, c1, c2, c3;
-    glm::vec3 operator()(const glm::vec3& p) const { return (c0 * p.x + c1 * p.y) + (c2 * p.z + c3); }
-  };
-  std::array<Affine, kNumJoints> aff;
+  // ((c0·x + c1·y) + (c2·z + c3·1)), so results match it bit for bit. The
+  // three rows go through one 4-lane vector (GCC/Clang vector extensions:
+  // each lane is the scalar IEEE operation, the 4th lane is unused), about
+  // half the instructions of the scalar form.
+  std::array<Affine4, kNumJoints> aff;
   for (int j = 0; j < kNumJoints; ++j)
-    aff[j] = {glm::vec3(mats[j][0]), glm::vec3(mats[j][1]), glm::vec3(mats[j][2]), glm::vec3(mats[j][3])};
+    aff[j] = {lanes(glm::vec3(mats[j][0])), lanes(glm::vec3(mats[j][1])), lanes(glm::vec3(mats[j][2])),
+              lanes(glm::vec3(mats[j][3]))};
   for (size_t m = 0; m < rig.neutral.size(); ++m) {
     const MeshSkin& sk = rig.skins[m];
     glm::vec3* pos = o[m].data();
     const size_t nv = o[m].size();
     if (sk.single_joint >= 0) {
       if (identity[sk.single_joint]) continue;
-      const Affine a = aff[sk.single_joint];
+      const Affine4 a = aff[sk.single_joint];
       const glm::vec3* src = m < 64 && (from_neutral >> m & 1) ? rig.neutral[m].data() : pos;
-      for (size_t v = 0; v < nv; ++v) pos[v] = a(src[v]);
+      for (size_t v = 0; v < nv; ++v) store(a(src[v]), &pos[v]);
       continue;
     }
     // Blending identical matrices is not exact in float: skip meshes whose
@@ -128,13 +137,13 @@ void skin_in_place(const Rig& rig, const std::array<glm::mat4, kNumJoints>& mats
       const SkinInfluence& in = inf[v];
       const glm::vec3 p = pos[v];
       if (in.weight[0] == 1.0f) {
-        if (!identity[in.joint[0]]) pos[v] = aff[in.joint[0]](p);
+        if (!identity[in.joint[0]]) store(aff[in.joint[0]](p), &pos[v]);
         continue;
       }
-      glm::vec3 acc(0.0f);
+      Float4 acc = {0.0f, 0.0f, 0.0f, 0.0f};
       for (int k = 0; k < 4; ++k)
         if (in.weight[k] != 0.0f) acc += in.weight[k] * aff[in.joint[k]](p);
-      pos[v] = acc;
+      store(acc, &pos[v]);
     }
   }
 }
