@@ -82,8 +82,7 @@ void fit_remainder_with_correctors(int nf, int nr, int nc, const std::array<int,
   std::array<double, kMaxGroupRows> res{};
   for (int r = 0; r < nr; ++r) {
     double p = 0.0;
-    for (int j = 0; j < na; ++j)
-      if (at[r][act[j]] != 0.0) p += at[r][act[j]] * x[act[j]];
+    for (int j = 0; j < na; ++j) p += at[r][act[j]] * x[act[j]];  // a zero term changes no sum
     res[r] = t[r] - p;
   }
   // Bᵀres and BᵀB (B: A's columns idx) by rows, from each row's non-zeros: the
@@ -99,9 +98,9 @@ void fit_remainder_with_correctors(int nf, int nr, int nc, const std::array<int,
     int c = 0;
     for (int p = 0; p < k; ++p) {
       const double v = at[r][idx[p]];
-      if (v == 0.0) continue;
       nz[c] = static_cast<std::uint8_t>(p);
-      vals[c++] = v;
+      vals[c] = v;
+      c += v != 0.0;
     }
     for (int i = 0; i < c; ++i) {
       const double vp = vals[i];
@@ -273,11 +272,11 @@ void build_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
   for (int r = 0; r < gs->nr; ++r) {
     const std::array<double, kMaxJointUnknowns>& ar = at[r];
     int c = 0;
-    for (int p = 0; p < k; ++p) {
+    for (int p = 0; p < k; ++p) {  // the non-zeros, without a branch per entry
       const double value = ar[act[p]];
-      if (value == 0.0) continue;
       nz[c] = static_cast<std::uint8_t>(act[p]);
-      vals[c++] = value;
+      vals[c] = value;
+      c += value != 0.0;
     }
     for (int i = 0; i < c; ++i) {
       const double vp = vals[i];
@@ -308,11 +307,8 @@ void update_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkn
       const std::array<double, kMaxJointUnknowns>& ar = at[r];
       const double va = ar[a];
       if (va == 0.0) continue;
-      for (int q = 0; q < k; ++q) {
-        const double vq = ar[act[q]];
-        if (vq != 0.0) ga[act[q]] += va * vq;
-      }
-      if (gs->t[r] != 0.0) b += va * gs->t[r];
+      for (int q = 0; q < k; ++q) ga[act[q]] += va * ar[act[q]];  // a zero term changes no sum
+      b += va * gs->t[r];
     }
     gs->bt[a] = b;
     for (int q = 0; q < k; ++q) gram[act[q]][a] = ga[act[q]];
@@ -350,13 +346,13 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
     m[i * k + i] = lii;
     y[i] /= lii;
     int c = 0;
-    for (int p = i + 1; p < k; ++p) {
-      double& l = m[p * k + i];
-      if (l == 0.0) continue;
-      l /= lii;
-      nz[c] = static_cast<std::uint8_t>(p);
-      vals[c++] = l;
+    for (int p = i + 1; p < k; ++p) {  // 0 / lii = 0; no branch per entry
+      const double l = m[p * k + i] / lii;
+      m[p * k + i] = l;
       y[p] -= l * y[i];
+      nz[c] = static_cast<std::uint8_t>(p);
+      vals[c] = l;
+      c += l != 0.0;
     }
     if (i < kc) {
       for (int a = 0; a < c; ++a) {
@@ -371,7 +367,6 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
       for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
       for (int p = i + 1; p < k; ++p) {
         const double lpi = vals[p];
-        if (lpi == 0.0) continue;
         double* mp = m + p * k;
         for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
       }
@@ -408,9 +403,8 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
       const double lii = m[i * k + i];
       for (int e = 0; e < nredo; ++e) {
         const int p = redo[e];
-        double& l = m[p * k + i];
-        if (l == 0.0) continue;
-        l /= lii;
+        const double l = m[p * k + i] / lii;
+        m[p * k + i] = l;
         y[p] -= l * y[i];
       }
       for (int e = 0; e < nredo; ++e) {
@@ -418,15 +412,9 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
         const double lpi = m[p * k + i];
         if (lpi == 0.0) continue;
         double* mp = m + p * k;
-        for (int q = i + 1; q <= p; ++q) {
-          const double lq = m[q * k + i];
-          if (lq != 0.0) mp[q] -= lpi * lq;
-        }
-        for (int r = p + 1; r < k; ++r) {
-          if (changed[r]) continue;  // its own row has it
-          const double lr = m[r * k + i];
-          if (lr != 0.0) m[r * k + p] -= lr * lpi;
-        }
+        for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * m[q * k + i];
+        for (int r = p + 1; r < k; ++r)
+          if (!changed[r]) m[r * k + p] -= m[r * k + i] * lpi;  // a changed row has it in its own row
       }
     }
   }
@@ -441,10 +429,7 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
   // Lᵀ·y = z: column p's non-zeros below the diagonal (a zero term changes no sum).
   for (int p = k - 1; p >= 0; --p) {
     double sum = y[p];
-    for (int i = p + 1; i < k; ++i) {
-      const double l = m[i * k + p];
-      if (l != 0.0) sum -= l * y[i];
-    }
+    for (int i = p + 1; i < k; ++i) sum -= m[i * k + p] * y[i];
     y[p] = sum / m[p * k + p];
   }
   for (int a = 0; a < gs->unknowns(); ++a) gs->x[a] = 0.0;
