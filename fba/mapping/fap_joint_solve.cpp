@@ -212,9 +212,10 @@ void row_targets(const FapGroup& g, GroupSolve* gs) {
     for (int a = 0; a < gs->nf; ++a) {
       const int slot = gs->fj[a];
       if (g.row[slot] == gs->rows[r]) t += g.target[slot] * gs->v[a];
-      // A corner drawn in also moves forward (its Z row keeps its corrector free).
-      if (gs->v[a] < 0.0 && g.forward[slot] != 0.0f && 3 * (g.row[slot] / 3) + 2 == gs->rows[r])
-        t -= g.forward[slot] * gs->v[a];
+      // A corner drawn in also moves forward (its Z row keeps its corrector
+      // free). Without a branch: subtracting +0 changes no value.
+      const bool forward = gs->v[a] < 0.0 && 3 * (g.row[slot] / 3) + 2 == gs->rows[r];
+      t -= forward ? g.forward[slot] * gs->v[a] : 0.0;
     }
   }
 }
