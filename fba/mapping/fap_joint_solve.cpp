@@ -41,7 +41,12 @@ constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-condit
 // across the active-set passes; a pass redoes only the columns that changed.
 // Measured (callgrind, Song, the 204 frames of angry_0 with and without
 // visemes and expressions): 54M instructions against 231M for the dense
-// per-pass solve.
+// per-pass solve. Session 8: the non-zeros are found without a branch per
+// entry (a zero-test branch mispredicts about half the time, and adding a
+// zero term changes no sum: no sum or entry here is ever -0), and a pass in
+// which only FAPs switched side refactorises from the last pass
+// (solve_normal_equations); 1.80M -> 1.62M instructions per animated frame
+// (fap_to_pose 845k -> 716k) on that stream, 53.5 -> 46 µs.
 // Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
 // (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
 // Second stage: what the FAPs leave of their own rows' targets (FAPs whose
