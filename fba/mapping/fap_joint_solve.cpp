@@ -41,7 +41,12 @@ constexpr double kMaxEffectiveGain = 4.0;  // |u_j| <= this · |v_j| (ill-condit
 // across the active-set passes; a pass redoes only the columns that changed.
 // Measured (callgrind, Song, the 204 frames of angry_0 with and without
 // visemes and expressions): 54M instructions against 231M for the dense
-// per-pass solve.
+// per-pass solve. Session 8: the non-zeros are found without a branch per
+// entry (a zero-test branch mispredicts about half the time, and adding a
+// zero term changes no sum: no sum or entry here is ever -0), and a pass in
+// which only FAPs switched side refactorises from the last pass
+// (solve_normal_equations); 1.80M -> 1.62M instructions per animated frame
+// (fap_to_pose 845k -> 716k) on that stream, 53.5 -> 46 µs.
 // Based on: Golub & Van Loan, "Matrix Computations" (4th ed., 2013), §4.2
 // (outer-product Cholesky), §11.1 (exploiting zeros in the factorisation).
 // Second stage: what the FAPs leave of their own rows' targets (FAPs whose
@@ -75,26 +80,41 @@ void fit_remainder_with_correctors(int nf, int nr, int nc, const std::array<int,
   }
   if (k == 0) return;
   auto& at = s->at;
+  std::array<int, kMaxJointUnknowns> act{};
+  int na = 0;
+  for (int a = 0; a < nf + nc; ++a)
+    if (on[a]) act[na++] = a;
   std::array<double, kMaxGroupRows> res{};
   for (int r = 0; r < nr; ++r) {
     double p = 0.0;
-    for (int a = 0; a < nf + nc; ++a)
-      if (on[a] && at[r][a] != 0.0) p += at[r][a] * x[a];
+    for (int j = 0; j < na; ++j) p += at[r][act[j]] * x[act[j]];  // a zero term changes no sum
     res[r] = t[r] - p;
   }
+  // Bᵀres and BᵀB (B: A's columns idx) by rows, from each row's non-zeros: the
+  // sums over r ascending of the non-zero products, i.e. those of the dense
+  // column sums bit for bit (adding a zero product changes no sum: none is -0).
   double* m = s->m.data();
   std::array<double, kMaxGroupRows> y{};
-  for (int p = 0; p < k; ++p) {
-    double b = 0.0;
-    for (int r = 0; r < nr; ++r) b += at[r][idx[p]] * res[r];
-    y[p] = b;
-    for (int q = 0; q <= p; ++q) {
-      double g = 0.0;
-      for (int r = 0; r < nr; ++r) g += at[r][idx[p]] * at[r][idx[q]];
-      m[p * k + q] = g;
+  for (int p = 0; p < k; ++p)
+    for (int q = 0; q <= p; ++q) m[p * k + q] = 0.0;
+  std::uint8_t* nz = s->nz.data();
+  std::array<double, kMaxGroupRows> vals;
+  for (int r = 0; r < nr; ++r) {
+    int c = 0;
+    for (int p = 0; p < k; ++p) {
+      const double v = at[r][idx[p]];
+      nz[c] = static_cast<std::uint8_t>(p);
+      vals[c] = v;
+      c += v != 0.0;
     }
-    m[p * k + p] += kJointRegularisation;
+    for (int i = 0; i < c; ++i) {
+      const double vp = vals[i];
+      double* mp = m + nz[i] * k;
+      y[nz[i]] += vp * res[r];
+      for (int j = 0; j <= i; ++j) mp[nz[j]] += vp * vals[j];
+    }
   }
+  for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
   // Dense Cholesky L·Lᵀ (lower triangle in place), then L·z = b, Lᵀ·y = z.
   for (int i = 0; i < k; ++i) {
     for (int j = 0; j <= i; ++j) {
@@ -197,9 +217,10 @@ void row_targets(const FapGroup& g, GroupSolve* gs) {
     for (int a = 0; a < gs->nf; ++a) {
       const int slot = gs->fj[a];
       if (g.row[slot] == gs->rows[r]) t += g.target[slot] * gs->v[a];
-      // A corner drawn in also moves forward (its Z row keeps its corrector free).
-      if (gs->v[a] < 0.0 && g.forward[slot] != 0.0f && 3 * (g.row[slot] / 3) + 2 == gs->rows[r])
-        t -= g.forward[slot] * gs->v[a];
+      // A corner drawn in also moves forward (its Z row keeps its corrector
+      // free). Without a branch: subtracting +0 changes no value.
+      const bool forward = gs->v[a] < 0.0 && 3 * (g.row[slot] / 3) + 2 == gs->rows[r];
+      t -= forward ? g.forward[slot] * gs->v[a] : 0.0;
     }
   }
 }
@@ -257,11 +278,11 @@ void build_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
   for (int r = 0; r < gs->nr; ++r) {
     const std::array<double, kMaxJointUnknowns>& ar = at[r];
     int c = 0;
-    for (int p = 0; p < k; ++p) {
+    for (int p = 0; p < k; ++p) {  // the non-zeros, without a branch per entry
       const double value = ar[act[p]];
-      if (value == 0.0) continue;
       nz[c] = static_cast<std::uint8_t>(act[p]);
-      vals[c++] = value;
+      vals[c] = value;
+      c += value != 0.0;
     }
     for (int i = 0; i < c; ++i) {
       const double vp = vals[i];
@@ -292,11 +313,8 @@ void update_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkn
       const std::array<double, kMaxJointUnknowns>& ar = at[r];
       const double va = ar[a];
       if (va == 0.0) continue;
-      for (int q = 0; q < k; ++q) {
-        const double vq = ar[act[q]];
-        if (vq != 0.0) ga[act[q]] += va * vq;
-      }
-      if (gs->t[r] != 0.0) b += va * gs->t[r];
+      for (int q = 0; q < k; ++q) ga[act[q]] += va * ar[act[q]];  // a zero term changes no sum
+      b += va * gs->t[r];
     }
     gs->bt[a] = b;
     for (int q = 0; q < k; ++q) gram[act[q]][a] = ga[act[q]];
@@ -305,40 +323,42 @@ void update_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkn
 
 // (AᵀA + λI) y = Aᵀt over the active unknowns: compacted to k x k (lower
 // triangle, stride k), Cholesky (right-looking, skipping zero multipliers)
-// with the forward solve L·y = rhs folded in, each column's non-zeros kept for
-// the backward solve Lᵀ·y = z. Writes gs->x (0 for inactive unknowns); false
-// when the matrix is not positive definite (cannot happen with λ > 0).
+// with the forward solve L·y = rhs folded in, then the backward solve
+// Lᵀ·y = z over each column's non-zeros. Writes gs->x (0 for inactive
+// unknowns); false when the matrix is not positive definite (cannot happen
+// with λ > 0).
+//
+// A later pass with the same active unknowns, in which only FAP columns
+// changed (a FAP switched side: `redo`, their positions ≥ kc, ascending),
+// starts from the previous pass's factorisation: the correctors' columns of L
+// (rows and columns < kc) and the other FAPs' rows of those columns do not
+// depend on the changed entries, and the FAP block after the correctors'
+// elimination is kept (s->schur). Only the changed FAPs' rows and columns are
+// brought through the correctors' elimination again, each entry receiving the
+// same updates in the same column order as the full factorisation, so the
+// result is the same bit for bit; the FAP block is then factorised as usual.
+// On Song's lip group this saves ~2/3 of a second pass.
 bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnknowns>& act, int k, int kc,
-                            JointSolveScratch* s) {
+                            const int* redo, int nredo, JointSolveScratch* s) {
   const auto& gram = s->gram;
   double* m = s->m.data();
   std::uint8_t* nz = s->nz.data();
   std::array<double, kMaxJointUnknowns> y, vals;
-  std::array<int, kMaxJointUnknowns + 1> col_start;
-  for (int p = 0; p < k; ++p) {
-    const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
-    double* mp = m + p * k;
-    for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
-    y[p] = gs->bt[act[p]];
-  }
-  for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
-  int nnz = 0;
-  for (int i = 0; i < k; ++i) {
+  // Column i of the right-looking factorisation (correctors sparse, FAP block dense).
+  auto eliminate = [&](int i) {
     const double d = m[i * k + i];
     if (!(d > 0.0)) return false;
     const double lii = std::sqrt(d);
     m[i * k + i] = lii;
     y[i] /= lii;
-    col_start[i] = nnz;
     int c = 0;
-    for (int p = i + 1; p < k; ++p) {
-      double& l = m[p * k + i];
-      if (l == 0.0) continue;
-      l /= lii;
-      nz[c] = static_cast<std::uint8_t>(p);
-      vals[c++] = l;
-      s->col_nz[nnz++] = static_cast<std::uint8_t>(p);
+    for (int p = i + 1; p < k; ++p) {  // 0 / lii = 0; no branch per entry
+      const double l = m[p * k + i] / lii;
+      m[p * k + i] = l;
       y[p] -= l * y[i];
+      nz[c] = static_cast<std::uint8_t>(p);
+      vals[c] = l;
+      c += l != 0.0;
     }
     if (i < kc) {
       for (int a = 0; a < c; ++a) {
@@ -348,23 +368,74 @@ bool solve_normal_equations(GroupSolve* gs, const std::array<int, kMaxJointUnkno
       }
     } else {
       // The FAP block is dense after fill-in: column i into vals by row
-      // (zeros included; subtracting 0 changes no entry), contiguous updates.
+      // (zeros included; subtracting 0 changes no entry: no entry is ever -0),
+      // contiguous updates.
       for (int p = i + 1; p < k; ++p) vals[p] = m[p * k + i];
       for (int p = i + 1; p < k; ++p) {
         const double lpi = vals[p];
-        if (lpi == 0.0) continue;
         double* mp = m + p * k;
         for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * vals[q];
       }
     }
+    return true;
+  };
+  if (redo == nullptr) {
+    for (int p = 0; p < k; ++p) {
+      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+      double* mp = m + p * k;
+      for (int q = 0; q <= p; ++q) mp[q] = gp[act[q]];
+      y[p] = gs->bt[act[p]];
+    }
+    for (int p = 0; p < k; ++p) m[p * k + p] += kJointRegularisation;
+    for (int i = 0; i < kc; ++i)
+      if (!eliminate(i)) return false;
+  } else {
+    std::array<char, kMaxJointUnknowns> changed{};
+    for (int e = 0; e < nredo; ++e) changed[redo[e]] = 1;
+    for (int p = kc; p < k; ++p) {
+      const double* sp = s->schur.data() + (p - kc) * kMaxFapGroup;
+      for (int q = kc; q <= p; ++q) m[p * k + q] = sp[q - kc];
+    }
+    for (int p = 0; p < k; ++p) y[p] = s->schur_y[p];
+    for (int e = 0; e < nredo; ++e) {
+      const int p = redo[e];
+      const std::array<double, kMaxJointUnknowns>& gp = gram[act[p]];
+      for (int q = 0; q <= p; ++q) m[p * k + q] = gp[act[q]];
+      m[p * k + p] += kJointRegularisation;
+      for (int r = p + 1; r < k; ++r) m[r * k + p] = gram[act[r]][act[p]];
+      y[p] = gs->bt[act[p]];
+    }
+    for (int i = 0; i < kc; ++i) {
+      const double lii = m[i * k + i];
+      for (int e = 0; e < nredo; ++e) {
+        const int p = redo[e];
+        const double l = m[p * k + i] / lii;
+        m[p * k + i] = l;
+        y[p] -= l * y[i];
+      }
+      for (int e = 0; e < nredo; ++e) {
+        const int p = redo[e];
+        const double lpi = m[p * k + i];
+        if (lpi == 0.0) continue;
+        double* mp = m + p * k;
+        for (int q = i + 1; q <= p; ++q) mp[q] -= lpi * m[q * k + i];
+        for (int r = p + 1; r < k; ++r)
+          if (!changed[r]) m[r * k + p] -= m[r * k + i] * lpi;  // a changed row has it in its own row
+      }
+    }
   }
-  col_start[k] = nnz;
+  // The FAP block after the correctors' elimination, for a later pass.
+  for (int p = kc; p < k; ++p) {
+    double* sp = s->schur.data() + (p - kc) * kMaxFapGroup;
+    for (int q = kc; q <= p; ++q) sp[q - kc] = m[p * k + q];
+  }
+  for (int p = 0; p < k; ++p) s->schur_y[p] = y[p];
+  for (int i = kc; i < k; ++i)
+    if (!eliminate(i)) return false;
+  // Lᵀ·y = z: column p's non-zeros below the diagonal (a zero term changes no sum).
   for (int p = k - 1; p >= 0; --p) {
     double sum = y[p];
-    for (int e = col_start[p]; e < col_start[p + 1]; ++e) {
-      const int i = s->col_nz[e];
-      sum -= m[i * k + p] * y[i];
-    }
+    for (int i = p + 1; i < k; ++i) sum -= m[i * k + p] * y[i];
     y[p] = sum / m[p * k + p];
   }
   for (int a = 0; a < gs->unknowns(); ++a) gs->x[a] = 0.0;
@@ -424,17 +495,32 @@ void solve_group(const Rig& rig, const FapGroup& g, const std::array<glm::mat4, 
   row_targets(g, &gs);
   init_unknowns(g, &gs);
   for (int a = 0; a < gs.unknowns(); ++a) fill_column(g, gs, a, s);
+  std::array<int, kMaxJointUnknowns> prev_act{};
+  int prev_k = -1;
   for (int pass = 0; pass < 2 * gs.nf + 1; ++pass) {
     // AᵀA and Aᵀt live by unknown across passes.
     std::array<int, kMaxJointUnknowns> act;
     int kc = 0;
     const int k = active_unknowns(gs, &act, &kc);
+    // Same unknowns as the last pass and only FAP columns changed: refactorise
+    // from the last pass's (solve_normal_equations).
+    std::array<int, kMaxJointUnknowns> redo;
+    int nredo = 0;
+    bool reuse = pass > 0 && k == prev_k && std::equal(act.begin(), act.begin() + k, prev_act.begin());
+    for (int p = 0; p < k && reuse; ++p)
+      if (gs.dirty[act[p]]) {
+        if (p < kc) reuse = false;
+        redo[nredo++] = p;
+      }
     if (pass == 0) {
       build_normal_equations(&gs, act, k, s);
     } else {
       update_normal_equations(&gs, act, k, s);
     }
-    if (!solve_normal_equations(&gs, act, k, kc, s)) return;  // keep the values as given
+    if (!solve_normal_equations(&gs, act, k, kc, reuse ? redo.data() : nullptr, nredo, s))
+      return;  // keep the values as given
+    prev_act = act;
+    prev_k = k;
     if (!enforce_sign_constraints(g, &gs, s)) break;
   }
   fit_remainder_with_correctors(gs.nf, gs.nr, gs.nc, gs.rows, gs.t, gs.corr, gs.on, gs.x, s);
