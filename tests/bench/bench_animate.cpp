@@ -17,6 +17,7 @@
 #include "fba/mapping/animate.h"
 #include "fba/standard/fap_state.h"
 #include "fba/standard/high_level_faps.h"
+#include "tests/bench/bench_scene.h"
 #include "tests/support/eval_faces.h"
 
 namespace {
@@ -83,23 +84,23 @@ void BM_AnimateSong_XfaceJoy(benchmark::State& state) {
   run(state, std::string(FBA_SOURCE_DIR) + "/samples/streams/joy.fap", false);
 }
 void BM_AnimateSong_Angry0(benchmark::State& state) {
-  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", false);
+  run(state, fba::bench::shared_dir() + "/conformance/fba/expected/angry_0.fap", false);
 }
 void BM_AnimateSong_Angry0_WithVisemeAndExpression(benchmark::State& state) {
-  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", true);
+  run(state, fba::bench::shared_dir() + "/conformance/fba/expected/angry_0.fap", true);
 }
 // The same without the fold limiter (RigFrame::limit_folds = false): fap_to_pose + evaluate.
 void BM_AnimateSong_XfaceJoy_NoFoldLimit(benchmark::State& state) {
   run(state, std::string(FBA_SOURCE_DIR) + "/samples/streams/joy.fap", false, false);
 }
 void BM_AnimateSong_Angry0_NoFoldLimit(benchmark::State& state) {
-  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", false, false);
+  run(state, fba::bench::shared_dir() + "/conformance/fba/expected/angry_0.fap", false, false);
 }
 void BM_AnimateSong_Angry0_WithVisemeAndExpression_NoFoldLimit(benchmark::State& state) {
-  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap", true, false);
+  run(state, fba::bench::shared_dir() + "/conformance/fba/expected/angry_0.fap", true, false);
 }
 void BM_AnimateSong_HeadmotionLong(benchmark::State& state) {
-  run(state, std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/headmotion_long.fap", false);
+  run(state, fba::bench::shared_dir() + "/conformance/fba/expected/headmotion_long.fap", false);
 }
 
 // Stages of animate() on the angry_0 frames with viseme and expression.
@@ -124,7 +125,7 @@ const Stages& stages() {
     st.error = s.message;
     return st;
   }
-  std::vector<fba::FapFrame> frames = load_frames(std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap");
+  std::vector<fba::FapFrame> frames = load_frames(fba::bench::shared_dir() + "/conformance/fba/expected/angry_0.fap");
   if (frames.empty()) st.error = "no frames in angry_0.fap";
   fba::FapState fap_state;
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -205,7 +206,7 @@ void BM_Stage_Copy(benchmark::State& state) { stage_fold(state, false); }
 // The FAP-state part alone (apply + fill + FAP 1/2 expansion): what this
 // layer adds to the rig's evaluation.
 void BM_FapStateAndHighLevel(benchmark::State& state) {
-  std::vector<fba::FapFrame> frames = load_frames(std::string(FBA_SHARED_DIR) + "/conformance/fba/expected/angry_0.fap");
+  std::vector<fba::FapFrame> frames = load_frames(fba::bench::shared_dir() + "/conformance/fba/expected/angry_0.fap");
   if (frames.empty()) {
     state.SkipWithError("no frames");
     return;

@@ -16,6 +16,7 @@
 #include "player/playback/playback.h"
 #include "player/render/body_view.h"
 #include "player/render/renderer.h"
+#include "tests/bench/bench_scene.h"
 #include "tests/support/sample_body.h"
 
 namespace fba {
@@ -32,8 +33,7 @@ struct StreamFrames {
 
 StreamFrames read_stream(const std::string& name) {
   StreamFrames out;
-  const char* shared = std::getenv("FBA_SHARED");
-  const std::string path = std::string(shared ? shared : FBA_SHARED_DIR) + "/conformance/fba/streams/" + name;
+  const std::string path = bench::shared_dir() + "/conformance/fba/streams/" + name;
   player::Playback pb;
   out.read = pb.open(path);
   FapValues fv;

@@ -1,8 +1,11 @@
 // The Song sample face and its rig, loaded and built once per benchmark program
 // through the tests' one sample-face loader (tests/support/eval_faces.h). A
 // benchmark checks `ok` and skips with `error` when the face does not load.
+// shared_dir(): ../shared for the benchmarks' streams (FBA_SHARED overrides the
+// configured path, as for the tests).
 #pragma once
 
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -12,6 +15,11 @@
 #include "tests/support/eval_faces.h"
 
 namespace fba::bench {
+
+inline std::string shared_dir() {
+  const char* env = std::getenv("FBA_SHARED");
+  return env ? env : FBA_SHARED_DIR;
+}
 
 struct Scene {
   Face face;
