@@ -10,6 +10,7 @@
 
 #include "fba/muscles/eyelid_closure.h"
 #include "fba/muscles/influence_zone.h"
+#include "fba/muscles/skin_plane.h"
 
 namespace fba {
 namespace {
@@ -143,19 +144,18 @@ std::vector<double> brow_section_weights(const Face& face, const Mesh& skin, con
 // centroids, and the projection onto the tangent plane.
 void slide_field_on_skin(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
                          double radius, std::vector<glm::vec3>* deltas) {
-  std::vector<glm::dvec3> normal(topo.num_vertices, glm::dvec3(0.0));
-  std::vector<glm::dvec3> centroid(skin.triangles.size()), area(skin.triangles.size());
-  for (size_t ti = 0; ti < skin.triangles.size(); ++ti) {
-    const glm::uvec3& t = skin.triangles[ti];
-    const glm::dvec3 a(skin.positions[t.x]), b(skin.positions[t.y]), c(skin.positions[t.z]);
-    area[ti] = glm::cross(b - a, c - a);
-    centroid[ti] = (a + b + c) / 3.0;
-    for (std::uint32_t v : {t.x, t.y, t.z}) normal[topo.canon(v)] += area[ti];
-  }
+  std::vector<glm::dvec3> normal = welded_area_normals(skin, topo);
   if (radius > 0.0) {
     // The skin's normal over a ball of `radius`: one vertex's normal turns
     // with the mesh's facets (a subdivided brow ridge turned neighbouring
     // deltas apart and stretched the skin 0.9 at a tenth of the range).
+    std::vector<glm::dvec3> centroid(skin.triangles.size()), area(skin.triangles.size());
+    for (size_t ti = 0; ti < skin.triangles.size(); ++ti) {
+      const glm::uvec3& t = skin.triangles[ti];
+      const glm::dvec3 a(skin.positions[t.x]), b(skin.positions[t.y]), c(skin.positions[t.z]);
+      area[ti] = glm::cross(b - a, c - a);
+      centroid[ti] = (a + b + c) / 3.0;
+    }
     auto cell = [radius](const glm::dvec3& p) {
       return std::array<long long, 3>{static_cast<long long>(std::floor(p.x / radius)),
                                       static_cast<long long>(std::floor(p.y / radius)),

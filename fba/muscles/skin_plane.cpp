@@ -7,6 +7,16 @@
 
 namespace fba {
 
+std::vector<glm::dvec3> welded_area_normals(const Mesh& skin, const MeshTopology& topo) {
+  std::vector<glm::dvec3> normal(topo.num_vertices, glm::dvec3(0.0));
+  for (const glm::uvec3& t : skin.triangles) {
+    const glm::dvec3 a(skin.positions[t.x]), b(skin.positions[t.y]), c(skin.positions[t.z]);
+    const glm::dvec3 n = glm::cross(b - a, c - a);  // length 2 x area: area weighting
+    for (std::uint32_t v : {t.x, t.y, t.z}) normal[topo.canon(v)] += n;
+  }
+  return normal;
+}
+
 // Based on: the mean of unit vertex normals (each the area-weighted normal of
 // the triangles around the welded vertex), weighted by the field's delta
 // length there, so that the skin the muscle moves most decides the plane
@@ -14,12 +24,7 @@ namespace fba {
 // large cheek triangles tilt the plane up by 13°: 63 + corrector 0.44).
 glm::dvec3 field_skin_normal(const Mesh& skin, const MeshTopology& topo, const std::vector<std::uint32_t>& vertices,
                              const std::vector<glm::vec3>& deltas) {
-  std::vector<glm::dvec3> normal(topo.num_vertices, glm::dvec3(0.0));
-  for (const glm::uvec3& t : skin.triangles) {
-    const glm::dvec3 a(skin.positions[t.x]), b(skin.positions[t.y]), c(skin.positions[t.z]);
-    const glm::dvec3 n = glm::cross(b - a, c - a);
-    for (std::uint32_t v : {t.x, t.y, t.z}) normal[topo.canon(v)] += n;
-  }
+  const std::vector<glm::dvec3> normal = welded_area_normals(skin, topo);
   glm::dvec3 sum(0.0);
   for (size_t i = 0; i < vertices.size() && i < deltas.size(); ++i) {
     const glm::dvec3 n = normal[topo.canon(vertices[i])];

@@ -25,6 +25,12 @@
 
 namespace fba {
 
+// Area-weighted normals of the welded vertices: per canonical vertex of `topo`,
+// the sum of the cross products (b - a) x (c - a) of the skin's triangles
+// around it, not normalised (zero on a vertex of no triangle). Size:
+// topo.num_vertices. The vertex normal of this file and of brow_zone.h's slide.
+std::vector<glm::dvec3> welded_area_normals(const Mesh& skin, const MeshTopology& topo);
+
 // Unit normal of the skin under a field: the mean of the skin's unit vertex
 // normals (area-weighted over the triangles around each welded vertex) at the
 // field's vertices, weighted by the length of the field's delta there.
