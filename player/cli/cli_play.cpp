@@ -154,10 +154,7 @@ int cli_play(const Args& args) {
 
   BodyOptions body_options;
   if (Status s = parse_body_options(a, &body_options); !s) return report_usage_error(s);
-  if (a.has("body") && a.has("face"))
-    return report_usage_error(Status::error(Errc::kInvalidArgument, "give --face or --body, not both"));
-  if (!parse_body_view(a.get_or("view", "body")))
-    return report_usage_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
+  if (Status s = check_scene_options(a); !s) return report_usage_error(s);
   if (live && !body_options.bap.empty())
     return report_usage_error(Status::error(Errc::kInvalidArgument, "--bap goes with a .fap file, not a live stream"));
   // A file is checked to its end before anything opens; it decides face or body.

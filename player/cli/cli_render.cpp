@@ -200,10 +200,7 @@ int cli_render(const Args& args) {
   BodyOptions body_options;
   if (Status s = parse_body_options(a, &body_options); !s) return report_usage_error(s);
   const std::string bap_path = body_options.bap;
-  if (a.has("body") && a.has("face"))
-    return report_usage_error(Status::error(Errc::kInvalidArgument, "give --face or --body, not both"));
-  if (!parse_body_view(a.get_or("view", "body")))
-    return report_usage_error(Status::error(Errc::kInvalidArgument, "--view must be body, upper or face"));
+  if (Status s = check_scene_options(a); !s) return report_usage_error(s);
   StreamProbe probe;
   if (Status s = probe_stream(in, bap_path, &probe); !s) return report_error(s);
   bool body_mode = false;

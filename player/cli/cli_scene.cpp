@@ -24,9 +24,14 @@ Status probe_stream(const std::string& in, const std::string& bap, StreamProbe* 
   return probe->source.status();
 }
 
+Status check_scene_options(const ParsedArgs& a) {
+  if (a.has("body") && a.has("face")) return Status::error(Errc::kInvalidArgument, "give --face or --body, not both");
+  if (!parse_body_view(a.get_or("view", "body")))
+    return Status::error(Errc::kInvalidArgument, "--view must be body, upper or face");
+  return Status::success();
+}
+
 Status plays_on_body(const ParsedArgs& a, const StreamProbe* probe, bool* body_mode) {
-  if (a.has("body") && a.has("face"))
-    return Status::error(Errc::kInvalidArgument, "give --face or --body, not both");
   if (!probe) {  // live: the stream is not known yet
     *body_mode = a.has("body");
     return Status::success();

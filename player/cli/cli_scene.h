@@ -34,8 +34,12 @@ struct StreamProbe {
 // Errors: those of FapSource (open and every frame).
 Status probe_stream(const std::string& in, const std::string& bap, StreamProbe* probe);
 
+// The scene options' usage errors (kInvalidArgument, exit code 2): --face with --body, --view not
+// body/upper/face. Run before plays_on_body and open_scene.
+Status check_scene_options(const ParsedArgs& a);
+
 // Whether the stream plays on a body (see above; `probe` nullptr: a live stream, which plays on a body only
-// with --body). Errors (kInvalidArgument): --face with --body, a stream with nothing to show on the choice.
+// with --body). Errors (kInvalidArgument): a stream with nothing to show on the choice.
 Status plays_on_body(const ParsedArgs& a, const StreamProbe* probe, bool* body_mode);
 
 struct SceneSetup {
