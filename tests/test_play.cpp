@@ -294,9 +294,9 @@ Diff diff(const Rgb& a, const fba::Image& b) {
 
 // Renders frames with `fbaplayer render` and reads them back.
 std::vector<fba::Image> render_reference(const fs::path& stream, const fs::path& dir, const std::string& size,
-                                         const std::string& frames) {
+                                         const std::string& frames, const std::string& options = "") {
   const std::string cmd = std::string(FBAPLAYER_PATH) + " render '" + stream.string() + "' -o '" + dir.string() +
-                          "' --size " + size + " --frames " + frames + " --quiet --threads 2 2>&1";
+                          "' --size " + size + " --frames " + frames + " --quiet --threads 2 " + options + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::vector<fba::Image> v;
   for (int k = 0;; ++k) {
@@ -498,17 +498,11 @@ TEST(Play, FaceAndBodyStreamPlaysOnTheBodyAsRenderShowsIt) {
   press("q");
   EXPECT_EQ(c.wait(30), 0) << c.stderr_text();
 
-  const std::string one = std::to_string(k);
-  const std::string cmd = std::string(FBAPLAYER_PATH) + " render '" + fap + "' --bap '" + bap +
-                          "' --view upper --size 64x96 --quiet --threads 2 --frames 0:" + one + " -o '" +
-                          (dir / "ref").string() + "' 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  char ref_name[32], zero_name[32];
-  std::snprintf(ref_name, sizeof ref_name, "frame_%05lld.png", static_cast<long long>(k));
-  std::snprintf(zero_name, sizeof zero_name, "frame_%05d.png", 0);
-  fba::Image ref, neutral;
-  ASSERT_TRUE(fba::player::read_image_file((dir / "ref" / ref_name).string(), &ref).ok());
-  ASSERT_TRUE(fba::player::read_image_file((dir / "ref" / zero_name).string(), &neutral).ok());
+  const std::vector<fba::Image> refs =
+      render_reference(fap, dir / "ref", "64x96", "0:" + std::to_string(k), "--bap '" + bap + "' --view upper");
+  ASSERT_EQ(refs.size(), static_cast<size_t>(k + 1));
+  const fba::Image& ref = refs.back();
+  const fba::Image& neutral = refs.front();
   EXPECT_EQ(saved.width, 64);
   EXPECT_EQ(saved.height, 96);
   EXPECT_TRUE(saved.rgba == ref.rgba) << "play's frame " << k << " differs from render's";
